@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.25)
+project(cmasim VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(CMASIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CMASIM_BUILD_TESTS "Build the tests" ON)
+option(CMASIM_BUILD_BENCH "Build the benchmarks" ON)
+option(CMASIM_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(CompilerSettings)
+include(Dependencies)
+
+# Each top-level folder is its own target, so the build enforces the boundaries:
+# planner (Eigen only) <- engine (the only Bullet user) <- render <- cli.
+add_subdirectory(planner)
+add_subdirectory(engine)
+add_subdirectory(render)
+add_subdirectory(cli)
+if(CMASIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CMASIM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

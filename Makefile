@@ -1,0 +1,53 @@
+# cmasim: `make run` builds and runs the default world; `make test` builds and runs the tests.
+# Both first install any missing Debian packages (as root), or print the apt-get line to run.
+BUILD ?= build
+BUILD_TYPE ?= RelWithDebInfo
+JOBS ?= $(shell nproc)
+ARGS ?=
+
+# ccache hits in a fresh clone too (it would otherwise hash the working directory with -g).
+export CCACHE_NOHASHDIR := 1
+export CCACHE_BASEDIR := $(CURDIR)
+# OSMesa: llvmpipe is the fast, stable software rasteriser (zink crashes, softpipe is slow).
+export GALLIUM_DRIVER := llvmpipe
+
+CMAKE_CONFIGURE = cmake -S . -G Ninja -DCMASIM_WERROR=ON
+
+.PHONY: all deps build run test bench asan asan-test fuzz format clean
+
+all: build
+
+deps:
+	@tools/install-deps.sh
+
+$(BUILD)/build.ninja:
+	$(CMAKE_CONFIGURE) -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
+
+build: deps $(BUILD)/build.ninja
+	cmake --build $(BUILD) -j $(JOBS)
+
+run: build
+	$(BUILD)/cli/cmasim run $(ARGS)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+bench: deps
+	$(CMAKE_CONFIGURE) -B build-release -DCMAKE_BUILD_TYPE=Release -DCMASIM_BUILD_TESTS=OFF
+	cmake --build build-release -j $(JOBS)
+	tools/run-bench.sh build-release
+
+# AddressSanitizer + UndefinedBehaviorSanitizer build of everything, and its tests.
+asan-test: deps
+	tools/install-deps.sh --sanitizers
+	$(CMAKE_CONFIGURE) -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMASIM_SANITIZE=ON -DCMASIM_BUILD_BENCH=OFF
+	cmake --build build-asan -j $(JOBS)
+	cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
+
+format:
+	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
+
+clean:
+	rm -rf build build-release build-asan build-fuzz

@@ -1,0 +1,23 @@
+# Finds every dependency once, as imported targets. See ../shared/dependency-notes.md for why
+# Bullet is found through pkg-config and not through its own CMake files.
+find_package(PkgConfig REQUIRED)
+
+# Bullet: the double-precision build, chosen deliberately (positions of bodies far from the origin,
+# energy bookkeeping over long runs). The headers do not record which build they match, so the
+# engine also odr-uses a btScalar-typed function (link-time guard) and checks a sphere's inertia at
+# start-up (run-time guard). See engine/src/bullet_precision_guard.cpp.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+find_package(yaml-cpp REQUIRED CONFIG)
+find_package(assimp 5.2 REQUIRED CONFIG)
+find_package(nlohmann_json REQUIRED CONFIG)
+find_package(CLI11 REQUIRED CONFIG)
+find_package(PNG REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(Threads REQUIRED)
+if(CMASIM_BUILD_TESTS)
+  find_package(GTest REQUIRED CONFIG)
+endif()
+if(CMASIM_BUILD_BENCH)
+  find_package(benchmark REQUIRED CONFIG)
+endif()

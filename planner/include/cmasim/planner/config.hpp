@@ -1,0 +1,86 @@
+#pragma once
+// Planner configuration: one plain struct with defaults per planner type, and a table that
+// describes every key a world file may set. The world loader is generic over this table, so a
+// planner adds a parameter by adding a field and a row, and the docs list the same rows.
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace cmasim::planner {
+
+enum class PlannerType : std::uint8_t { Straight, Cma, CmaPaper, AStarIntervals };
+enum class MotionMode : std::uint8_t { Paper, Closing };
+
+struct CmaWeights {
+  double separation = 1.0;  // c1
+  double alignment = 1.0;   // c2
+  double cohesion = 1.0;    // c3
+  double goal = 1.0;        // c4
+  double obstacle = 1.0;    // c5
+};
+
+struct PlannerConfig {
+  PlannerType type = PlannerType::Straight;
+  double rate = 48.0;  // planner ticks per second [Hz]
+  double vmax = 1.0;   // speed limit of every setpoint [m/s]
+
+  // straight
+  double braking_distance = 1.0;  // below this distance to the goal the speed ramps down [m]
+
+  // cma / cma-paper
+  double allowance = 0.5;     // separation acts on neighbours closer than this [m]
+  CmaWeights weights;         // c1..c5
+  double field_weight = 2.0;  // obstacle region scale (the paper's Weight) [-]
+  double motion_gain = 1.0;   // how strongly relative motion amplifies a field [-]
+  MotionMode motion_mode = MotionMode::Closing;
+  double interpolation = 0.5;  // r of v*_{n+1} = (1-r) v_{n+1} + r v_n; 0 switches it off [-]
+  int bezier_order = 3;        // k predicted steps per Bezier curve; 0 or 1 switches it off
+  bool real_bodies = true;     // grow regions by the vehicle radius, separate at physical size
+  bool arrival = true;         // slow down and stop at the goal
+  bool braking = true;         // may slow or wait when obstacle avoidance dominates
+  bool stall_escape = true;    // detect a local minimum and escape by boundary following
+
+  // astar-intervals
+  double replan = 0.5;  // replanning period [s]
+  double cell = 0.25;   // grid cell size [m]
+};
+
+std::string_view to_string(PlannerType type);
+std::optional<PlannerType> planner_type_from_string(std::string_view name);
+std::span<const std::string_view> planner_type_names();
+
+// The defaults of a planner type (e.g. `cma-paper` switches every extension off).
+PlannerConfig default_planner_config(PlannerType type);
+
+// One settable key of a planner config.
+enum class ParamKind : std::uint8_t { Number, Integer, Boolean, Choice };
+
+struct ParamDesc {
+  std::string_view key;  // as written in a world file; nested keys are dotted ("weights.goal")
+  ParamKind kind;
+  std::string_view unit;  // "m", "m/s", "Hz", "s", "-" (dimensionless)
+  std::string_view doc;
+  double min = 0.0;  // inclusive bounds, for Number and Integer
+  double max = 0.0;
+  bool min_exclusive = false;
+  std::span<const std::string_view> choices;  // for Choice
+  // Reads and writes the value; booleans are 0/1, choices are their index.
+  double (*get)(const PlannerConfig&);
+  void (*set)(PlannerConfig&, double);
+};
+
+// Every key other than `type`, in documentation order.
+std::span<const ParamDesc> planner_params();
+
+struct ConfigProblem {
+  std::string key;  // dotted key the problem is about, empty for the config as a whole
+  std::string message;
+};
+
+// Checks the config as a whole (bounds per key are already in the table).
+std::vector<ConfigProblem> validate_planner_config(const PlannerConfig& config);
+
+}  // namespace cmasim::planner

@@ -1,0 +1,120 @@
+#include "cmasim/planner/config.hpp"
+
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace cmasim::planner {
+namespace {
+
+constexpr std::array<std::string_view, 4> kTypeNames = {"straight", "cma", "cma-paper",
+                                                         "astar-intervals"};
+constexpr std::array<std::string_view, 2> kMotionModes = {"paper", "closing"};
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+#define CMASIM_NUM(KEY, FIELD, UNIT, LO, HI, EXCL, DOC)                           \
+  ParamDesc {                                                                     \
+    KEY, ParamKind::Number, UNIT, DOC, LO, HI, EXCL, {},                          \
+        [](const PlannerConfig& c) -> double { return c.FIELD; },                 \
+        [](PlannerConfig& c, double v) { c.FIELD = v; }                           \
+  }
+#define CMASIM_BOOL(KEY, FIELD, DOC)                                              \
+  ParamDesc {                                                                     \
+    KEY, ParamKind::Boolean, "-", DOC, 0, 1, false, {},                           \
+        [](const PlannerConfig& c) -> double { return c.FIELD ? 1.0 : 0.0; },     \
+        [](PlannerConfig& c, double v) { c.FIELD = v != 0.0; }                    \
+  }
+
+const std::array<ParamDesc, 20> kParams = {
+    CMASIM_NUM("rate", rate, "Hz", 0.0, 10000.0, true, "planner ticks per second of simulated time"),
+    CMASIM_NUM("vmax", vmax, "m/s", 0.0, 100.0, true, "speed limit of every velocity setpoint"),
+    CMASIM_NUM("braking_distance", braking_distance, "m", 0.0, kInf, true,
+               "straight: inside this distance to the goal the speed ramps down linearly"),
+    CMASIM_NUM("allowance", allowance, "m", 0.0, kInf, false,
+               "cma: separation acts on neighbours closer than this"),
+    CMASIM_NUM("weights.separation", weights.separation, "-", 0.0, kInf, false,
+               "cma: c1, weight of the separation term"),
+    CMASIM_NUM("weights.alignment", weights.alignment, "-", 0.0, kInf, false,
+               "cma: c2, weight of the velocity-matching term"),
+    CMASIM_NUM("weights.cohesion", weights.cohesion, "-", 0.0, kInf, false,
+               "cma: c3, weight of the centering term"),
+    CMASIM_NUM("weights.goal", weights.goal, "-", 0.0, kInf, false,
+               "cma: c4, weight of the goal-seeking term"),
+    CMASIM_NUM("weights.obstacle", weights.obstacle, "-", 0.0, kInf, false,
+               "cma: c5, weight of the obstacle-avoidance term"),
+    CMASIM_NUM("field_weight", field_weight, "-", 1.0, kInf, false,
+               "cma: an obstacle's region is its shape scaled by this factor (the paper's Weight)"),
+    CMASIM_NUM("motion_gain", motion_gain, "-", 0.0, kInf, false,
+               "cma: how strongly relative motion amplifies a field; 0 keeps fields static"),
+    ParamDesc{"motion_mode", ParamKind::Choice, "-",
+              "cma: `paper` amplifies by speed relative to the slowest obstacle; `closing` by the "
+              "speed at which the obstacle approaches the vehicle",
+              0, 1, false, kMotionModes,
+              [](const PlannerConfig& c) -> double { return static_cast<double>(c.motion_mode); },
+              [](PlannerConfig& c, double v) { c.motion_mode = static_cast<MotionMode>(int(v)); }},
+    CMASIM_NUM("interpolation", interpolation, "-", 0.0, 1.0, false,
+               "cma: r of the velocity interpolation v* = (1-r) v_new + r v_old; 0 switches it off"),
+    ParamDesc{"bezier_order", ParamKind::Integer, "-",
+              "cma: k, steps predicted per Bezier curve; 0 or 1 switches Bezier smoothing off", 0,
+              8, false, {},
+              [](const PlannerConfig& c) -> double { return c.bezier_order; },
+              [](PlannerConfig& c, double v) { c.bezier_order = static_cast<int>(v); }},
+    CMASIM_BOOL("real_bodies", real_bodies,
+                "cma: grow obstacle regions by the vehicle radius; separate at physical size"),
+    CMASIM_BOOL("arrival", arrival, "cma: slow down and stop at the goal instead of orbiting it"),
+    CMASIM_BOOL("braking", braking, "cma: slow or wait when obstacle avoidance dominates"),
+    CMASIM_BOOL("stall_escape", stall_escape,
+                "cma: detect a stall in a local minimum and escape by boundary following"),
+    CMASIM_NUM("replan", replan, "s", 0.0, kInf, true, "astar-intervals: replanning period"),
+    CMASIM_NUM("cell", cell, "m", 0.0, kInf, true, "astar-intervals: grid cell size"),
+};
+
+#undef CMASIM_NUM
+#undef CMASIM_BOOL
+
+}  // namespace
+
+std::string_view to_string(PlannerType type) { return kTypeNames[static_cast<int>(type)]; }
+
+std::optional<PlannerType> planner_type_from_string(std::string_view name) {
+  for (std::size_t i = 0; i < kTypeNames.size(); ++i)
+    if (kTypeNames[i] == name) return static_cast<PlannerType>(i);
+  return std::nullopt;
+}
+
+std::span<const std::string_view> planner_type_names() { return kTypeNames; }
+
+PlannerConfig default_planner_config(PlannerType type) {
+  PlannerConfig c;
+  c.type = type;
+  if (type == PlannerType::CmaPaper) {
+    // The published algorithm exactly: point vehicles, constant speed, no escape.
+    c.motion_mode = MotionMode::Paper;
+    c.real_bodies = false;
+    c.arrival = false;
+    c.braking = false;
+    c.stall_escape = false;
+  }
+  return c;
+}
+
+std::span<const ParamDesc> planner_params() { return kParams; }
+
+std::vector<ConfigProblem> validate_planner_config(const PlannerConfig& config) {
+  std::vector<ConfigProblem> problems;
+  for (const ParamDesc& p : kParams) {
+    const double v = p.get(config);
+    if (!std::isfinite(v) && !(std::isinf(v) && v > 0 && std::isinf(p.max))) {
+      problems.push_back({std::string(p.key), "must be a finite number"});
+    } else if (v < p.min || (p.min_exclusive && v == p.min) || v > p.max) {
+      problems.push_back({std::string(p.key), "out of range"});
+    }
+  }
+  const CmaWeights& w = config.weights;
+  if ((config.type == PlannerType::Cma || config.type == PlannerType::CmaPaper) &&
+      w.separation + w.alignment + w.cohesion + w.goal + w.obstacle == 0.0)
+    problems.push_back({"weights", "at least one weight must be positive"});
+  return problems;
+}
+
+}  // namespace cmasim::planner

@@ -1,0 +1,18 @@
+# Tests, one GoogleTest executable per area. Each area's folder has its own CMakeLists.txt.
+include(GoogleTest)
+
+# cmasim_add_test(name SOURCES... LIBS...): a GoogleTest executable whose tests CTest runs one by one.
+function(cmasim_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE CMASIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  cmasim_defaults(${name})
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
+endfunction()
+
+foreach(area planner engine loader render verify cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()

@@ -1,0 +1,1 @@
+cmasim_add_test(planner_tests SOURCES straight_planner_test.cpp config_test.cpp LIBS cmasim_planner)

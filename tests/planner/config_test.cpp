@@ -1,0 +1,51 @@
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "cmasim/planner/config.hpp"
+
+namespace cmasim::planner {
+namespace {
+
+TEST(PlannerConfig, EveryTypeNameRoundTrips) {
+  for (std::string_view name : planner_type_names()) {
+    auto type = planner_type_from_string(name);
+    ASSERT_TRUE(type.has_value()) << name;
+    EXPECT_EQ(to_string(*type), name);
+  }
+  EXPECT_FALSE(planner_type_from_string("astar").has_value());
+}
+
+TEST(PlannerConfig, ParamTableKeysAreUniqueAndSetGetRoundTrips) {
+  std::set<std::string_view> keys;
+  PlannerConfig c;
+  for (const ParamDesc& p : planner_params()) {
+    EXPECT_TRUE(keys.insert(p.key).second) << p.key;
+    const double v = p.kind == ParamKind::Number ? (p.min + std::min(p.max, p.min + 2.0)) / 2 + 0.25
+                                                 : p.min;
+    p.set(c, v);
+    EXPECT_EQ(p.get(c), v) << p.key;
+  }
+}
+
+TEST(PlannerConfig, DefaultsValidateAndOutOfRangeIsReported) {
+  for (std::string_view name : planner_type_names()) {
+    EXPECT_TRUE(validate_planner_config(default_planner_config(*planner_type_from_string(name))).empty());
+  }
+  PlannerConfig c = default_planner_config(PlannerType::Cma);
+  c.vmax = -1;
+  c.interpolation = 2;
+  const auto problems = validate_planner_config(c);
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_EQ(problems[0].key, "vmax");
+  EXPECT_EQ(problems[1].key, "interpolation");
+}
+
+TEST(PlannerConfig, PaperTypeSwitchesEveryExtensionOff) {
+  const PlannerConfig c = default_planner_config(PlannerType::CmaPaper);
+  EXPECT_FALSE(c.real_bodies || c.arrival || c.braking || c.stall_escape);
+  EXPECT_EQ(c.motion_mode, MotionMode::Paper);
+}
+
+}  // namespace
+}  // namespace cmasim::planner

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs the Debian packages cmasim needs, if any are missing.
+# As root it runs apt-get; otherwise it prints the exact command and fails, so nothing is half-set-up.
+# Usage: tools/install-deps.sh [--sanitizers]
+set -euo pipefail
+packages=(cmake ninja-build g++ pkg-config ccache
+  libbullet-dev libeigen3-dev libassimp-dev libosmesa6-dev libyaml-cpp-dev nlohmann-json3-dev
+  libcli11-dev libpng-dev libgtest-dev libgmock-dev libbenchmark-dev)
+ffmpeg_packages=(ffmpeg)
+if [[ "${1:-}" == "--sanitizers" ]]; then packages+=(clang libclang-rt-14-dev); fi
+
+missing=()
+for p in "${packages[@]}" "${ffmpeg_packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[[ ${#missing[@]} -eq 0 ]] && exit 0
+
+if [[ $(id -u) -ne 0 ]]; then
+  echo "cmasim: missing Debian packages. Install them with:" >&2
+  echo "  sudo apt-get install -y --no-install-recommends ${missing[*]}" >&2
+  exit 1
+fi
+echo "cmasim: installing ${missing[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2

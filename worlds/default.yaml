@@ -1,0 +1,17 @@
+# The seed paper's 3D room (its Fig. 9): a community of drones crosses the room diagonally, from
+# one corner to the far one, through floating obstacles that bounce elastically off each other
+# and the walls. This file is embedded in the binary: `cmasim run` with no world runs it.
+name: room
+seed: 7
+duration: 60
+physics: {rate: 240, gravity: [0, 0, -9.81]}
+arena: {size: [24, 18, 10]}
+obstacles:
+  - {shape: box, size: [1, 1, 2], position: [12, 9, 5], velocity: [0.4, -0.3, 0.2]}
+  - {shape: cylinder, radius: 0.4, height: 1.5, position: [7, 6, 3], velocity: [0, 0.5, 0.1]}
+  - {random: {count: 18, shape: sphere, radius: [0.3, 0.7], speed: [0.3, 1.0]}}
+communities:
+  - {name: alpha, model: crazyflie2, count: 5, start: [1.5, 1.5, 1.5], spacing: 0.5,
+     goal: [21.5, 15.5, 8], tolerance: 0.25}
+planner: {type: straight, rate: 48, vmax: 1.0}
+record: {rate: 60}
