@@ -1,0 +1,81 @@
+#pragma once
+// Simulation: steps a SimState through the world a WorldSpec describes.
+//
+// One tick (one physics step of h = 1 / physics.rate) runs, in this order:
+//   1. sense   - read every body's pose and velocity from the physics world into SimState;
+//   2. plan    - if a planner tick is due (every 1 / planner.rate), build ONE snapshot of all
+//                drones and obstacles, let every community's planner compute all its members'
+//                setpoints from it, then commit them all (results do not depend on drone order);
+//   3. control - the cascaded controller turns each setpoint into rotor speed commands;
+//                motors follow with a first-order lag, clamped to [0, max_rpm];
+//   4. physics - apply each rotor's thrust at its hub, the yaw reaction torques and drag, then
+//                advance Bullet by exactly one internal step of h;
+//   5. record  - sense the new state, check it for NaN/Inf, detect contacts that started, and
+//                hand the state to the observers (recorders, renderers).
+// After construction the tick allocates nothing.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "cmasim/engine/observer.hpp"
+#include "cmasim/engine/sim_state.hpp"
+#include "cmasim/engine/world_spec.hpp"
+
+namespace cmasim {
+
+enum class ContactKind : std::uint8_t {
+  DroneObstacle,
+  DroneDrone,
+  DroneArena,
+  ObstacleObstacle,
+  ObstacleArena
+};
+inline constexpr int kContactKinds = 5;
+const char* to_string(ContactKind kind);  // "drone-obstacle", ...
+
+// A contact that started during the last step. a and b index drones or obstacles by kind
+// (for DroneObstacle: a = drone, b = obstacle); arena contacts have b = -1.
+struct ContactEvent {
+  ContactKind kind;
+  int a;
+  int b;
+};
+
+enum class StepStatus : std::uint8_t {
+  Running,   // more to do
+  Finished,  // duration reached, or every drone has reached its goal
+  Diverged,  // a NaN/Inf appeared: see Simulation::failure()
+};
+
+class Simulation {
+ public:
+  // Builds the physics world. The spec must outlive the simulation.
+  explicit Simulation(const WorldSpec& spec);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // Observers are called in the order added; they must outlive the simulation.
+  void add_observer(SimObserver* observer);
+
+  // Runs one tick (see above).
+  StepStatus step();
+
+  const WorldSpec& spec() const { return spec_; }
+  const SimState& state() const { return state_; }
+  // Contacts that started during the last step.
+  std::span<const ContactEvent> new_contacts() const;
+  // Human-readable reason of a Diverged status, naming the body and the tick.
+  const std::string& failure() const { return failure_; }
+
+ private:
+  class Impl;
+  const WorldSpec& spec_;
+  SimState state_;
+  std::string failure_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cmasim
