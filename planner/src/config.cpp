@@ -8,28 +8,30 @@ namespace cmasim::planner {
 namespace {
 
 constexpr std::array<std::string_view, 4> kTypeNames = {"straight", "cma", "cma-paper",
-                                                         "astar-intervals"};
+                                                        "astar-intervals"};
 constexpr std::array<std::string_view, 2> kMotionModes = {"paper", "closing"};
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-#define CMASIM_NUM(KEY, FIELD, UNIT, LO, HI, EXCL, DOC)                           \
-  ParamDesc {                                                                     \
-    KEY, ParamKind::Number, UNIT, DOC, LO, HI, EXCL, {},                          \
-        [](const PlannerConfig& c) -> double { return c.FIELD; },                 \
-        [](PlannerConfig& c, double v) { c.FIELD = v; }                           \
+#define CMASIM_NUM(KEY, FIELD, UNIT, LO, HI, EXCL, DOC)           \
+  ParamDesc {                                                     \
+    KEY, ParamKind::Number, UNIT, DOC, LO, HI, EXCL, {},          \
+        [](const PlannerConfig& c) -> double { return c.FIELD; }, \
+        [](PlannerConfig& c, double v) { c.FIELD = v; }           \
   }
-#define CMASIM_BOOL(KEY, FIELD, DOC)                                              \
-  ParamDesc {                                                                     \
-    KEY, ParamKind::Boolean, "-", DOC, 0, 1, false, {},                           \
-        [](const PlannerConfig& c) -> double { return c.FIELD ? 1.0 : 0.0; },     \
-        [](PlannerConfig& c, double v) { c.FIELD = v != 0.0; }                    \
+#define CMASIM_BOOL(KEY, FIELD, DOC)                                          \
+  ParamDesc {                                                                 \
+    KEY, ParamKind::Boolean, "-", DOC, 0, 1, false, {},                       \
+        [](const PlannerConfig& c) -> double { return c.FIELD ? 1.0 : 0.0; }, \
+        [](PlannerConfig& c, double v) { c.FIELD = v != 0.0; }                \
   }
 
-const std::array<ParamDesc, 20> kParams = {
-    CMASIM_NUM("rate", rate, "Hz", 0.0, 10000.0, true, "planner ticks per second of simulated time"),
+const std::array<ParamDesc, 28> kParams = {
+    CMASIM_NUM("rate", rate, "Hz", 0.0, 10000.0, true,
+               "planner ticks per second of simulated time"),
     CMASIM_NUM("vmax", vmax, "m/s", 0.0, 100.0, true, "speed limit of every velocity setpoint"),
     CMASIM_NUM("braking_distance", braking_distance, "m", 0.0, kInf, true,
-               "straight: inside this distance to the goal the speed ramps down linearly"),
+               "straight, cma (arrival), astar-intervals: inside this distance to the goal the "
+               "speed ramps down linearly"),
     CMASIM_NUM("allowance", allowance, "m", 0.0, kInf, false,
                "cma: separation acts on neighbours closer than this"),
     CMASIM_NUM("weights.separation", weights.separation, "-", 0.0, kInf, false,
@@ -52,11 +54,17 @@ const std::array<ParamDesc, 20> kParams = {
               0, 1, false, kMotionModes,
               [](const PlannerConfig& c) -> double { return static_cast<double>(c.motion_mode); },
               [](PlannerConfig& c, double v) { c.motion_mode = static_cast<MotionMode>(int(v)); }},
-    CMASIM_NUM("interpolation", interpolation, "-", 0.0, 1.0, false,
-               "cma: r of the velocity interpolation v* = (1-r) v_new + r v_old; 0 switches it off"),
-    ParamDesc{"bezier_order", ParamKind::Integer, "-",
-              "cma: k, steps predicted per Bezier curve; 0 or 1 switches Bezier smoothing off", 0,
-              8, false, {},
+    CMASIM_NUM(
+        "interpolation", interpolation, "-", 0.0, 1.0, false,
+        "cma: r of the velocity interpolation v* = (1-r) v_new + r v_old; 0 switches it off"),
+    ParamDesc{"bezier_order",
+              ParamKind::Integer,
+              "-",
+              "cma: k, steps predicted per Bezier curve; 0 or 1 switches Bezier smoothing off",
+              0,
+              8,
+              false,
+              {},
               [](const PlannerConfig& c) -> double { return c.bezier_order; },
               [](PlannerConfig& c, double v) { c.bezier_order = static_cast<int>(v); }},
     CMASIM_BOOL("real_bodies", real_bodies,
@@ -65,6 +73,25 @@ const std::array<ParamDesc, 20> kParams = {
     CMASIM_BOOL("braking", braking, "cma: slow or wait when obstacle avoidance dominates"),
     CMASIM_BOOL("stall_escape", stall_escape,
                 "cma: detect a stall in a local minimum and escape by boundary following"),
+    CMASIM_BOOL("surface_guard", surface_guard,
+                "cma: inside a field, never move toward the obstacle's surface (faster than it "
+                "moves); within the allowance of a vehicle, never move toward it"),
+    CMASIM_BOOL(
+        "tie_break", tie_break,
+        "cma: repulsion from a neighbour or obstacle ahead is bent to the right of the goal "
+        "line, so symmetric meetings resolve the same way every time"),
+    CMASIM_BOOL("goal_priority", goal_priority,
+                "cma: the alignment and cohesion terms lose their component against the goal"),
+    CMASIM_BOOL("goal_clearance", goal_clearance,
+                "cma: an obstacle's region shrinks (not below the obstacle itself) so that it "
+                "never covers the vehicle's goal"),
+    CMASIM_BOOL("planar", planar, "cma, astar-intervals: 2D mode, z is ignored everywhere"),
+    CMASIM_NUM("stall_window", stall_window, "s", 0.0, kInf, true,
+               "cma: the goal distance is compared over windows of this length to detect a stall"),
+    CMASIM_NUM("stall_progress", stall_progress, "m", 0.0, kInf, false,
+               "cma: less progress toward the goal than this over one window is a stall"),
+    CMASIM_NUM("braking_horizon", braking_horizon, "s", 0.0, kInf, true,
+               "cma (braking): look-ahead time of the collision-course test for moving obstacles"),
     CMASIM_NUM("replan", replan, "s", 0.0, kInf, true, "astar-intervals: replanning period"),
     CMASIM_NUM("cell", cell, "m", 0.0, kInf, true, "astar-intervals: grid cell size"),
 };
@@ -74,7 +101,9 @@ const std::array<ParamDesc, 20> kParams = {
 
 }  // namespace
 
-std::string_view to_string(PlannerType type) { return kTypeNames[static_cast<int>(type)]; }
+std::string_view to_string(PlannerType type) {
+  return kTypeNames[static_cast<int>(type)];
+}
 
 std::optional<PlannerType> planner_type_from_string(std::string_view name) {
   for (std::size_t i = 0; i < kTypeNames.size(); ++i)
@@ -82,7 +111,9 @@ std::optional<PlannerType> planner_type_from_string(std::string_view name) {
   return std::nullopt;
 }
 
-std::span<const std::string_view> planner_type_names() { return kTypeNames; }
+std::span<const std::string_view> planner_type_names() {
+  return kTypeNames;
+}
 
 PlannerConfig default_planner_config(PlannerType type) {
   PlannerConfig c;
@@ -94,11 +125,17 @@ PlannerConfig default_planner_config(PlannerType type) {
     c.arrival = false;
     c.braking = false;
     c.stall_escape = false;
+    c.tie_break = false;
+    c.surface_guard = false;
+    c.goal_priority = false;
+    c.goal_clearance = false;
   }
   return c;
 }
 
-std::span<const ParamDesc> planner_params() { return kParams; }
+std::span<const ParamDesc> planner_params() {
+  return kParams;
+}
 
 std::vector<ConfigProblem> validate_planner_config(const PlannerConfig& config) {
   std::vector<ConfigProblem> problems;

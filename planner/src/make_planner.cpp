@@ -1,5 +1,7 @@
 #include <stdexcept>
 
+#include "cmasim/planner/astar_intervals_planner.hpp"
+#include "cmasim/planner/cma_planner.hpp"
 #include "cmasim/planner/planner.hpp"
 #include "cmasim/planner/straight_planner.hpp"
 
@@ -11,8 +13,9 @@ std::unique_ptr<Planner> make_planner(const PlannerConfig& config, int member_co
       return std::make_unique<StraightPlanner>(config);
     case PlannerType::Cma:
     case PlannerType::CmaPaper:
+      return std::make_unique<CmaPlanner>(config, member_count);
     case PlannerType::AStarIntervals:
-      break;
+      return std::make_unique<AStarIntervalsPlanner>(config, member_count);
   }
   throw std::logic_error("planner type not built into this binary: " +
                          std::string(to_string(config.type)));

@@ -48,6 +48,7 @@ struct AgentResult {
   int contact_ticks = 0;       // ticks in contact with an obstacle or another agent
   double min_clearance = 0.0;  // smallest surface distance to any obstacle or agent [m]
   double max_speed = 0.0;      // largest setpoint speed seen [m/s]
+  int outside_ticks = 0;       // ticks with the body not fully inside the arena
   std::vector<Vec3> path_W;    // positions per tick, start included (if record_paths)
 };
 

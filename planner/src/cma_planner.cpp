@@ -1,0 +1,477 @@
+#include "cmasim/planner/cma_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "cmasim/planner/obstacle_geometry.hpp"
+
+namespace cmasim::planner {
+namespace {
+
+constexpr double kTiny = 1e-12;
+
+Vec3 unit_or_zero(const Vec3& v) {
+  const double n = v.norm();
+  return n > kTiny && std::isfinite(n) ? Vec3(v / n) : Vec3::Zero();
+}
+
+// To the right of `dir` seen from above (z up); for a vertical dir, right of it about x.
+Vec3 right_of(const Vec3& dir) {
+  Vec3 r = dir.cross(Vec3::UnitZ());
+  if (r.squaredNorm() < 1e-18) r = dir.cross(Vec3::UnitX());
+  return unit_or_zero(r);
+}
+
+Vec3 limit(const Vec3& v, double vmax) {
+  const double n = v.norm();
+  return n > vmax ? Vec3(v * (vmax / n)) : v;
+}
+
+}  // namespace
+
+CmaPlanner::CmaPlanner(const PlannerConfig& config, int member_count) : config_(config) {
+  members_.resize(static_cast<std::size_t>(std::max(0, member_count)));
+  for (Member& m : members_) m.stall.configure(config_.stall_window, config_.stall_progress);
+  sorted_members_.reserve(members_.size());
+  const int k = std::clamp(config_.bezier_order, 0, kMaxBezierOrder);
+  config_.bezier_order = k;
+  if (k >= 2)
+    for (int m = 0; m <= k; ++m) bernstein_weights(k, static_cast<double>(m) / k, bern_[m]);
+}
+
+std::string_view CmaPlanner::name() const {
+  return config_.type == PlannerType::CmaPaper ? "cma-paper" : "cma";
+}
+
+void CmaPlanner::reserve(std::size_t agents, std::size_t obstacles) {
+  p_.reserve(agents);
+  v_.reserve(agents);
+  obs_lo_.reserve(obstacles);
+  obs_hi_.reserve(obstacles);
+  obs_c_.reserve(obstacles);
+  obs_v_.reserve(obstacles);
+  obs_amp_.reserve(obstacles);
+  agent_hash_.reserve(agents, agents, std::max<std::size_t>(1024, 4 * agents));
+  obstacle_hash_.reserve(obstacles, 64 * obstacles + 1024,
+                         std::max<std::size_t>(1024, 4 * obstacles));
+}
+
+void CmaPlanner::prepare(const Snapshot& s, const CommunityTask& task) {
+  const bool planar = config_.planar;
+  const std::size_t n = s.agents.size();
+  p_.resize(n);
+  v_.resize(n);
+  r_max_ = 0.0;
+  double speed_max = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    p_[i] = flatten(s.agents[i].p_W, planar);
+    v_[i] = flatten(s.agents[i].v_W, planar);
+    r_max_ = std::max(r_max_, s.agents[i].radius);
+    speed_max = std::max(speed_max, v_[i].norm());
+  }
+  (void)speed_max;
+  const bool sep_on = config_.weights.separation > 0.0 && config_.allowance > 0.0;
+  sep_reach_ = config_.allowance + (config_.real_bodies ? 2.0 * r_max_ : 0.0);
+  if (sep_on) agent_hash_.build_points(p_, std::max(sep_reach_, 1e-3), planar);
+
+  // Community sums in a canonical (index) order: the result does not depend on member order.
+  sorted_members_.assign(task.members.begin(), task.members.end());
+  std::sort(sorted_members_.begin(), sorted_members_.end());
+  sum_p_.setZero();
+  sum_v_.setZero();
+  community_size_ = 0;
+  for (int a : sorted_members_) {
+    if (a < 0 || static_cast<std::size_t>(a) >= n) continue;
+    sum_p_ += p_[a];
+    sum_v_ += v_[a];
+    ++community_size_;
+  }
+
+  // Obstacles: amplification and the box each region can reach this tick.
+  const std::size_t m = s.obstacles.size();
+  obs_lo_.resize(m);
+  obs_hi_.resize(m);
+  obs_c_.resize(m);
+  obs_v_.resize(m);
+  obs_amp_.resize(m);
+  double s_min = 0.0;
+  bool first = true;
+  for (std::size_t j = 0; j < m; ++j) {
+    obs_c_[j] = flatten(s.obstacles[j].p_W, planar);
+    obs_v_[j] = flatten(s.obstacles[j].v_W, planar);
+    const double sp = obs_v_[j].norm();
+    if (first || sp < s_min) s_min = sp;
+    first = false;
+  }
+  const double gain = config_.motion_gain / config_.vmax;
+  double radius_sum = 0.0;
+  for (std::size_t j = 0; j < m; ++j) {
+    const double sp = obs_v_[j].norm();
+    // Paper: exact factor. Closing: the factor is at most this bound (closing speed <= |v_j|).
+    obs_amp_[j] = 1.0 + gain * (config_.motion_mode == MotionMode::Paper ? sp - s_min : sp);
+    const double reach = s.obstacles[j].bounding_radius * config_.field_weight * obs_amp_[j] +
+                         (config_.real_bodies ? r_max_ : 0.0);
+    radius_sum += reach;
+    obs_lo_[j] = obs_c_[j] - Vec3::Constant(reach);
+    obs_hi_[j] = obs_c_[j] + Vec3::Constant(reach);
+  }
+  if (m > 0 && config_.weights.obstacle > 0.0)
+    obstacle_hash_.build_boxes(obs_lo_, obs_hi_, std::max(2.0 * radius_sum / m, 1e-3), planar);
+  else
+    obstacle_hash_.build_boxes({}, {}, 1.0, planar);
+}
+
+Vec3 CmaPlanner::separation_sum(int agent, const Vec3& x, const Vec3& right, const Vec3& ahead,
+                                Eval* eval) const {
+  Vec3 sum = Vec3::Zero();
+  const double r_a = snap_->agents[agent].radius;
+  const bool real = config_.real_bodies;
+  const double allowance = config_.allowance;
+  const Vec3 reach = Vec3::Constant(sep_reach_);
+  agent_hash_.for_each_in_box(x - reach, x + reach, [&](int j) {
+    if (j == agent) return;
+    Vec3 d = x - p_[j];
+    const double dist = d.norm();
+    const double gap = real ? dist - r_a - snap_->agents[j].radius : dist;
+    if (!(gap < allowance)) return;
+    if (eval && dist > 0.0 && gap < 0.5 * allowance) eval->add_guard(-d / dist, Vec3::Zero());
+    if (config_.tie_break && dist > 0.0) {
+      const double c = -d.dot(ahead) / dist;  // > 0: the neighbour is ahead
+      if (c > 0.0) d += (0.5 * c * dist) * right;
+    }
+    sum += d;
+  });
+  return sum;
+}
+
+Vec3 CmaPlanner::obstacle_sum(int agent, const Vec3& x, const Vec3& goal, const Vec3& right,
+                              const Vec3& ahead, Eval* eval) const {
+  Vec3 sum = Vec3::Zero();
+  const bool planar = config_.planar;
+  const bool real = config_.real_bodies;
+  const double r_a = real ? snap_->agents[agent].radius : 0.0;
+  const double gain = config_.motion_gain / config_.vmax;
+  obstacle_hash_.for_each_at(x, [&](int j) {
+    const ObstacleState& o = snap_->obstacles[j];
+    double a = obs_amp_[j];
+    if (config_.motion_mode == MotionMode::Closing) {
+      const Vec3 u = unit_or_zero(x - obs_c_[j]);
+      a = 1.0 + gain * std::max(0.0, obs_v_[j].dot(u));
+    }
+    double scale = config_.field_weight * a;
+    auto contains = [&](const Vec3& q, double sc) {
+      return real ? distance_to_shape(o, q, sc, planar) <= r_a : shape_gauge(o, q, planar) <= sc;
+    };
+    if (!contains(x, scale)) return;
+    if (config_.goal_clearance && contains(goal, scale)) {
+      scale = std::max(1.0, 0.9 * shape_gauge(o, goal, planar));
+      if (!contains(x, scale)) return;
+    }
+    Vec3 d = x - obs_c_[j];
+    if (real) {
+      const Vec3 from_surface = x - flatten(closest_point_on_shape(o, x, 1.0, planar), planar);
+      if (from_surface.squaredNorm() > kTiny) d = from_surface;
+    }
+    if (planar) d.z() = 0.0;
+    const double dist = d.norm();
+    if (eval && dist > 0.0) eval->add_guard(-d / dist, obs_v_[j]);
+    if (config_.tie_break && dist > 0.0) {
+      const double c = -d.dot(ahead) / dist;
+      if (c > 0.0) d += (0.5 * c * dist) * right;
+    }
+    sum += d;
+    if (eval) {
+      eval->in_field = true;
+      eval->obstacle_sum += x - obs_c_[j];
+      if (obs_v_[j].squaredNorm() > kTiny && eval->threat_count < kMaxThreats)
+        eval->threats[eval->threat_count++] = j;
+    }
+  });
+  return sum;
+}
+
+CmaPlanner::Terms CmaPlanner::compute_terms(int agent, const Vec3& x, const Vec3& v_own,
+                                            const Vec3& goal, Eval* eval) const {
+  Terms t;
+  const CmaWeights& w = config_.weights;
+  t.goal = unit_or_zero(goal - x);
+  const Vec3 right = config_.tie_break ? right_of(t.goal) : Vec3::Zero();
+  t.separation = w.separation > 0.0 && config_.allowance > 0.0
+                     ? unit_or_zero(separation_sum(agent, x, right, t.goal, eval))
+                     : Vec3::Zero();
+  const int others = community_size_ - 1;
+  if (others > 0) {
+    t.alignment = unit_or_zero((sum_v_ - v_[agent]) / others - v_own);
+    t.cohesion = unit_or_zero((sum_p_ - p_[agent]) / others - x);
+  } else {
+    t.alignment.setZero();
+    t.cohesion.setZero();
+  }
+  t.obstacle = w.obstacle > 0.0 ? unit_or_zero(obstacle_sum(agent, x, goal, right, t.goal, eval))
+                                : Vec3::Zero();
+  return t;
+}
+
+CmaPlanner::Terms CmaPlanner::terms(int slot, const Vec3& p_W, const Vec3& v_W) const {
+  const int agent = slot_agent_[slot];
+  return compute_terms(agent, flatten(p_W, config_.planar), flatten(v_W, config_.planar),
+                       goal_[slot], nullptr);
+}
+
+Vec3 CmaPlanner::guard(const Vec3& v_in, const Eval& e) const {
+  // Two sweeps of projections: enough for a corner, where two constraints meet.
+  Vec3 v = v_in;
+  for (int sweep = 0; sweep < 2; ++sweep)
+    for (int k = 0; k < e.guard_count; ++k) {
+      const double approach = (v - e.guard_v[k]).dot(e.guard_n[k]);
+      if (approach > 0.0) v -= approach * e.guard_n[k];
+    }
+  return v;
+}
+
+Vec3 CmaPlanner::rule(int agent, const Vec3& x, const Vec3& v_own, const Vec3& v_prev,
+                      const Vec3& goal, Eval* eval_out) const {
+  Eval local;
+  Eval* eval = eval_out ? eval_out : (config_.surface_guard ? &local : nullptr);
+  const Terms t = compute_terms(agent, x, v_own, goal, eval);
+  const CmaWeights& w = config_.weights;
+  Vec3 flock = w.alignment * t.alignment + w.cohesion * t.cohesion;
+  if (config_.goal_priority && w.goal > 0.0) {
+    const double k = flock.dot(t.goal);
+    if (k < 0.0) flock -= k * t.goal;
+  }
+  const Vec3 s = w.separation * t.separation + flock + w.goal * t.goal + w.obstacle * t.obstacle;
+  double speed = config_.vmax;
+  if (config_.arrival) speed *= std::min(1.0, (goal - x).norm() / config_.braking_distance);
+  const Vec3 v = unit_or_zero(s) * speed;
+  const double r = config_.interpolation;
+  Vec3 out = r > 0.0 ? Vec3((1.0 - r) * v + r * v_prev) : v;
+  if (config_.surface_guard && eval) out = limit(guard(out, *eval), config_.vmax);
+  return out;
+}
+
+Vec3 CmaPlanner::apply_braking(int agent, const Vec3& x, const Vec3& v_plan, const Eval& eval,
+                               bool* braked) const {
+  *braked = false;
+  if (eval.threat_count == 0) return v_plan;
+  const double r_a = snap_->agents[agent].radius;
+  const double horizon = config_.braking_horizon;
+  // Smallest margin (miss distance - safe distance) over the moving threats if we fly at vc.
+  auto margin = [&](const Vec3& vc) {
+    double worst = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < eval.threat_count; ++k) {
+      const int j = eval.threats[k];
+      const Vec3 d = obs_c_[j] - x;
+      const Vec3 w = obs_v_[j] - vc;
+      const double ww = w.squaredNorm();
+      const double tau = ww > kTiny ? std::clamp(-d.dot(w) / ww, 0.0, horizon) : 0.0;
+      const double miss = (d + tau * w).norm();
+      const double safe = snap_->obstacles[j].bounding_radius + r_a + 0.5 * config_.allowance;
+      worst = std::min(worst, miss - safe);
+    }
+    return worst;
+  };
+  if (margin(v_plan) >= 0.0) return v_plan;
+  // The fastest threat decides the side-step direction: off its line of motion.
+  int fast = eval.threats[0];
+  for (int k = 1; k < eval.threat_count; ++k)
+    if (obs_v_[eval.threats[k]].squaredNorm() > obs_v_[fast].squaredNorm()) fast = eval.threats[k];
+  const Vec3 u = unit_or_zero(obs_v_[fast]);
+  Vec3 off = x - obs_c_[fast];
+  off -= off.dot(u) * u;
+  if (config_.planar) off.z() = 0.0;
+  Vec3 side = unit_or_zero(off);
+  if (side.squaredNorm() == 0.0) side = right_of(u);
+  const double vmax = config_.vmax;
+  const Vec3 candidates[4] = {0.5 * v_plan, Vec3::Zero(), vmax * side,
+                              vmax * unit_or_zero(eval.obstacle_sum)};
+  Vec3 best = v_plan;
+  double best_margin = margin(v_plan);
+  for (const Vec3& c : candidates) {
+    const double mg = margin(c);
+    if (mg >= 0.0) {
+      best = c;
+      best_margin = mg;
+      break;
+    }
+    if (mg > best_margin) {
+      best = c;
+      best_margin = mg;
+    }
+  }
+  *braked = true;
+  return best;
+}
+
+Vec3 CmaPlanner::escape_velocity(Member& m, int agent, const Vec3& x, const Vec3& goal, double t) {
+  const bool planar = config_.planar;
+  const double r_a = snap_->agents[agent].radius;
+  const Vec3 g = unit_or_zero(goal - x);
+  // The nearest obstacle surface among those whose fields reach here, else the one followed.
+  Eval e;
+  int nearest = -1;
+  double d_near = std::numeric_limits<double>::infinity();
+  const double shell = r_a + 0.5 * config_.allowance;
+  obstacle_hash_.for_each_at(x, [&](int j) {
+    const double d = distance_to_shape(snap_->obstacles[j], x, 1.0, planar);
+    if (d < d_near && d < 2.0 * (config_.allowance + r_a)) {
+      d_near = d;
+      nearest = j;
+    }
+    if (d < shell) {  // hard safety shell while following
+      const Vec3 n = unit_or_zero(
+          flatten(closest_point_on_shape(snap_->obstacles[j], x, 1.0, planar), planar) - x);
+      e.add_guard(n, obs_v_[j]);
+    }
+  });
+  if (nearest >= 0) m.wall = nearest;
+  Vec3 dir;
+  Vec3 n = Vec3::Zero();
+  if (m.wall < 0 || static_cast<std::size_t>(m.wall) >= snap_->obstacles.size()) {
+    dir = unit_or_zero(g + m.side * right_of(g));  // a stall among vehicles: step aside
+  } else {
+    const ObstacleState& o = snap_->obstacles[m.wall];
+    Vec3 away = x - flatten(closest_point_on_shape(o, x, 1.0, planar), planar);
+    away.z() = 0.0;  // follow in the horizontal plane
+    if (away.squaredNorm() < kTiny) away = Vec3(x - obs_c_[m.wall]).cwiseProduct(Vec3(1, 1, 0));
+    n = unit_or_zero(away);
+    m.n_wall = n;
+    const double d = away.norm();
+    const double standoff = config_.allowance + r_a;
+    const double err = std::clamp((standoff - d) / standoff, -1.0, 1.0);
+    Vec3 tangent = m.side * right_of(n);
+    tangent.z() = 0.0;
+    dir = unit_or_zero(tangent) + err * n;
+  }
+  const double d_goal = (goal - x).norm();
+  const bool free = n.squaredNorm() == 0.0 || g.dot(n) >= 0.0;
+  const bool closer = d_goal < m.d_hit - config_.stall_progress;
+  if ((closer && free) || (m.wall < 0 && t - m.t_escape >= config_.stall_window)) {
+    m.escaping = false;
+    m.wall = -1;
+    m.stall.reset(t, d_goal);
+  } else if (t - m.t_escape >= 15.0 * config_.stall_window) {
+    m.side = -m.side;  // this way round takes too long: try the other
+    m.t_escape = t;
+  }
+  const Vec3 sep = config_.weights.separation > 0.0 && config_.allowance > 0.0
+                       ? unit_or_zero(separation_sum(agent, x, Vec3::Zero(), g, &e))
+                       : Vec3::Zero();
+  Vec3 v = unit_or_zero(unit_or_zero(dir) + config_.weights.separation * sep) * config_.vmax;
+  if (config_.surface_guard) v = guard(v, e);
+  if (planar) v.z() = 0.0;
+  return v;
+}
+
+void CmaPlanner::plan(const Snapshot& snapshot, const CommunityTask& task, double dt,
+                      std::span<PlanOutput> out) {
+  const std::size_t count = std::min(task.members.size(), out.size());
+  if (members_.size() < count) {
+    members_.resize(count);  // more members than announced: grows once
+    for (Member& m : members_) m.stall.configure(config_.stall_window, config_.stall_progress);
+  }
+  snap_ = &snapshot;
+  dt_ = dt > 0.0 && std::isfinite(dt) ? dt : 1.0 / config_.rate;
+  prepare(snapshot, task);
+  const bool planar = config_.planar;
+  slot_agent_.resize(count);
+  goal_.resize(count);
+  const int k = config_.bezier_order;
+  const double vmax = config_.vmax;
+
+  for (std::size_t i = 0; i < count; ++i) {
+    PlanOutput& o = out[i];
+    Member& m = members_[i];
+    const int a = task.members[i];
+    slot_agent_[i] = a;
+    const bool valid_goal = i < task.goals_W.size() && task.goals_W[i].allFinite();
+    goal_[i] = valid_goal ? flatten(task.goals_W[i], planar) : Vec3::Zero();
+    if (a < 0 || static_cast<std::size_t>(a) >= snapshot.agents.size() || !valid_goal ||
+        !p_[a].allFinite() || !v_[a].allFinite()) {
+      o.v_setpoint_W.setZero();  // bad input: hold
+      o.status = PlanStatus::Stalled;
+      continue;
+    }
+    const Vec3& x = p_[a];
+    const Vec3& goal = goal_[i];
+    const double d_goal = (goal - x).norm();
+    const double t = snapshot.t;
+
+    Vec3 v;
+    PlanStatus status = PlanStatus::Moving;
+    if (m.escaping) {
+      v = escape_velocity(m, a, x, goal, t);
+      status = m.escaping ? PlanStatus::Escaping : PlanStatus::Moving;
+      m.curve_valid = false;
+    }
+    if (!m.escaping) {
+      Eval eval;
+      if (k >= 2) {
+        if (!m.curve_valid || m.curve_step >= k) {
+          const bool chain = m.curve_valid && (x - m.ctrl[k]).norm() <= vmax * dt_;
+          m.ctrl[0] = chain ? m.ctrl[k] : x;
+          Vec3 xp = m.ctrl[0], vp = m.v_prev;
+          for (int s = 1; s <= k; ++s) {
+            vp = rule(a, xp, vp, vp, goal, nullptr);
+            xp += vp * dt_;
+            m.ctrl[s] = xp;
+          }
+          m.curve_step = 0;
+          m.curve_valid = true;
+        }
+        ++m.curve_step;
+        Vec3 target = Vec3::Zero();
+        for (int s = 0; s <= k; ++s) target += bern_[m.curve_step][s] * m.ctrl[s];
+        v = limit((target - x) / dt_, vmax);
+        if (config_.braking || config_.surface_guard) {
+          const Vec3 g = unit_or_zero(goal - x);
+          obstacle_sum(a, x, goal, Vec3::Zero(), g, &eval);
+          if (config_.surface_guard && config_.allowance > 0.0 && config_.weights.separation > 0.0)
+            separation_sum(a, x, Vec3::Zero(), g, &eval);
+        }
+      } else {
+        v = rule(a, x, v_[a], m.v_prev, goal,
+                 config_.braking || config_.surface_guard ? &eval : nullptr);
+      }
+      if (config_.surface_guard) v = guard(v, eval);
+      if (config_.arrival) v = limit(v, vmax * std::min(1.0, d_goal / config_.braking_distance));
+      if (config_.braking) {
+        bool braked = false;
+        v = apply_braking(a, x, v, eval, &braked);
+        if (braked) {
+          status = PlanStatus::Braking;
+          m.curve_valid = false;  // the curve no longer starts where we will be
+        }
+      }
+    }
+    if (planar) v.z() = 0.0;
+    if (!v.allFinite()) v.setZero();
+    v = limit(v, vmax);
+
+    // Stall detection (paused while braking on purpose) and the escape trigger.
+    if (d_goal <= task.tolerance) {
+      status = PlanStatus::Arrived;
+      m.stall.reset(t, d_goal);
+      m.escaping = false;
+    } else if (status != PlanStatus::Braking && !m.escaping) {
+      if (m.stall.update(t, d_goal)) {
+        status = PlanStatus::Stalled;
+        if (config_.stall_escape) {
+          m.escaping = true;
+          m.d_hit = d_goal;
+          m.t_escape = t;
+          m.n_wall.setZero();
+          m.wall = -1;
+          m.side = 1.0;
+          m.stall.reset(t, d_goal);
+        }
+      }
+    }
+    m.v_prev = v;
+    o.v_setpoint_W = v;
+    o.status = status;
+  }
+}
+
+}  // namespace cmasim::planner
