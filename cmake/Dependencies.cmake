@@ -15,6 +15,8 @@ find_package(CLI11 REQUIRED CONFIG)
 find_package(PNG REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(Threads REQUIRED)
+# OpenSSL libcrypto: SHA-256 of the trajectory (summary.json trajectory_sha256).
+find_package(OpenSSL REQUIRED)
 if(CMASIM_BUILD_TESTS)
   find_package(GTest REQUIRED CONFIG)
 endif()

@@ -22,7 +22,10 @@ target_include_directories(cmasim_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cmasim_engine
   PUBLIC cmasim_planner Eigen3::Eigen
-  PRIVATE PkgConfig::BULLET yaml-cpp assimp::assimp nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE PkgConfig::BULLET yaml-cpp assimp::assimp nlohmann_json::nlohmann_json OpenSSL::Crypto
+          Threads::Threads)
 target_compile_definitions(cmasim_engine PRIVATE
   CMASIM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 cmasim_defaults(cmasim_engine)
+# GCC 12 reports a false dangling-pointer warning inside yaml-cpp 0.7's inline node code.
+set_source_files_properties(${CMASIM_ENGINE_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-dangling-pointer)

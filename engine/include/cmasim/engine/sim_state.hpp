@@ -10,6 +10,25 @@
 
 namespace cmasim {
 
+enum class ContactKind : std::uint8_t {
+  DroneObstacle,
+  DroneDrone,
+  DroneArena,
+  ObstacleObstacle,
+  ObstacleArena
+};
+inline constexpr int kContactKinds = 5;
+const char* to_string(ContactKind kind);  // "drone-obstacle", ...
+
+// A contact that started during the last step. a and b index drones or obstacles by kind
+// (for DroneObstacle: a = drone, b = obstacle); arena contacts have b = -1.
+struct ContactEvent {
+  ContactKind kind;
+  int a;
+  int b;
+};
+
+
 struct DroneState {
   Vec3 p_WB = Vec3::Zero();     // position of the centre of mass [m]
   Quat q_WB = Quat::Identity(); // orientation of the body in the world
@@ -35,6 +54,7 @@ struct SimState {
   std::int64_t tick = 0;    // physics steps taken
   std::vector<DroneState> drones;       // indexed like WorldSpec::drones
   std::vector<ObstacleState> obstacles; // indexed like WorldSpec::obstacles
+  std::vector<ContactEvent> new_contacts;  // contacts that started during the last step
 };
 
 }  // namespace cmasim

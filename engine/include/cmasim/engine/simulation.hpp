@@ -25,24 +25,6 @@
 
 namespace cmasim {
 
-enum class ContactKind : std::uint8_t {
-  DroneObstacle,
-  DroneDrone,
-  DroneArena,
-  ObstacleObstacle,
-  ObstacleArena
-};
-inline constexpr int kContactKinds = 5;
-const char* to_string(ContactKind kind);  // "drone-obstacle", ...
-
-// A contact that started during the last step. a and b index drones or obstacles by kind
-// (for DroneObstacle: a = drone, b = obstacle); arena contacts have b = -1.
-struct ContactEvent {
-  ContactKind kind;
-  int a;
-  int b;
-};
-
 enum class StepStatus : std::uint8_t {
   Running,   // more to do
   Finished,  // duration reached, or every drone has reached its goal
@@ -65,8 +47,11 @@ class Simulation {
 
   const WorldSpec& spec() const { return spec_; }
   const SimState& state() const { return state_; }
-  // Contacts that started during the last step.
-  std::span<const ContactEvent> new_contacts() const;
+  // Kinetic energy [J] and linear momentum [kg m/s] of all obstacles now.
+  double obstacle_kinetic_energy() const;
+  Vec3 obstacle_momentum() const;
+  // True if Bullet has put any body to sleep (it never should).
+  bool any_body_asleep() const;
   // Human-readable reason of a Diverged status, naming the body and the tick.
   const std::string& failure() const { return failure_; }
 

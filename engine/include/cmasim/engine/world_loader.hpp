@@ -32,4 +32,9 @@ std::unique_ptr<const WorldSpec> load_world_text(std::string_view yaml,
 std::string_view default_world_text();
 inline constexpr const char* kDefaultWorldName = "<embedded>/default.yaml";
 
+// The directory relative paths of the default world resolve against (the project root).
+std::string default_world_base_dir();
+// Loads default_world_text() as kDefaultWorldName with default_world_base_dir().
+std::unique_ptr<const WorldSpec> load_default_world(const LoadOptions& options, Diagnostics& diag);
+
 }  // namespace cmasim

@@ -1,0 +1,105 @@
+// cmasim run [WORLD]: runs a world (default: the embedded default world) and writes its results.
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+
+#include "cmasim/engine/run.hpp"
+#include "commands.hpp"
+#include "world_input.hpp"
+
+namespace cmasim::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_signal(int) {
+  // The first signal asks the run to stop cleanly; a second one ends the process at once.
+  g_stop.store(true);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+struct RunArgs {
+  std::string world;
+  std::string out;
+  double duration = 0.0;
+  std::uint64_t seed = 0;
+  bool force = false;
+};
+
+bool holds_results(const std::filesystem::path& dir) {
+  for (const char* f : {"summary.json", "trajectory.csv", "trajectory.csv.partial"})
+    if (std::filesystem::exists(dir / f)) return true;
+  return false;
+}
+
+}  // namespace
+
+void register_run_command(CLI::App& app, int& exit_code) {
+  CLI::App* cmd = app.add_subcommand("run", "Run a world file (default: the embedded default world)");
+  auto args = std::make_shared<RunArgs>();
+  cmd->add_option("world", args->world, "World file (YAML); omit for the default world");
+  cmd->add_option("--out", args->out, "Output directory (default: out/<world name>/)");
+  auto* duration = cmd->add_option("--duration", args->duration, "Simulated seconds (overrides the file)")
+                       ->check(CLI::PositiveNumber);
+  auto* seed = cmd->add_option("--seed", args->seed, "Random seed (overrides the file)");
+  cmd->add_flag("--force", args->force, "Overwrite results already in the output directory");
+  cmd->callback([args, duration, seed, &exit_code] {
+    LoadOptions load;
+    if (duration->count() > 0) load.duration = args->duration;
+    if (seed->count() > 0) load.seed = args->seed;
+    const auto spec = load_world_for_cli(args->world, load);
+    if (!spec) {
+      exit_code = kExitBadInput;
+      return;
+    }
+    const std::string out = args->out.empty() ? "out/" + spec->name : args->out;
+    if (holds_results(out) && !args->force) {
+      std::cerr << "cmasim: error: '" << out
+                << "' already holds results; pass --force to overwrite them\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+
+    RunOptions options;
+    options.out_dir = out;
+    options.stop = &g_stop;
+    options.progress = true;
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    RunResult r;
+    try {
+      r = run_world(*spec, options);
+    } catch (const std::exception& e) {
+      std::cerr << "cmasim: error: " << e.what() << '\n';
+      exit_code = kExitFailure;
+      return;
+    }
+
+    // A short report; the details are in summary.json.
+    std::cout << spec->name << ": " << r.sim_time << " s simulated in " << r.wall_time << " s ("
+              << (r.wall_time > 0 ? r.sim_time / r.wall_time : 0.0) << "x real time), "
+              << r.steps << " steps\n";
+    for (const CommunityResult& c : r.communities) {
+      std::cout << "  community " << c.name << ": " << (c.success ? "all reached" : "not all reached")
+                << ", drone-obstacle contacts " << c.drone_obstacle_contacts
+                << ", drone-drone contacts " << c.drone_drone_contacts << '\n';
+    }
+    std::cout << "  results in " << out << "/\n";
+    switch (r.outcome) {
+      case RunOutcome::Completed: exit_code = kExitOk; break;
+      case RunOutcome::Interrupted:
+        std::cerr << "cmasim: interrupted; results so far kept (summary marked incomplete)\n";
+        exit_code = kExitInterrupted;
+        break;
+      case RunOutcome::Diverged:
+        std::cerr << "cmasim: error: " << r.failure << '\n';
+        exit_code = kExitFailure;
+        break;
+    }
+  });
+}
+
+}  // namespace cmasim::cli

@@ -1,0 +1,105 @@
+#include "output/output_file.hpp"
+
+#include <fcntl.h>
+#include <openssl/evp.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+namespace cmasim {
+namespace {
+
+[[noreturn]] void fail(const std::string& what, const std::string& path) {
+  throw std::runtime_error(what + " '" + path + "': " + std::strerror(errno));
+}
+
+void write_all(int fd, const char* data, std::size_t size, const std::string& path) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd, data, size);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("cannot write", path);
+    }
+    data += n;
+    size -= static_cast<std::size_t>(n);
+  }
+}
+
+}  // namespace
+
+struct Sha256::Ctx {
+  EVP_MD_CTX* md = nullptr;
+};
+
+Sha256::Sha256() : ctx_(std::make_unique<Ctx>()) {
+  ctx_->md = EVP_MD_CTX_new();
+  if (!ctx_->md || EVP_DigestInit_ex(ctx_->md, EVP_sha256(), nullptr) != 1)
+    throw std::runtime_error("OpenSSL: cannot initialise SHA-256");
+}
+Sha256::~Sha256() { EVP_MD_CTX_free(ctx_->md); }
+void Sha256::update(const void* data, std::size_t size) { EVP_DigestUpdate(ctx_->md, data, size); }
+std::string Sha256::hex_digest() {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  EVP_DigestFinal_ex(ctx_->md, digest, &len);
+  std::string hex(2 * len, '0');
+  static const char* kHex = "0123456789abcdef";
+  for (unsigned int i = 0; i < len; ++i) {
+    hex[2 * i] = kHex[digest[i] >> 4];
+    hex[2 * i + 1] = kHex[digest[i] & 15];
+  }
+  return hex;
+}
+
+OutputFile::OutputFile(std::string path, bool hash)
+    : path_(std::move(path)), partial_path_(path_ + ".partial") {
+  fd_ = ::open(partial_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) fail("cannot create", partial_path_);
+  buffer_.reserve(2 * kFlushBytes);
+  if (hash) sha_ = std::make_unique<Sha256>();
+}
+
+OutputFile::~OutputFile() {
+  try {
+    if (!committed_) flush();
+  } catch (...) {
+    // Destructors must not throw; the .partial file keeps what was written.
+  }
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void OutputFile::flush() {
+  if (buffer_.empty()) return;
+  if (sha_) sha_->update(buffer_.data(), buffer_.size());
+  write_all(fd_, buffer_.data(), buffer_.size(), partial_path_);
+  buffer_.clear();
+}
+
+void OutputFile::commit() {
+  flush();
+  if (::fsync(fd_) != 0 && errno != EINVAL) fail("cannot sync", partial_path_);
+  if (std::rename(partial_path_.c_str(), path_.c_str()) != 0) fail("cannot rename", partial_path_);
+  committed_ = true;
+}
+
+std::string OutputFile::sha256_hex() { return sha_ ? sha_->hex_digest() : std::string(); }
+
+void write_file_atomically(const std::string& path, std::string_view text) {
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail("cannot create", tmp);
+  try {
+    write_all(fd, text.data(), text.size(), tmp);
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  ::fsync(fd);
+  ::close(fd);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename", tmp);
+}
+
+}  // namespace cmasim

@@ -1,0 +1,45 @@
+#pragma once
+// Proximity: for every drone, the nearest other drone (centre to centre) and the nearest
+// obstacle surface, within a fixed search range, using a uniform grid of sorted cell keys
+// (O(N log N) per query instead of all pairs). Buffers are sized once.
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "cmasim/engine/sim_state.hpp"
+#include "cmasim/engine/world_spec.hpp"
+
+namespace cmasim {
+
+// Distance from point p_W to the surface of obstacle `o` at pose (p_WO, q_WO); negative inside.
+double obstacle_surface_distance(const WorldSpec& spec, const ObstacleSpec& o,
+                                 const ObstacleState& s, const Vec3& p_W);
+
+class Proximity {
+ public:
+  static constexpr double kNone = std::numeric_limits<double>::infinity();
+
+  Proximity(const WorldSpec& spec, double range);
+
+  // separation[i]: distance from drone i's centre to the nearest other drone's centre [m];
+  // clearance[i]: distance from drone i's bounding sphere to the nearest obstacle surface [m]
+  // (negative when overlapping). kNone where nothing lies within `range`.
+  void compute(const SimState& state, std::vector<double>& separation,
+               std::vector<double>& clearance);
+  double range() const { return range_; }
+
+ private:
+  struct Entry {
+    std::uint64_t key;
+    int index;
+  };
+
+  const WorldSpec& spec_;
+  double range_;
+  double drone_cell_, obstacle_cell_;
+  std::vector<double> drone_radius_;
+  double max_obstacle_radius_ = 0.0;
+  std::vector<Entry> drones_, obstacles_;
+};
+
+}  // namespace cmasim

@@ -1,0 +1,53 @@
+#pragma once
+// RunRecorder: the observer that writes trajectory.csv, obstacles.csv and events.csv, and keeps
+// the per-drone and per-community metrics for summary.json. Rows are written at the record rate
+// (events at every step), with numbers in shortest round-trip form, so equal runs give equal bytes.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cmasim/engine/observer.hpp"
+#include "cmasim/engine/run.hpp"
+#include "output/output_file.hpp"
+#include "output/proximity.hpp"
+
+namespace cmasim {
+
+class RunRecorder final : public SimObserver {
+ public:
+  // out_dir empty: keep metrics only, write no files.
+  RunRecorder(const WorldSpec& spec, const std::string& out_dir);
+
+  void on_start(const WorldSpec& spec, const SimState& state) override;
+  void on_step(const WorldSpec& spec, const SimState& state) override;
+
+  // Flushes and renames the CSV files to their final names (a run that ended, even by an
+  // interruption, leaves whole files; only a crash leaves *.partial files).
+  void finish();
+  // Fills the metric parts of `result` (drones, communities, collisions, sha).
+  void fill(RunResult& result, const SimState& state);
+
+ private:
+  void record_rows(const SimState& state);
+  void sample_metrics(const SimState& state);
+
+  const WorldSpec& spec_;
+  std::unique_ptr<OutputFile> trajectory_, obstacles_, events_;
+  Proximity proximity_;
+  int rotor_columns_ = 0;
+  std::int64_t records_done_ = 0;
+  std::int64_t next_record_tick_ = 0;
+  std::vector<Vec3> last_p_W_;
+  std::vector<DroneResult> drones_;
+  std::vector<double> separation_, clearance_;
+  std::vector<planner::PlanStatus> last_status_;
+  std::vector<int> stall_events_;  // per drone
+  std::vector<int> drone_obstacle_;         // per drone
+  std::vector<int> community_drone_drone_;  // per community
+  std::vector<double> order_sum_;  // per community
+  std::vector<int> order_samples_;
+  std::vector<std::string> community_field_;  // CSV-quoted community names
+  int collisions_[kContactKinds] = {0, 0, 0, 0, 0};
+};
+
+}  // namespace cmasim

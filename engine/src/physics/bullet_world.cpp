@@ -1,0 +1,305 @@
+#include "physics/bullet_world.hpp"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <BulletCollision/CollisionShapes/btTriangleIndexVertexArray.h>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace cmasim {
+namespace {
+
+btVector3 bt(const Vec3& v) { return btVector3(v.x(), v.y(), v.z()); }
+Vec3 eig(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+// Eigen stores (x, y, z, w) but constructs from (w, x, y, z); Bullet constructs from (x, y, z, w).
+btQuaternion bt(const Quat& q) { return btQuaternion(q.x(), q.y(), q.z(), q.w()); }
+Quat eig(const btQuaternion& q) { return Quat(q.w(), q.x(), q.y(), q.z()); }
+
+// Collision margin of convex shapes. Bullet's 4 cm default is added outside hulls and would
+// make a drone hover above the floor; 1 mm is below anything the tests resolve.
+constexpr double kMargin = 0.001;
+
+}  // namespace
+
+void check_bullet_precision() {
+  // Link-time guard: odr-use a non-virtual member whose signature contains btScalar. Against a
+  // library of the other precision this is an undefined reference, not a silent mismatch.
+  static void (btRigidBody::*const set_damping)(btScalar, btScalar) = &btRigidBody::setDamping;
+  (void)set_damping;
+  static_assert(sizeof(btScalar) == sizeof(double), "cmasim is built for Bullet's float64 build");
+
+  // Run-time guard: a mismatched build returns garbage (often zero) inertia.
+  btSphereShape sphere(0.5);
+  btVector3 inertia(0, 0, 0);
+  sphere.calculateLocalInertia(2.0, inertia);
+  const double expected = 0.4 * 2.0 * 0.25;
+  if (std::abs(inertia.x() - expected) > 1e-9 * expected)
+    throw std::runtime_error("Bullet library does not match its headers' precision (sphere "
+                             "inertia " + std::to_string(inertia.x()) + ", expected 0.2)");
+}
+
+BulletWorld::BulletWorld(const WorldSpec& spec) : spec_(spec) {
+  check_bullet_precision();
+  // Speculative contacts shave restitution off every impact; this is a process-wide global,
+  // set before any contact exists.
+  gContactBreakingThreshold = 0.0;
+
+  config_ = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
+  broadphase_ = std::make_unique<btDbvtBroadphase>();
+  solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
+  world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
+                                                     solver_.get(), config_.get());
+  world_->setGravity(bt(spec.physics.gravity_W));
+
+  // Elastic contacts: split impulse so penetration recovery adds no energy, and no velocity
+  // threshold below which restitution is dropped (slow bodies would stick).
+  btContactSolverInfo& info = world_->getSolverInfo();
+  info.m_splitImpulse = 1;
+  info.m_splitImpulsePenetrationThreshold = 1.0;
+  info.m_restitutionVelocityThreshold = 0.0;
+
+  // Arena: six static boxes around [0, size] (infinite planes would overlap every body in the
+  // broadphase). Thick enough that nothing crosses a wall in one step.
+  const Vec3 size = spec.arena.size;
+  const double t = std::max(1.0, 0.1 * size.maxCoeff());
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side = 0; side < 2; ++side) {
+      Vec3 half = 0.5 * size + Vec3::Constant(t);
+      half[axis] = 0.5 * t;
+      Vec3 centre = 0.5 * size;
+      centre[axis] = side == 0 ? -0.5 * t : size[axis] + 0.5 * t;
+      auto* box = new btBoxShape(bt(half));
+      box->setMargin(kMargin);
+      shapes_.emplace_back(box);
+      add_body(box, 0.0, Vec3::Zero(), centre, Quat::Identity(), BodyId::kArena, false,
+               spec.arena.restitution, spec.arena.friction);
+    }
+  }
+
+  // Drones, in spec order. Each model's shape is shared by its drones.
+  std::vector<btCollisionShape*> model_shapes(spec.models.size(), nullptr);
+  drones_.reserve(spec.drones.size());
+  for (std::size_t i = 0; i < spec.drones.size(); ++i) {
+    const DroneSpec& d = spec.drones[i];
+    const VehicleModel& m = spec.models[d.model];
+    if (!model_shapes[d.model]) model_shapes[d.model] = make_drone_shape(m);
+    btRigidBody* body = add_body(model_shapes[d.model], m.mass, m.inertia_B, d.start_W,
+                                 Quat::Identity(), BodyId::drone(static_cast<int>(i)), true,
+                                 /*restitution=*/0.5, /*friction=*/0.5);
+    drones_.push_back(body);
+  }
+
+  // Obstacles, in spec order (creation order is part of determinism).
+  const int n_drones = static_cast<int>(spec.drones.size());
+  obstacles_.reserve(spec.obstacles.size());
+  for (std::size_t i = 0; i < spec.obstacles.size(); ++i) {
+    const ObstacleSpec& o = spec.obstacles[i];
+    const bool is_static = o.mass == 0.0;
+    btCollisionShape* shape = make_obstacle_shape(o, is_static);
+    btVector3 inertia(0, 0, 0);
+    if (!is_static) shape->calculateLocalInertia(o.mass, inertia);
+    btRigidBody* body =
+        add_body(shape, o.mass, eig(inertia), o.p_WO, o.q_WO,
+                 BodyId::obstacle(static_cast<int>(i), n_drones), o.gravity, o.restitution,
+                 o.friction);
+    if (!is_static) {
+      body->setLinearVelocity(bt(o.v_WO_W));
+      body->setAngularVelocity(bt(o.w_WO_W));
+    }
+    obstacles_.push_back(body);
+  }
+}
+
+BulletWorld::~BulletWorld() {
+  for (auto& body : bodies_) world_->removeRigidBody(body.get());
+}
+
+btRigidBody* BulletWorld::add_body(btCollisionShape* shape, double mass, const Vec3& inertia,
+                                   const Vec3& p_W, const Quat& q_W, int user_index,
+                                   bool gravity, double restitution, double friction) {
+  btRigidBody::btRigidBodyConstructionInfo ci(mass, nullptr, shape, bt(inertia));
+  ci.m_startWorldTransform = btTransform(bt(q_W), bt(p_W));
+  ci.m_restitution = restitution;
+  ci.m_friction = friction;
+  ci.m_rollingFriction = 0.0;
+  ci.m_spinningFriction = 0.0;
+  ci.m_linearDamping = 0.0;
+  ci.m_angularDamping = 0.0;
+  auto body = std::make_unique<btRigidBody>(ci);
+  body->setUserIndex(user_index);
+  // Sleeping bodies ignore applied forces (a hovering drone would freeze after 2 s).
+  body->setActivationState(DISABLE_DEACTIVATION);
+  if (mass > 0.0) {
+    if (!gravity) body->setFlags(body->getFlags() | BT_DISABLE_WORLD_GRAVITY);
+    // Continuous collision detection only as a safety net: it engages when a body moves more
+    // than half its smallest half-size in one step (fast CCD impacts are not exactly elastic).
+    btVector3 lo, hi;
+    shape->getAabb(btTransform::getIdentity(), lo, hi);
+    const btVector3 extent = hi - lo;
+    const double half_min = 0.5 * extent[extent.minAxis()];
+    body->setCcdMotionThreshold(half_min);
+    body->setCcdSweptSphereRadius(0.5 * half_min);
+  }
+  world_->addRigidBody(body.get());
+  if (mass > 0.0 && !gravity) body->setGravity(btVector3(0, 0, 0));
+  btRigidBody* raw = body.get();
+  bodies_.push_back(std::move(body));
+  return raw;
+}
+
+btCollisionShape* BulletWorld::make_obstacle_shape(const ObstacleSpec& o, bool is_static) {
+  btCollisionShape* shape = nullptr;
+  switch (o.shape) {
+    case ShapeKind::Sphere:
+      shape = new btSphereShape(o.radius);  // a sphere's margin is its radius: nothing to add
+      break;
+    case ShapeKind::Box:
+      shape = new btBoxShape(bt(0.5 * o.size));
+      shape->setMargin(kMargin);
+      break;
+    case ShapeKind::Cylinder:
+      shape = new btCylinderShapeZ(btVector3(o.radius, o.radius, 0.5 * o.height));
+      shape->setMargin(kMargin);
+      break;
+    case ShapeKind::Mesh: {
+      const MeshData& mesh = spec_.meshes[o.mesh];
+      if (is_static) {
+        // Exact triangles for static meshes (BVH shapes cannot move).
+        auto array = std::make_unique<btTriangleIndexVertexArray>();
+        btIndexedMesh part;
+        part.m_numTriangles = static_cast<int>(mesh.triangles.size());
+        part.m_triangleIndexBase = reinterpret_cast<const unsigned char*>(mesh.triangles.data());
+        part.m_triangleIndexStride = sizeof(mesh.triangles[0]);
+        part.m_numVertices = static_cast<int>(mesh.vertices.size());
+        part.m_vertexBase = reinterpret_cast<const unsigned char*>(mesh.vertices.data());
+        part.m_vertexStride = sizeof(mesh.vertices[0]);
+        part.m_indexType = PHY_INTEGER;
+        part.m_vertexType = PHY_DOUBLE;
+        array->addIndexedMesh(part, PHY_INTEGER);
+        shape = new btBvhTriangleMeshShape(array.get(), true);
+        mesh_arrays_.push_back(std::move(array));
+      } else {
+        // Moving meshes collide as their convex hull; the mesh origin is the centre of mass.
+        auto* hull = new btConvexHullShape();
+        for (const Vec3& v : mesh.vertices) hull->addPoint(bt(v), false);
+        hull->recalcLocalAabb();
+        hull->optimizeConvexHull();
+        hull->setMargin(kMargin);
+        shape = hull;
+      }
+      break;
+    }
+  }
+  shapes_.emplace_back(shape);
+  return shape;
+}
+
+btCollisionShape* BulletWorld::make_drone_shape(const VehicleModel& m) {
+  btCollisionShape* shape = nullptr;
+  switch (m.collision) {
+    case CollisionKind::Cylinder:
+      shape = new btCylinderShapeZ(
+          btVector3(m.collision_radius, m.collision_radius, 0.5 * m.collision_height));
+      shape->setMargin(kMargin);
+      break;
+    case CollisionKind::Sphere:
+      shape = new btSphereShape(m.collision_radius);
+      break;
+    case CollisionKind::Box:
+      shape = new btBoxShape(bt(0.5 * m.collision_size));
+      shape->setMargin(kMargin);
+      break;
+  }
+  shapes_.emplace_back(shape);
+  return shape;
+}
+
+void BulletWorld::read_drone(int i, DroneState& s) const {
+  const btRigidBody* b = drones_[i];
+  const btTransform& T = b->getCenterOfMassTransform();
+  s.p_WB = eig(T.getOrigin());
+  s.q_WB = eig(T.getRotation());
+  s.v_WB_W = eig(b->getLinearVelocity());
+  s.w_WB_B = s.q_WB.conjugate() * eig(b->getAngularVelocity());
+}
+
+void BulletWorld::read_obstacle(int i, ObstacleState& s) const {
+  const btRigidBody* b = obstacles_[i];
+  const btTransform& T = b->getCenterOfMassTransform();
+  s.p_WO = eig(T.getOrigin());
+  s.q_WO = eig(T.getRotation());
+  s.v_WO_W = eig(b->getLinearVelocity());
+  s.w_WO_W = eig(b->getAngularVelocity());
+}
+
+void BulletWorld::apply_drone_force(int i, const Vec3& f_W, const Vec3& r_W) {
+  drones_[i]->applyForce(bt(f_W), bt(r_W));
+}
+void BulletWorld::apply_drone_torque(int i, const Vec3& tau_W) {
+  drones_[i]->applyTorque(bt(tau_W));
+}
+void BulletWorld::apply_drone_central_force(int i, const Vec3& f_W) {
+  drones_[i]->applyCentralForce(bt(f_W));
+}
+
+void BulletWorld::step(double h) {
+  // Exactly one internal step of h: the defaults would step at 60 Hz and interpolate.
+  world_->stepSimulation(h, 1, h);
+}
+
+void BulletWorld::touching_pairs(std::vector<std::uint64_t>& keys) const {
+  keys.clear();
+  const int n = dispatcher_->getNumManifolds();
+  for (int m = 0; m < n; ++m) {
+    const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
+    bool touching = false;
+    for (int c = 0; c < manifold->getNumContacts() && !touching; ++c)
+      touching = manifold->getContactPoint(c).getDistance() <= 1e-6;
+    if (!touching) continue;
+    auto a = static_cast<std::uint64_t>(manifold->getBody0()->getUserIndex());
+    auto b = static_cast<std::uint64_t>(manifold->getBody1()->getUserIndex());
+    if (a > b) std::swap(a, b);
+    keys.push_back(a << 32 | b);
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+}
+
+double BulletWorld::obstacle_kinetic_energy() const {
+  double e = 0.0;
+  for (const btRigidBody* b : obstacles_) {
+    if (b->getInvMass() == 0.0) continue;
+    const btVector3 v = b->getLinearVelocity();
+    const btVector3 w = b->getAngularVelocity();
+    // Rotational energy 1/2 w^T I w, in the body's principal axes.
+    btVector3 Iw(0, 0, 0);
+    const btMatrix3x3& R = b->getCenterOfMassTransform().getBasis();
+    const btVector3 inv_local = b->getInvInertiaDiagLocal();
+    const btVector3 w_local = w * R;  // R^T w
+    for (int k = 0; k < 3; ++k) Iw[k] = inv_local[k] > 0 ? w_local[k] / inv_local[k] : 0.0;
+    e += 0.5 * v.length2() / b->getInvMass() + 0.5 * w_local.dot(Iw);
+  }
+  return e;
+}
+
+Vec3 BulletWorld::obstacle_momentum() const {
+  Vec3 p = Vec3::Zero();
+  for (const btRigidBody* b : obstacles_)
+    if (b->getInvMass() > 0.0) p += eig(b->getLinearVelocity()) / b->getInvMass();
+  return p;
+}
+
+double BulletWorld::obstacle_mass(int i) const {
+  const double inv = obstacles_[i]->getInvMass();
+  return inv > 0.0 ? 1.0 / inv : 0.0;
+}
+
+bool BulletWorld::any_body_asleep() const {
+  for (const auto& b : bodies_)
+    if (b->getActivationState() == ISLAND_SLEEPING) return true;
+  return false;
+}
+
+}  // namespace cmasim

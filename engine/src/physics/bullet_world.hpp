@@ -1,0 +1,87 @@
+#pragma once
+// BulletWorld: the engine's only window onto Bullet. It builds the arena, obstacles and drone
+// bodies from a WorldSpec with the settings that keep collisions elastic (see the .cpp), and
+// exposes plain Eigen data. Private to the engine: nothing outside engine/src includes it.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "cmasim/engine/sim_state.hpp"
+#include "cmasim/engine/world_spec.hpp"
+
+class btRigidBody;
+class btCollisionShape;
+class btDefaultCollisionConfiguration;
+class btCollisionDispatcher;
+class btBroadphaseInterface;
+class btSequentialImpulseConstraintSolver;
+class btDiscreteDynamicsWorld;
+class btTriangleIndexVertexArray;
+
+namespace cmasim {
+
+// Every body's user index: 0 is the arena (all six walls), then drones, then obstacles.
+struct BodyId {
+  static constexpr int kArena = 0;
+  static int drone(int i) { return 1 + i; }
+  static int obstacle(int i, int drone_count) { return 1 + drone_count + i; }
+};
+
+class BulletWorld {
+ public:
+  explicit BulletWorld(const WorldSpec& spec);
+  ~BulletWorld();
+  BulletWorld(const BulletWorld&) = delete;
+  BulletWorld& operator=(const BulletWorld&) = delete;
+
+  // Reads a drone's pose and velocities.
+  void read_drone(int i, DroneState& s) const;
+  void read_obstacle(int i, ObstacleState& s) const;
+
+  // Adds a force [N] at a point offset r_W [m] from the drone's centre of mass (world axes),
+  // and a torque [N m] in world axes. Accumulated until the next step.
+  void apply_drone_force(int i, const Vec3& f_W, const Vec3& r_W);
+  void apply_drone_torque(int i, const Vec3& tau_W);
+  void apply_drone_central_force(int i, const Vec3& f_W);
+
+  // Advances exactly one internal step of h seconds.
+  void step(double h);
+
+  // Sorted keys (lo << 32 | hi, by BodyId) of every body pair touching now. Reuses `keys`.
+  void touching_pairs(std::vector<std::uint64_t>& keys) const;
+
+  // Kinetic energy of the obstacles (translation + rotation) [J] and their linear momentum.
+  double obstacle_kinetic_energy() const;
+  Vec3 obstacle_momentum() const;
+  double obstacle_mass(int i) const;
+
+  // True if any body has been put to sleep (it never should be).
+  bool any_body_asleep() const;
+  int drone_count() const { return static_cast<int>(drones_.size()); }
+  int obstacle_count() const { return static_cast<int>(obstacles_.size()); }
+
+ private:
+  btRigidBody* add_body(btCollisionShape* shape, double mass, const Vec3& inertia,
+                        const Vec3& p_W, const Quat& q_W, int user_index, bool gravity,
+                        double restitution, double friction);
+  btCollisionShape* make_obstacle_shape(const ObstacleSpec& o, bool is_static);
+  btCollisionShape* make_drone_shape(const VehicleModel& m);
+
+  const WorldSpec& spec_;
+  std::unique_ptr<btDefaultCollisionConfiguration> config_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btBroadphaseInterface> broadphase_;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
+  std::unique_ptr<btDiscreteDynamicsWorld> world_;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
+  std::vector<std::unique_ptr<btTriangleIndexVertexArray>> mesh_arrays_;
+  std::vector<std::unique_ptr<btRigidBody>> bodies_;  // owns every body (walls included)
+  std::vector<btRigidBody*> drones_;
+  std::vector<btRigidBody*> obstacles_;
+};
+
+// Checks at start-up that the Bullet library matches the headers' precision: a sphere's
+// inertia must be 0.4 m r^2. Throws std::runtime_error otherwise.
+void check_bullet_precision();
+
+}  // namespace cmasim

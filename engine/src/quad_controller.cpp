@@ -1,0 +1,132 @@
+#include "cmasim/engine/quad_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cmasim {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+RotorMixer::RotorMixer(const VehicleModel& model)
+    : n_(static_cast<int>(model.rotors.size())),
+      f_max_(model.kf * model.max_rpm * model.max_rpm),
+      A_(4, n_) {
+  const double torque_per_thrust = model.km / model.kf;  // [m]
+  for (int i = 0; i < n_; ++i) {
+    const RotorSpec& r = model.rotors[i];
+    // A force f along z_B at hub (x, y, 0) gives torque r x f = (y f, -x f, 0); the rotor's drag
+    // reaction turns the body against the rotor's spin.
+    A_(0, i) = 1.0;
+    A_(1, i) = r.p_B.y();
+    A_(2, i) = -r.p_B.x();
+    A_(3, i) = -r.spin * torque_per_thrust;
+  }
+  const Eigen::Matrix4d AAt = A_ * A_.transpose();
+  Apinv_ = A_.transpose() * AAt.inverse();
+}
+
+void RotorMixer::allocate(double thrust, const Vec3& tau_B, std::array<double, kMaxRotors>& f) const {
+  // Split the allocation into the part that holds attitude (thrust, roll, pitch) and yaw.
+  Eigen::Matrix<double, kMaxRotors, 1> f_rp, f_yaw;
+  f_rp.head(n_) = Apinv_ * Eigen::Vector4d(thrust, tau_B.x(), tau_B.y(), 0.0);
+  f_yaw.head(n_) = Apinv_ * Eigen::Vector4d(0.0, 0.0, 0.0, tau_B.z());
+
+  // Roll/pitch: the differential part d = f_rp - mean must fit in [0, f_max] around the mean
+  // thrust. Shift the mean into range first (roll/pitch win over collective), then scale the
+  // differential part if it still cannot fit.
+  const double mean = thrust / n_;
+  double d_lo = 0.0, d_hi = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    d_lo = std::min(d_lo, f_rp[i] - mean);
+    d_hi = std::max(d_hi, f_rp[i] - mean);
+  }
+  double scale = 1.0;
+  if (d_hi - d_lo > f_max_) scale = f_max_ / (d_hi - d_lo);
+  const double m = std::clamp(mean, -d_lo * scale, f_max_ - d_hi * scale);
+  for (int i = 0; i < n_; ++i) f_rp[i] = m + (f_rp[i] - mean) * scale;
+
+  // Yaw: the largest fraction lambda in [0, 1] that keeps every rotor in range.
+  double lambda = 1.0;
+  for (int i = 0; i < n_; ++i) {
+    if (f_yaw[i] > 0.0) lambda = std::min(lambda, (f_max_ - f_rp[i]) / f_yaw[i]);
+    if (f_yaw[i] < 0.0) lambda = std::min(lambda, -f_rp[i] / f_yaw[i]);
+  }
+  lambda = std::max(lambda, 0.0);
+  for (int i = 0; i < n_; ++i) f[i] = std::clamp(f_rp[i] + lambda * f_yaw[i], 0.0, f_max_);
+}
+
+Eigen::Vector4d RotorMixer::wrench(const std::array<double, kMaxRotors>& f) const {
+  Eigen::Vector4d w = Eigen::Vector4d::Zero();
+  for (int i = 0; i < n_; ++i) w += A_.col(i) * f[i];
+  return w;
+}
+
+QuadController::QuadController(const VehicleModel& model, const Vec3& gravity_W)
+    : model_(model), gains_(model.gains), gravity_W_(gravity_W), mixer_(model) {}
+
+void QuadController::reset() { v_error_integral_W_.setZero(); }
+
+void QuadController::update(const QuadMeasurement& m, const Vec3& v_setpoint_W, double dt,
+                            std::array<double, kMaxRotors>& rotor_cmd_rpm) {
+  const ControllerGains& g = gains_;
+  const double mass = model_.mass;
+  const Eigen::Matrix3d R_WB = m.q_WB.toRotationMatrix();
+
+  // Velocity loop (PI): desired acceleration in world axes.
+  const Vec3 e_v_W = v_setpoint_W - m.v_WB_W;
+  Vec3 a_des_W(g.kp_velocity_xy * e_v_W.x(), g.kp_velocity_xy * e_v_W.y(),
+               g.kp_velocity_z * e_v_W.z());
+  if (g.ki_velocity > 0.0) {
+    // Anti-windup: the integral alone may not ask for more than a third of max_accel.
+    const double i_max = g.max_accel / (3.0 * g.ki_velocity);
+    v_error_integral_W_ = (v_error_integral_W_ + e_v_W * dt).cwiseMax(-i_max).cwiseMin(i_max);
+    a_des_W += g.ki_velocity * v_error_integral_W_;
+  }
+  const double a_xy = a_des_W.head<2>().norm();
+  if (a_xy > g.max_accel) a_des_W.head<2>() *= g.max_accel / a_xy;
+  a_des_W.z() = std::clamp(a_des_W.z(), -0.8 * gravity_W_.norm(), g.max_accel);
+
+  // Desired force: cancel gravity and the model's linear drag, then limit the tilt.
+  const Vec3 drag_W = R_WB * model_.drag.cwiseProduct(R_WB.transpose() * m.v_WB_W);
+  Vec3 f_des_W = mass * (a_des_W - gravity_W_) + drag_W;
+  const double max_tilt = g.max_tilt_deg * kPi / 180.0;
+  f_des_W.z() = std::max(f_des_W.z(), 0.05 * mass * gravity_W_.norm());
+  const double f_xy = f_des_W.head<2>().norm();
+  const double f_xy_max = f_des_W.z() * std::tan(max_tilt);
+  if (f_xy > f_xy_max) f_des_W.head<2>() *= f_xy_max / f_xy;
+
+  // Collective thrust: the projection of the desired force on the current body z axis.
+  const Vec3 z_B_W = R_WB.col(2);
+  const double thrust = std::max(0.0, f_des_W.dot(z_B_W));
+
+  // Desired attitude: body z along the desired force, heading held at the yaw setpoint.
+  const Vec3 z_d = f_des_W.normalized();
+  const Vec3 x_c(std::cos(yaw_sp_), std::sin(yaw_sp_), 0.0);
+  Vec3 y_d = z_d.cross(x_c);
+  y_d.normalize();
+  const Vec3 x_d = y_d.cross(z_d);
+  Eigen::Matrix3d R_WD;
+  R_WD << x_d, y_d, z_d;
+  const Quat q_WD(R_WD);
+
+  // Attitude loop: rotation from body to desired, as a body-frame rotation vector.
+  Quat q_BD = m.q_WB.conjugate() * q_WD;
+  if (q_BD.w() < 0.0) q_BD.coeffs() *= -1.0;  // the short way round
+  const Vec3 att_err_B = 2.0 * q_BD.vec();
+  Vec3 w_des_B = g.kp_attitude.cwiseProduct(att_err_B);
+  w_des_B = w_des_B.cwiseMax(-g.max_rate).cwiseMin(g.max_rate);
+
+  // Rate loop: angular acceleration, then torque including the gyroscopic term.
+  const Vec3 I = model_.inertia_B;
+  const Vec3 alpha_B = g.kp_rate.cwiseProduct(w_des_B - m.w_WB_B);
+  const Vec3 tau_B = I.cwiseProduct(alpha_B) + m.w_WB_B.cross(I.cwiseProduct(m.w_WB_B));
+
+  // Mixer and rotor speeds.
+  std::array<double, kMaxRotors> f{};
+  mixer_.allocate(thrust, tau_B, f);
+  for (int i = 0; i < mixer_.rotor_count(); ++i)
+    rotor_cmd_rpm[i] = std::min(std::sqrt(f[i] / model_.kf), model_.max_rpm);
+}
+
+}  // namespace cmasim

@@ -1,0 +1,315 @@
+#include "cmasim/engine/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "cmasim/engine/quad_controller.hpp"
+#include "cmasim/planner/planner.hpp"
+#include "physics/bullet_world.hpp"
+
+namespace cmasim {
+
+const char* to_string(ContactKind kind) {
+  switch (kind) {
+    case ContactKind::DroneObstacle: return "drone-obstacle";
+    case ContactKind::DroneDrone: return "drone-drone";
+    case ContactKind::DroneArena: return "drone-arena";
+    case ContactKind::ObstacleObstacle: return "obstacle-obstacle";
+    case ContactKind::ObstacleArena: return "obstacle-arena";
+  }
+  return "?";
+}
+
+namespace {
+
+// The planner's view of an obstacle's shape; poses are filled in every planner tick.
+planner::ObstacleState planner_obstacle_shape(const WorldSpec& spec, const ObstacleSpec& o) {
+  planner::ObstacleState s;
+  switch (o.shape) {
+    case ShapeKind::Sphere:
+      s.shape = planner::ObstacleShape::Sphere;
+      s.half_extents_O = Vec3::Constant(o.radius);
+      s.bounding_radius = o.radius;
+      break;
+    case ShapeKind::Box:
+      s.shape = planner::ObstacleShape::Box;
+      s.half_extents_O = 0.5 * o.size;
+      s.bounding_radius = s.half_extents_O.norm();
+      break;
+    case ShapeKind::Cylinder:
+      s.shape = planner::ObstacleShape::Cylinder;
+      s.half_extents_O = Vec3(o.radius, o.radius, 0.5 * o.height);
+      s.bounding_radius = std::hypot(o.radius, 0.5 * o.height);
+      break;
+    case ShapeKind::Mesh: {
+      // A mesh reaches the planner as the box about its origin that contains it.
+      const MeshData& m = spec.meshes[o.mesh];
+      s.shape = planner::ObstacleShape::Box;
+      s.half_extents_O = m.aabb_min.cwiseAbs().cwiseMax(m.aabb_max.cwiseAbs());
+      double r = 0.0;
+      for (const Vec3& v : m.vertices) r = std::max(r, v.norm());
+      s.bounding_radius = r;
+      break;
+    }
+  }
+  return s;
+}
+
+bool finite(const Vec3& v) { return v.allFinite(); }
+
+}  // namespace
+
+// Everything a community's planner needs, preallocated.
+struct CommunityRuntime {
+  std::unique_ptr<planner::Planner> planner;
+  std::vector<int> members;
+  std::vector<Vec3> goals_W;
+  std::vector<planner::PlanOutput> outputs;
+  double tolerance = 0.0;
+  double period_s = 0.0;
+  double physics_rate_hz = 0.0;
+  double plan_rate_hz = 0.0;
+  std::int64_t plans_done = 0;
+  std::int64_t next_plan_tick = 0;
+};
+
+class Simulation::Impl {
+ public:
+  explicit Impl(const WorldSpec& spec) : spec(spec), physics(spec) {}
+
+  const WorldSpec& spec;
+  BulletWorld physics;
+  std::vector<QuadController> controllers;
+  std::vector<CommunityRuntime> communities;
+  std::vector<planner::AgentState> snapshot_agents;
+  std::vector<planner::ObstacleState> snapshot_obstacles;
+  std::vector<double> motor_alpha;  // per model: 1 - exp(-h / tau), the motor lag per step
+  std::vector<std::uint64_t> touching, touching_before;
+  std::vector<SimObserver*> observers;
+  bool started = false;
+};
+
+Simulation::Simulation(const WorldSpec& spec) : spec_(spec), impl_(std::make_unique<Impl>(spec)) {
+  Impl& I = *impl_;
+  const double h = 1.0 / spec.physics.rate_hz;
+  const int n_drones = static_cast<int>(spec.drones.size());
+
+  // Drones start hovering: rotors at the speed that carries their weight.
+  state_.drones.resize(n_drones);
+  state_.obstacles.resize(spec.obstacles.size());
+  I.controllers.reserve(n_drones);
+  const double g = spec.physics.gravity_W.norm();
+  for (int i = 0; i < n_drones; ++i) {
+    const VehicleModel& m = spec.models[spec.drones[i].model];
+    I.controllers.emplace_back(m, spec.physics.gravity_W);
+    DroneState& d = state_.drones[i];
+    const int n_rotors = static_cast<int>(m.rotors.size());
+    const double hover = std::min(m.hover_rpm(g), m.max_rpm);
+    for (int r = 0; r < n_rotors; ++r) d.rotor_rpm[r] = d.rotor_cmd_rpm[r] = hover;
+  }
+  for (const VehicleModel& m : spec.models) I.motor_alpha.push_back(1.0 - std::exp(-h / m.motor_tau));
+
+  // Communities: members in spec order, one planner each.
+  I.communities.resize(spec.communities.size());
+  for (int i = 0; i < n_drones; ++i) {
+    CommunityRuntime& c = I.communities[spec.drones[i].community];
+    c.members.push_back(i);
+    c.goals_W.push_back(spec.drones[i].goal_W);
+  }
+  for (std::size_t c = 0; c < spec.communities.size(); ++c) {
+    const CommunitySpec& cs = spec.communities[c];
+    CommunityRuntime& rt = I.communities[c];
+    rt.planner = planner::make_planner(cs.planner, static_cast<int>(rt.members.size()));
+    rt.outputs.resize(rt.members.size());
+    rt.tolerance = cs.tolerance;
+    rt.period_s = 1.0 / cs.planner.rate;
+    rt.physics_rate_hz = spec.physics.rate_hz;
+    rt.plan_rate_hz = cs.planner.rate;
+  }
+
+  // The snapshot's fixed parts.
+  I.snapshot_agents.resize(n_drones);
+  for (int i = 0; i < n_drones; ++i) {
+    I.snapshot_agents[i].community = spec.drones[i].community;
+    I.snapshot_agents[i].radius = spec.models[spec.drones[i].model].bounding_radius();
+  }
+  I.snapshot_obstacles.reserve(spec.obstacles.size());
+  for (const ObstacleSpec& o : spec.obstacles)
+    I.snapshot_obstacles.push_back(planner_obstacle_shape(spec, o));
+
+  // Contact buffers sized for the worst case we expect; they only grow if exceeded.
+  const std::size_t bodies = n_drones + spec.obstacles.size() + 1;
+  I.touching.reserve(8 * bodies);
+  I.touching_before.reserve(8 * bodies);
+  state_.new_contacts.reserve(8 * bodies);
+
+  // Sense the initial state.
+  for (int i = 0; i < n_drones; ++i) I.physics.read_drone(i, state_.drones[i]);
+  for (int i = 0; i < static_cast<int>(spec.obstacles.size()); ++i)
+    I.physics.read_obstacle(i, state_.obstacles[i]);
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::add_observer(SimObserver* observer) { impl_->observers.push_back(observer); }
+
+double Simulation::obstacle_kinetic_energy() const { return impl_->physics.obstacle_kinetic_energy(); }
+Vec3 Simulation::obstacle_momentum() const { return impl_->physics.obstacle_momentum(); }
+bool Simulation::any_body_asleep() const { return impl_->physics.any_body_asleep(); }
+
+StepStatus Simulation::step() {
+  Impl& I = *impl_;
+  const WorldSpec& spec = spec_;
+  const double h = 1.0 / spec.physics.rate_hz;
+  const int n_drones = static_cast<int>(state_.drones.size());
+  const int n_obstacles = static_cast<int>(state_.obstacles.size());
+
+  if (!I.started) {
+    I.started = true;
+    for (SimObserver* o : I.observers) o->on_start(spec, state_);
+  }
+
+  // 1. sense: state_ already holds the state after the last step (or the initial state).
+
+  // 2. plan: one snapshot for every community due this tick; compute all, then commit all.
+  bool snapshot_ready = false;
+  for (CommunityRuntime& c : I.communities) {
+    if (state_.tick < c.next_plan_tick || c.members.empty()) continue;
+    if (!snapshot_ready) {
+      for (int i = 0; i < n_drones; ++i) {
+        I.snapshot_agents[i].p_W = state_.drones[i].p_WB;
+        I.snapshot_agents[i].v_W = state_.drones[i].v_WB_W;
+      }
+      for (int i = 0; i < n_obstacles; ++i) {
+        planner::ObstacleState& o = I.snapshot_obstacles[i];
+        o.p_W = state_.obstacles[i].p_WO;
+        o.v_W = state_.obstacles[i].v_WO_W;
+        o.q_WO = state_.obstacles[i].q_WO;
+      }
+      snapshot_ready = true;
+    }
+    const planner::Snapshot snap{state_.t, I.snapshot_agents, I.snapshot_obstacles,
+                                 planner::ArenaBounds{Vec3::Zero(), spec.arena.size}};
+    c.planner->plan(snap, planner::CommunityTask{c.members, c.goals_W, c.tolerance}, c.period_s,
+                    c.outputs);
+    // Next plan: the first tick at or after (plans_done / plan_rate) seconds.
+    ++c.plans_done;
+    c.next_plan_tick = static_cast<std::int64_t>(
+        std::ceil(static_cast<double>(c.plans_done) * c.physics_rate_hz / c.plan_rate_hz - 1e-9));
+  }
+  if (snapshot_ready) {
+    for (CommunityRuntime& c : I.communities) {
+      for (std::size_t k = 0; k < c.members.size(); ++k) {
+        DroneState& d = state_.drones[c.members[k]];
+        d.v_setpoint_W = c.outputs[k].v_setpoint_W;
+        d.status = c.outputs[k].status;
+      }
+    }
+  }
+
+  // 3. control and 4a. forces: controller -> motor lag -> rotor thrusts at the hubs.
+  for (int i = 0; i < n_drones; ++i) {
+    DroneState& d = state_.drones[i];
+    const VehicleModel& m = spec.models[spec.drones[i].model];
+    const QuadMeasurement meas{d.p_WB, d.q_WB, d.v_WB_W, d.w_WB_B};
+    I.controllers[i].update(meas, d.v_setpoint_W, h, d.rotor_cmd_rpm);
+    const Eigen::Matrix3d R_WB = d.q_WB.toRotationMatrix();
+    const Vec3 z_B_W = R_WB.col(2);
+    const double alpha = I.motor_alpha[spec.drones[i].model];
+    double yaw_torque_B = 0.0;
+    for (std::size_t r = 0; r < m.rotors.size(); ++r) {
+      double& rpm = d.rotor_rpm[r];
+      rpm = std::clamp(rpm + (d.rotor_cmd_rpm[r] - rpm) * alpha, 0.0, m.max_rpm);
+      const double w2 = rpm * rpm;
+      I.physics.apply_drone_force(i, z_B_W * (m.kf * w2), R_WB * m.rotors[r].p_B);
+      yaw_torque_B -= m.rotors[r].spin * m.km * w2;
+    }
+    I.physics.apply_drone_torque(i, z_B_W * yaw_torque_B);
+    // Linear drag in body axes.
+    const Vec3 v_B = R_WB.transpose() * d.v_WB_W;
+    I.physics.apply_drone_central_force(i, -(R_WB * m.drag.cwiseProduct(v_B)));
+  }
+
+  // 4b. physics: exactly one Bullet step of h.
+  I.physics.step(h);
+  ++state_.tick;
+  state_.t = static_cast<double>(state_.tick) / spec.physics.rate_hz;
+
+  // 5. record: sense, check for divergence, find contacts that started, notify observers.
+  for (int i = 0; i < n_drones; ++i) I.physics.read_drone(i, state_.drones[i]);
+  for (int i = 0; i < n_obstacles; ++i) I.physics.read_obstacle(i, state_.obstacles[i]);
+
+  StepStatus status = StepStatus::Running;
+  for (int i = 0; i < n_drones && status == StepStatus::Running; ++i) {
+    const DroneState& d = state_.drones[i];
+    if (!finite(d.p_WB) || !d.q_WB.coeffs().allFinite() || !finite(d.v_WB_W) ||
+        !finite(d.w_WB_B)) {
+      std::ostringstream msg;
+      msg << "drone " << i << " (community '" << spec.communities[spec.drones[i].community].name
+          << "') has a non-finite state at tick " << state_.tick << " (t = " << state_.t << " s)";
+      failure_ = msg.str();
+      status = StepStatus::Diverged;
+    }
+  }
+  for (int i = 0; i < n_obstacles && status == StepStatus::Running; ++i) {
+    const ObstacleState& o = state_.obstacles[i];
+    if (!finite(o.p_WO) || !finite(o.v_WO_W) || !finite(o.w_WO_W)) {
+      std::ostringstream msg;
+      msg << "obstacle " << i << " (" << spec.obstacles[i].loc.file << ':'
+          << spec.obstacles[i].loc.line << ") has a non-finite state at tick " << state_.tick
+          << " (t = " << state_.t << " s)";
+      failure_ = msg.str();
+      status = StepStatus::Diverged;
+    }
+  }
+
+  // Contacts that started: pairs touching now that were not touching before.
+  std::swap(I.touching, I.touching_before);
+  I.physics.touching_pairs(I.touching);
+  state_.new_contacts.clear();
+  {
+    auto before = I.touching_before.begin();
+    for (std::uint64_t key : I.touching) {
+      while (before != I.touching_before.end() && *before < key) ++before;
+      if (before != I.touching_before.end() && *before == key) continue;
+      int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xffffffffu);
+      // Decode body ids (0 = arena, then drones, then obstacles); a < b.
+      const bool a_arena = a == BodyId::kArena, a_drone = a >= 1 && a <= n_drones;
+      const bool b_drone = b >= 1 && b <= n_drones;
+      ContactEvent e{};
+      if (a_arena) {
+        e = b_drone ? ContactEvent{ContactKind::DroneArena, b - 1, -1}
+                    : ContactEvent{ContactKind::ObstacleArena, b - 1 - n_drones, -1};
+      } else if (a_drone) {
+        e = b_drone ? ContactEvent{ContactKind::DroneDrone, a - 1, b - 1}
+                    : ContactEvent{ContactKind::DroneObstacle, a - 1, b - 1 - n_drones};
+      } else {
+        e = ContactEvent{ContactKind::ObstacleObstacle, a - 1 - n_drones, b - 1 - n_drones};
+      }
+      state_.new_contacts.push_back(e);
+    }
+  }
+
+  // Goals: a drone has reached its goal the first time it is inside the tolerance.
+  bool all_inside = n_drones > 0;
+  for (int i = 0; i < n_drones; ++i) {
+    DroneState& d = state_.drones[i];
+    const double tol = spec.communities[spec.drones[i].community].tolerance;
+    const bool inside = (d.p_WB - spec.drones[i].goal_W).norm() <= tol;
+    if (inside && !d.reached) {
+      d.reached = true;
+      d.time_to_goal = state_.t;
+    }
+    all_inside = all_inside && inside;
+  }
+
+  for (SimObserver* o : I.observers) o->on_step(spec, state_);
+
+  if (status == StepStatus::Running &&
+      (state_.t >= spec.duration - 0.5 * h || all_inside))
+    status = StepStatus::Finished;
+  return status;
+}
+
+}  // namespace cmasim

@@ -1,0 +1,126 @@
+// Bullet set-up checked against closed forms: free fall, elastic impacts, energy of a gas.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "physics/bullet_world.hpp"
+#include "test_worlds.hpp"
+
+namespace cmasim {
+namespace {
+
+TEST(BulletPrecision, LibraryMatchesHeaders) { EXPECT_NO_THROW(check_bullet_precision()); }
+
+// A drone with its rotors off falls freely. Bullet integrates semi-implicitly (v first, then
+// p), so after n steps of h the drop is g h^2 n (n + 1) / 2: exactly that to 1e-9, and within
+// 0.1% of the continuous 1/2 g t^2 once n > 1000 (the relative gap is 1/n).
+TEST(Physics, FreeFallMatchesClosedForm) {
+  auto spec = test::load_test_world(test::single_drone_world(
+      "crazyflie2", "[10, 10, 200]", "[5, 5, 190]", "[5, 5, 190]", 10.0));
+  ASSERT_TRUE(spec);
+  BulletWorld world(*spec);
+  const double h = 1.0 / spec->physics.rate_hz, g = 9.81;
+  const int n = 1200;  // 5 s at 240 Hz
+  for (int i = 0; i < n; ++i) world.step(h);
+  DroneState s;
+  world.read_drone(0, s);
+  const double drop = 190.0 - s.p_WB.z();
+  EXPECT_NEAR(drop, g * h * h * n * (n + 1) / 2.0, 1e-9 * drop);
+  const double t = n * h;
+  EXPECT_NEAR(drop, 0.5 * g * t * t, 1e-3 * 0.5 * g * t * t);
+  EXPECT_NEAR(s.v_WB_W.z(), -g * t, 1e-9 * g * t);
+  EXPECT_NEAR(s.p_WB.x(), 5.0, 1e-12);
+}
+
+std::string two_spheres(double v1, double v2, double m1, double m2) {
+  std::ostringstream w;
+  w << "duration: 10\narena: {size: [20, 10, 10]}\nobstacles:\n"
+    << "  - {shape: sphere, radius: 0.5, position: [5, 5, 5], velocity: [" << v1
+    << ", 0, 0], mass: " << m1 << "}\n"
+    << "  - {shape: sphere, radius: 0.5, position: [10, 5, 5], velocity: [" << v2
+    << ", 0, 0], mass: " << m2 << "}\n";
+  return w.str();
+}
+
+// Head-on elastic impact of unequal masses: v1' = ((m1-m2) v1 + 2 m2 v2) / (m1+m2), etc.
+// Tolerance 1e-6 relative: the sequential-impulse solver converges to the exact impulse for a
+// single contact pair.
+TEST(Physics, HeadOnImpactIsElastic) {
+  const double m1 = 1.0, m2 = 3.0, v1 = 2.0, v2 = -1.0;
+  auto spec = test::load_test_world(two_spheres(v1, v2, m1, m2));
+  ASSERT_TRUE(spec);
+  BulletWorld world(*spec);
+  const double h = 1.0 / spec->physics.rate_hz;
+  for (int i = 0; i < 480; ++i) world.step(h);  // they meet after 4/3 s, walls after > 2 s
+  ObstacleState a, b;
+  world.read_obstacle(0, a);
+  world.read_obstacle(1, b);
+  const double v1_after = ((m1 - m2) * v1 + 2 * m2 * v2) / (m1 + m2);
+  const double v2_after = ((m2 - m1) * v2 + 2 * m1 * v1) / (m1 + m2);
+  EXPECT_NEAR(a.v_WO_W.x(), v1_after, 1e-6 * std::abs(v1_after));
+  EXPECT_NEAR(b.v_WO_W.x(), v2_after, 1e-6 * std::abs(v2_after));
+  EXPECT_NEAR(m1 * a.v_WO_W.x() + m2 * b.v_WO_W.x(), m1 * v1 + m2 * v2, 1e-9);
+}
+
+// A zero-g gas of spheres bouncing off each other and the walls for 10 s keeps its kinetic
+// energy within 0.1% and its total momentum only changes through wall impacts (checked with
+// the walls made of the same material: energy is the sharp test).
+TEST(Physics, SphereGasKeepsItsEnergy) {
+  auto spec = test::load_test_world(R"(
+duration: 10
+seed: 3
+arena: {size: [6, 6, 6]}
+obstacles:
+  - {random: {count: 60, shape: sphere, radius: [0.1, 0.3], speed: [0.5, 3.0]}}
+)");
+  ASSERT_TRUE(spec);
+  BulletWorld world(*spec);
+  const double e0 = world.obstacle_kinetic_energy();
+  ASSERT_GT(e0, 0.0);
+  const double h = 1.0 / spec->physics.rate_hz;
+  for (int i = 0; i < 2400; ++i) world.step(h);
+  EXPECT_NEAR(world.obstacle_kinetic_energy() / e0, 1.0, 1e-3);
+  EXPECT_FALSE(world.any_body_asleep());
+  for (int i = 0; i < world.obstacle_count(); ++i) {
+    ObstacleState s;
+    world.read_obstacle(i, s);
+    EXPECT_TRUE((s.p_WO.array() > 0.0).all() && (s.p_WO.array() < 6.0).all()) << i;
+  }
+}
+
+// In zero g with no walls touched, momentum is conserved through every collision.
+TEST(Physics, MomentumConservedAcrossCollisions) {
+  auto spec = test::load_test_world(R"(
+duration: 10
+physics: {gravity: [0, 0, 0]}
+arena: {size: [40, 40, 40]}
+obstacles:
+  - {shape: sphere, radius: 0.5, position: [18, 20, 20], velocity: [1, 0.1, 0], mass: 2}
+  - {shape: sphere, radius: 0.4, position: [22, 20.3, 20], velocity: [-1, 0, 0.05], mass: 1}
+  - {shape: box, size: [1, 1, 1], position: [20, 23, 20], velocity: [0, -1.2, 0], mass: 1.5}
+)");
+  ASSERT_TRUE(spec);
+  BulletWorld world(*spec);
+  const Vec3 p0 = world.obstacle_momentum();
+  const double h = 1.0 / spec->physics.rate_hz;
+  for (int i = 0; i < 1200; ++i) world.step(h);
+  EXPECT_LT((world.obstacle_momentum() - p0).norm(), 1e-9);
+}
+
+// Nothing ever sleeps, even a body at rest in mid-air for longer than Bullet's 2 s.
+TEST(Physics, BodiesNeverSleep) {
+  auto spec = test::load_test_world(R"(
+duration: 5
+arena: {size: [4, 4, 4]}
+obstacles:
+  - {shape: sphere, radius: 0.3, position: [2, 2, 2]}
+)");
+  ASSERT_TRUE(spec);
+  BulletWorld world(*spec);
+  for (int i = 0; i < 960; ++i) world.step(1.0 / 240);
+  EXPECT_FALSE(world.any_body_asleep());
+}
+
+}  // namespace
+}  // namespace cmasim

@@ -1,0 +1,158 @@
+// run_world end to end on small worlds: output files, summary, determinism, interruption, NaN.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cmasim/engine/run.hpp"
+#include "cmasim/engine/simulation.hpp"
+#include "test_worlds.hpp"
+
+namespace cmasim {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kSmallWorld = R"(
+name: small
+seed: 11
+duration: 3
+arena: {size: [8, 6, 4]}
+obstacles:
+  - {shape: sphere, radius: 0.3, position: [4, 3, 2], velocity: [1, 0.5, 0]}
+  - {shape: box, size: [0.5, 0.5, 0.5], position: [6, 2, 2], velocity: [-0.5, 0, 0.3]}
+  - {random: {count: 5, shape: sphere, radius: [0.1, 0.2], speed: [0.5, 1.0]}}
+communities:
+  - {name: alpha, model: crazyflie2, count: 3, start: [1, 1, 1], spacing: 0.4, goal: [6, 4, 2]}
+planner: {type: straight, rate: 48, vmax: 1.0}
+record: {rate: 20}
+)";
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("cmasim_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+TEST(RunWorld, WritesEveryOutputWithTheDocumentedColumns) {
+  auto spec = test::load_test_world(kSmallWorld);
+  ASSERT_TRUE(spec);
+  const fs::path dir = fresh_dir("outputs");
+  RunOptions options;
+  options.out_dir = dir.string();
+  const RunResult r = run_world(*spec, options);
+  EXPECT_EQ(r.outcome, RunOutcome::Completed);
+
+  const std::string traj = read_file(dir / "trajectory.csv");
+  EXPECT_EQ(traj.rfind("t,drone,community,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,vsx,vsy,vsz", 0), 0u);
+  EXPECT_EQ(read_file(dir / "obstacles.csv").rfind("t,obstacle,x,y,z,vx,vy,vz", 0), 0u);
+  EXPECT_EQ(read_file(dir / "events.csv").rfind("t,kind,a,b", 0), 0u);
+  EXPECT_FALSE(fs::exists(dir / "trajectory.csv.partial"));
+
+  // Rows: 3 drones x (1 + 3 s x 20 Hz) records, plus the header.
+  const auto lines = std::count(traj.begin(), traj.end(), '\n');
+  EXPECT_EQ(lines, 1 + 3 * 61);
+
+  const auto j = nlohmann::json::parse(read_file(dir / "summary.json"));
+  for (const char* key : {"world", "seed", "complete", "sim_time", "wall_time", "steps",
+                          "real_time_factor", "trajectory_sha256", "collisions",
+                          "obstacle_energy", "drones"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["world"], "small");
+  EXPECT_EQ(j["complete"], true);
+  EXPECT_EQ(j["steps"], 720);
+  EXPECT_EQ(j["drones"].size(), 3u);
+  for (const char* key : {"drone_obstacle", "drone_drone", "drone_arena", "obstacle_obstacle",
+                          "obstacle_arena"})
+    EXPECT_TRUE(j["collisions"].contains(key)) << key;
+  for (const char* key : {"id", "community", "reached", "time_to_goal", "path_length",
+                          "min_separation", "min_clearance", "collisions"})
+    EXPECT_TRUE(j["drones"][0].contains(key)) << key;
+  EXPECT_EQ(j["trajectory_sha256"].get<std::string>().size(), 64u);
+}
+
+TEST(RunWorld, SameWorldAndSeedGiveIdenticalTrajectories) {
+  auto spec = test::load_test_world(kSmallWorld);
+  ASSERT_TRUE(spec);
+  RunOptions a, b;
+  a.out_dir = fresh_dir("det_a").string();
+  b.out_dir = fresh_dir("det_b").string();
+  const RunResult ra = run_world(*spec, a), rb = run_world(*spec, b);
+  EXPECT_EQ(ra.trajectory_sha256, rb.trajectory_sha256);
+  EXPECT_EQ(read_file(fs::path(a.out_dir) / "obstacles.csv"),
+            read_file(fs::path(b.out_dir) / "obstacles.csv"));
+}
+
+TEST(RunWorld, InterruptedRunKeepsRowsAndSaysIncomplete) {
+  auto spec = test::load_test_world(kSmallWorld);
+  ASSERT_TRUE(spec);
+  // Stop from an observer after 1 s of simulated time, as a signal handler would.
+  std::atomic<bool> stop{false};
+  struct Stopper : SimObserver {
+    std::atomic<bool>* stop;
+    void on_step(const WorldSpec&, const SimState& s) override {
+      if (s.t >= 1.0) stop->store(true);
+    }
+  } stopper;
+  stopper.stop = &stop;
+  RunOptions options;
+  options.out_dir = fresh_dir("interrupted").string();
+  options.stop = &stop;
+  options.observers = {&stopper};
+  const RunResult r = run_world(*spec, options);
+  EXPECT_EQ(r.outcome, RunOutcome::Interrupted);
+  const auto j = nlohmann::json::parse(read_file(fs::path(options.out_dir) / "summary.json"));
+  EXPECT_EQ(j["complete"], false);
+  EXPECT_NEAR(j["sim_time"].get<double>(), 1.0, 1.0 / 240 + 1e-9);
+  const std::string traj = read_file(fs::path(options.out_dir) / "trajectory.csv");
+  EXPECT_EQ(std::count(traj.begin(), traj.end(), '\n'), 1 + 3 * 21);
+}
+
+TEST(Simulation, NonFiniteStateStopsTheRunNamingTheBodyAndTick) {
+  auto loaded = test::load_test_world(kSmallWorld);
+  ASSERT_TRUE(loaded);
+  WorldSpec spec = *loaded;
+  spec.obstacles[1].v_WO_W.x() = std::numeric_limits<double>::quiet_NaN();
+  Simulation sim(spec);
+  EXPECT_EQ(sim.step(), StepStatus::Diverged);
+  EXPECT_NE(sim.failure().find("obstacle 1"), std::string::npos) << sim.failure();
+  EXPECT_NE(sim.failure().find("tick 1"), std::string::npos) << sim.failure();
+}
+
+TEST(Simulation, ContactEventsAreReportedOnceWhenTheyStart) {
+  auto spec = test::load_test_world(R"(
+duration: 3
+arena: {size: [10, 4, 4]}
+obstacles:
+  - {shape: sphere, radius: 0.5, position: [3, 2, 2], velocity: [1, 0, 0]}
+  - {shape: sphere, radius: 0.5, position: [7, 2, 2], velocity: [-1, 0, 0]}
+)");
+  ASSERT_TRUE(spec);
+  Simulation sim(*spec);
+  int obstacle_obstacle = 0;
+  double t_contact = -1;
+  while (sim.step() == StepStatus::Running) {
+    for (const ContactEvent& e : sim.state().new_contacts) {
+      if (e.kind == ContactKind::ObstacleObstacle) {
+        ++obstacle_obstacle;
+        t_contact = sim.state().t;
+        EXPECT_EQ(e.a, 0);
+        EXPECT_EQ(e.b, 1);
+      }
+    }
+  }
+  EXPECT_EQ(obstacle_obstacle, 1);
+  EXPECT_NEAR(t_contact, 1.5, 2.0 / 240);  // gap of 3 m closing at 2 m/s
+}
+
+}  // namespace
+}  // namespace cmasim
