@@ -34,6 +34,8 @@ CmaPlanner::CmaPlanner(const PlannerConfig& config, int member_count) : config_(
   members_.resize(static_cast<std::size_t>(std::max(0, member_count)));
   for (Member& m : members_) m.stall.configure(config_.stall_window, config_.stall_progress);
   sorted_members_.reserve(members_.size());
+  slot_agent_.reserve(members_.size());
+  goal_.reserve(members_.size());
   const int k = std::clamp(config_.bezier_order, 0, kMaxBezierOrder);
   config_.bezier_order = k;
   if (k >= 2)
@@ -125,7 +127,7 @@ void CmaPlanner::prepare(const Snapshot& s, const CommunityTask& task) {
 Vec3 CmaPlanner::separation_sum(int agent, const Vec3& x, const Vec3& right, const Vec3& ahead,
                                 Eval* eval) const {
   Vec3 sum = Vec3::Zero();
-  const double r_a = snap_->agents[agent].radius;
+  const double r_a = snap_.agents[agent].radius;
   const bool real = config_.real_bodies;
   const double allowance = config_.allowance;
   const Vec3 reach = Vec3::Constant(sep_reach_);
@@ -133,7 +135,7 @@ Vec3 CmaPlanner::separation_sum(int agent, const Vec3& x, const Vec3& right, con
     if (j == agent) return;
     Vec3 d = x - p_[j];
     const double dist = d.norm();
-    const double gap = real ? dist - r_a - snap_->agents[j].radius : dist;
+    const double gap = real ? dist - r_a - snap_.agents[j].radius : dist;
     if (!(gap < allowance)) return;
     if (eval && dist > 0.0 && gap < 0.5 * allowance) eval->add_guard(-d / dist, Vec3::Zero());
     if (config_.tie_break && dist > 0.0) {
@@ -150,10 +152,10 @@ Vec3 CmaPlanner::obstacle_sum(int agent, const Vec3& x, const Vec3& goal, const 
   Vec3 sum = Vec3::Zero();
   const bool planar = config_.planar;
   const bool real = config_.real_bodies;
-  const double r_a = real ? snap_->agents[agent].radius : 0.0;
+  const double r_a = real ? snap_.agents[agent].radius : 0.0;
   const double gain = config_.motion_gain / config_.vmax;
   obstacle_hash_.for_each_at(x, [&](int j) {
-    const ObstacleState& o = snap_->obstacles[j];
+    const ObstacleState& o = snap_.obstacles[j];
     double a = obs_amp_[j];
     if (config_.motion_mode == MotionMode::Closing) {
       const Vec3 u = unit_or_zero(x - obs_c_[j]);
@@ -255,7 +257,7 @@ Vec3 CmaPlanner::apply_braking(int agent, const Vec3& x, const Vec3& v_plan, con
                                bool* braked) const {
   *braked = false;
   if (eval.threat_count == 0) return v_plan;
-  const double r_a = snap_->agents[agent].radius;
+  const double r_a = snap_.agents[agent].radius;
   const double horizon = config_.braking_horizon;
   // Smallest margin (miss distance - safe distance) over the moving threats if we fly at vc.
   auto margin = [&](const Vec3& vc) {
@@ -267,7 +269,7 @@ Vec3 CmaPlanner::apply_braking(int agent, const Vec3& x, const Vec3& v_plan, con
       const double ww = w.squaredNorm();
       const double tau = ww > kTiny ? std::clamp(-d.dot(w) / ww, 0.0, horizon) : 0.0;
       const double miss = (d + tau * w).norm();
-      const double safe = snap_->obstacles[j].bounding_radius + r_a + 0.5 * config_.allowance;
+      const double safe = snap_.obstacles[j].bounding_radius + r_a + 0.5 * config_.allowance;
       worst = std::min(worst, miss - safe);
     }
     return worst;
@@ -306,7 +308,7 @@ Vec3 CmaPlanner::apply_braking(int agent, const Vec3& x, const Vec3& v_plan, con
 
 Vec3 CmaPlanner::escape_velocity(Member& m, int agent, const Vec3& x, const Vec3& goal, double t) {
   const bool planar = config_.planar;
-  const double r_a = snap_->agents[agent].radius;
+  const double r_a = snap_.agents[agent].radius;
   const Vec3 g = unit_or_zero(goal - x);
   // The nearest obstacle surface among those whose fields reach here, else the one followed.
   Eval e;
@@ -314,24 +316,24 @@ Vec3 CmaPlanner::escape_velocity(Member& m, int agent, const Vec3& x, const Vec3
   double d_near = std::numeric_limits<double>::infinity();
   const double shell = r_a + 0.5 * config_.allowance;
   obstacle_hash_.for_each_at(x, [&](int j) {
-    const double d = distance_to_shape(snap_->obstacles[j], x, 1.0, planar);
+    const double d = distance_to_shape(snap_.obstacles[j], x, 1.0, planar);
     if (d < d_near && d < 2.0 * (config_.allowance + r_a)) {
       d_near = d;
       nearest = j;
     }
     if (d < shell) {  // hard safety shell while following
       const Vec3 n = unit_or_zero(
-          flatten(closest_point_on_shape(snap_->obstacles[j], x, 1.0, planar), planar) - x);
+          flatten(closest_point_on_shape(snap_.obstacles[j], x, 1.0, planar), planar) - x);
       e.add_guard(n, obs_v_[j]);
     }
   });
   if (nearest >= 0) m.wall = nearest;
   Vec3 dir;
   Vec3 n = Vec3::Zero();
-  if (m.wall < 0 || static_cast<std::size_t>(m.wall) >= snap_->obstacles.size()) {
+  if (m.wall < 0 || static_cast<std::size_t>(m.wall) >= snap_.obstacles.size()) {
     dir = unit_or_zero(g + m.side * right_of(g));  // a stall among vehicles: step aside
   } else {
-    const ObstacleState& o = snap_->obstacles[m.wall];
+    const ObstacleState& o = snap_.obstacles[m.wall];
     Vec3 away = x - flatten(closest_point_on_shape(o, x, 1.0, planar), planar);
     away.z() = 0.0;  // follow in the horizontal plane
     if (away.squaredNorm() < kTiny) away = Vec3(x - obs_c_[m.wall]).cwiseProduct(Vec3(1, 1, 0));
@@ -371,7 +373,7 @@ void CmaPlanner::plan(const Snapshot& snapshot, const CommunityTask& task, doubl
     members_.resize(count);  // more members than announced: grows once
     for (Member& m : members_) m.stall.configure(config_.stall_window, config_.stall_progress);
   }
-  snap_ = &snapshot;
+  snap_ = snapshot;
   dt_ = dt > 0.0 && std::isfinite(dt) ? dt : 1.0 / config_.rate;
   prepare(snapshot, task);
   const bool planar = config_.planar;

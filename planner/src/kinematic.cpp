@@ -20,6 +20,7 @@ struct Simulator::Impl {
   std::vector<PlanStatus> statuses;
   std::vector<bool> frozen;
   std::vector<Vec3> positions;  // for the contact hash
+  std::vector<char> touching;   // per agent, this tick
   SpatialHash hash;
   Result result;
   double t = 0.0;
@@ -78,7 +79,7 @@ Simulator::~Simulator() = default;
 void Simulator::Impl::check_contacts() {
   const std::size_t n = agents.size();
   const bool planar = sc.planar;
-  std::vector<char> touching(n, 0);
+  touching.assign(n, 0);
   double r_max = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     positions[i] = flatten(agents[i].p_W, planar);

@@ -21,8 +21,8 @@ TEST(PlannerConfig, ParamTableKeysAreUniqueAndSetGetRoundTrips) {
   PlannerConfig c;
   for (const ParamDesc& p : planner_params()) {
     EXPECT_TRUE(keys.insert(p.key).second) << p.key;
-    const double v = p.kind == ParamKind::Number ? (p.min + std::min(p.max, p.min + 2.0)) / 2 + 0.25
-                                                 : p.min;
+    const double v =
+        p.kind == ParamKind::Number ? (p.min + std::min(p.max, p.min + 2.0)) / 2 + 0.25 : p.min;
     p.set(c, v);
     EXPECT_EQ(p.get(c), v) << p.key;
   }
@@ -30,7 +30,8 @@ TEST(PlannerConfig, ParamTableKeysAreUniqueAndSetGetRoundTrips) {
 
 TEST(PlannerConfig, DefaultsValidateAndOutOfRangeIsReported) {
   for (std::string_view name : planner_type_names()) {
-    EXPECT_TRUE(validate_planner_config(default_planner_config(*planner_type_from_string(name))).empty());
+    EXPECT_TRUE(
+        validate_planner_config(default_planner_config(*planner_type_from_string(name))).empty());
   }
   PlannerConfig c = default_planner_config(PlannerType::Cma);
   c.vmax = -1;
@@ -43,7 +44,11 @@ TEST(PlannerConfig, DefaultsValidateAndOutOfRangeIsReported) {
 
 TEST(PlannerConfig, PaperTypeSwitchesEveryExtensionOff) {
   const PlannerConfig c = default_planner_config(PlannerType::CmaPaper);
-  EXPECT_FALSE(c.real_bodies || c.arrival || c.braking || c.stall_escape);
+  EXPECT_FALSE(c.real_bodies || c.arrival || c.braking || c.stall_escape || c.surface_guard ||
+               c.tie_break || c.goal_priority || c.goal_clearance || c.planar);
+  const PlannerConfig d = default_planner_config(PlannerType::Cma);
+  EXPECT_TRUE(d.real_bodies && d.arrival && d.braking && d.stall_escape && d.surface_guard &&
+              d.tie_break && d.goal_priority && d.goal_clearance);
   EXPECT_EQ(c.motion_mode, MotionMode::Paper);
 }
 

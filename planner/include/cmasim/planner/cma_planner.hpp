@@ -135,7 +135,7 @@ class CmaPlanner final : public Planner {
   double bern_[kMaxBezierOrder + 1][kMaxBezierOrder + 1] = {};  // [m][i] at t = m/k
 
   // Per tick, from the snapshot (sized once, reused).
-  const Snapshot* snap_ = nullptr;
+  Snapshot snap_;  // spans into the caller's storage, valid during plan()
   double dt_ = 0.0;
   std::vector<Vec3> p_;  // agent positions (flattened when planar)
   std::vector<Vec3> v_;  // agent velocities

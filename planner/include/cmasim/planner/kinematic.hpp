@@ -46,10 +46,12 @@ struct AgentResult {
   int stall_ticks = 0;         // ticks whose status was Stalled or Escaping
   int braking_ticks = 0;       // ticks whose status was Braking
   int contact_ticks = 0;       // ticks in contact with an obstacle or another agent
-  double min_clearance = 0.0;  // smallest surface distance to any obstacle or agent [m]
-  double max_speed = 0.0;      // largest setpoint speed seen [m/s]
-  int outside_ticks = 0;       // ticks with the body not fully inside the arena
-  std::vector<Vec3> path_W;    // positions per tick, start included (if record_paths)
+  // Smallest surface distance to any obstacle or agent [m]; negative while touching (bottoms out
+  // at -radius when the centre is inside an obstacle).
+  double min_clearance = 0.0;
+  double max_speed = 0.0;    // largest setpoint speed seen [m/s]
+  int outside_ticks = 0;     // ticks with the body not fully inside the arena
+  std::vector<Vec3> path_W;  // positions per tick, start included (if record_paths)
 };
 
 struct Result {

@@ -1,0 +1,120 @@
+// One planner tick for a community of N drones among moving obstacles, reported per drone.
+// The drones fill an arena of about 2 m^3 per drone at random (seeded) positions, so each has a
+// handful of neighbours within the allowance; 1 obstacle per 50 drones (at least 20) moves at
+// 0.3..1 m/s. Every iteration is one tick; the snapshot advances kinematically between ticks
+// (outside the timing) so that Bezier curves and stall windows behave as in a run.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "cmasim/planner/astar_intervals_planner.hpp"
+#include "cmasim/planner/cma_planner.hpp"
+
+namespace {
+
+using namespace cmasim::planner;
+
+struct Rng {  // splitmix64: explicit, portable
+  std::uint64_t s;
+  double uniform() {
+    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+};
+
+struct World {
+  std::vector<AgentState> agents;
+  std::vector<ObstacleState> obstacles;
+  std::vector<int> members;
+  std::vector<Vec3> goals;
+  ArenaBounds arena;
+};
+
+World make_world(int n, bool planar) {
+  World w;
+  Rng rng{42};
+  const double height = planar ? 1.0 : 10.0;
+  const double side = std::sqrt(2.0 * n / height);
+  w.arena = ArenaBounds{Vec3::Zero(), Vec3(side, side, height)};
+  for (int i = 0; i < n; ++i) {
+    AgentState a;
+    a.p_W = Vec3(rng.uniform(0, side), rng.uniform(0, side), planar ? 0.5 : rng.uniform(0, height));
+    a.v_W = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), 0) * 0.5;
+    a.radius = 0.06;
+    w.agents.push_back(a);
+    w.members.push_back(i);
+    w.goals.push_back(Vec3(side, side, 0.5 * height) - 0.1 * a.p_W);
+  }
+  const int m = std::max(20, n / 50);
+  for (int j = 0; j < m; ++j) {
+    ObstacleState o;
+    const double r = rng.uniform(0.3, 0.7);
+    o.p_W = Vec3(rng.uniform(0, side), rng.uniform(0, side), planar ? 0.5 : rng.uniform(0, height));
+    const double speed = rng.uniform(0.3, 1.0), heading = rng.uniform(0, 6.283185307179586);
+    o.v_W = speed * Vec3(std::cos(heading), std::sin(heading), 0);
+    o.half_extents_O = Vec3::Constant(r);
+    o.bounding_radius = r;
+    w.obstacles.push_back(o);
+  }
+  return w;
+}
+
+void run(benchmark::State& state, PlannerConfig config) {
+  const int n = static_cast<int>(state.range(0));
+  World w = make_world(n, config.planar);
+  const double dt = 1.0 / config.rate;
+  auto planner = make_planner(config, n);
+  std::vector<PlanOutput> out(n);
+  double t = 0.0;
+  for (auto _ : state) {
+    const Snapshot snap{t, w.agents, w.obstacles, w.arena};
+    planner->plan(snap, CommunityTask{w.members, w.goals, 0.25}, dt, out);
+    benchmark::DoNotOptimize(out.data());
+    state.PauseTiming();
+    for (int i = 0; i < n; ++i) {
+      w.agents[i].v_W = out[i].v_setpoint_W;
+      w.agents[i].p_W += out[i].v_setpoint_W * dt;
+    }
+    for (ObstacleState& o : w.obstacles) o.p_W += o.v_W * dt;
+    t += dt;
+    state.ResumeTiming();
+  }
+  state.counters["per_drone"] =
+      benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
+                                                     benchmark::Counter::kInvert);
+}
+
+void BM_Cma(benchmark::State& state) {
+  run(state, default_planner_config(PlannerType::Cma));
+}
+void BM_CmaPaper(benchmark::State& state) {
+  run(state, default_planner_config(PlannerType::CmaPaper));
+}
+void BM_CmaPlanar(benchmark::State& state) {
+  PlannerConfig c = default_planner_config(PlannerType::Cma);
+  c.planar = true;
+  run(state, c);
+}
+void BM_CmaNoBezier(benchmark::State& state) {
+  PlannerConfig c = default_planner_config(PlannerType::Cma);
+  c.bezier_order = 0;
+  run(state, c);
+}
+void BM_AStarIntervals(benchmark::State& state) {
+  PlannerConfig c = default_planner_config(PlannerType::AStarIntervals);
+  c.cell = 0.5;
+  run(state, c);
+}
+
+BENCHMARK(BM_Cma)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CmaPaper)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CmaPlanar)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CmaNoBezier)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AStarIntervals)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
+
+}  // namespace

@@ -1,0 +1,219 @@
+// Bezier smoothing, order independence, determinism and statuses of the CMA planner.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "cmasim/planner/bezier.hpp"
+#include "cmasim/planner/kinematic.hpp"
+#include "scenarios.hpp"
+#include "test_util.hpp"
+
+namespace cmasim::planner {
+namespace {
+
+using testing::agent_at;
+using testing::bare_paper;
+using testing::sphere_at;
+using testing::Tick;
+
+TEST(Bezier, CubicMatchesTheBernsteinFormula) {
+  const std::vector<Vec3> P = {Vec3(0, 0, 0), Vec3(1, 2, 0), Vec3(3, 3, 1), Vec3(4, 0, 2)};
+  for (double t : {0.0, 0.1, 1.0 / 3, 0.5, 2.0 / 3, 0.9, 1.0}) {
+    const double u = 1 - t;
+    const Vec3 want =
+        u * u * u * P[0] + 3 * u * u * t * P[1] + 3 * u * t * t * P[2] + t * t * t * P[3];
+    EXPECT_NEAR((bezier_point(P, t) - want).norm(), 0.0, 1e-12) << t;
+  }
+  EXPECT_EQ(binomial(8, 4), 70.0);
+  EXPECT_EQ(bezier_point(P, 0.0), P[0]);  // end points are interpolated exactly
+  EXPECT_NEAR((bezier_point(P, 1.0) - P[3]).norm(), 0.0, 1e-15);
+}
+
+TEST(CmaBezier, StraightRunFliesAtVmaxAlongTheLine) {
+  // Equally spaced collinear control points: the curve is the line at uniform speed.
+  Tick k;
+  k.agents = {agent_at({0, 0, 0})};
+  k.members = {0};
+  k.goals = {Vec3(10, 0, 0)};
+  PlannerConfig c = bare_paper();
+  c.bezier_order = 3;
+  CmaPlanner p(c, 1);
+  for (int tick = 0; tick < 7; ++tick) {
+    const auto out = k.run(p);
+    EXPECT_NEAR((out[0].v_setpoint_W - Vec3(1, 0, 0)).norm(), 0.0, 1e-12) << tick;
+    k.agents[0].p_W += out[0].v_setpoint_W / 48.0;
+    k.agents[0].v_W = out[0].v_setpoint_W;
+  }
+}
+
+TEST(CmaBezier, SetpointIsTheChordToTheNextCurvePointOfThePredictedSteps) {
+  // Inside a sphere's field the rule turns; predict the three steps by hand (paper rule:
+  // v = vmax unit(unit(g - p) + unit(p - c)) while p is inside the region, else vmax unit(g - p)).
+  const double dt = 0.1;
+  const Vec3 c_obs(1, 0.3, 0), goal(10, 0, 0);
+  auto in = [&](const Vec3& p) { return (p - c_obs).norm() <= 1.0; };
+  Vec3 P[4] = {Vec3(0.2, 0, 0)};
+  for (int i = 1; i <= 3; ++i) {
+    Vec3 s = (goal - P[i - 1]).normalized();
+    if (in(P[i - 1])) s += (P[i - 1] - c_obs).normalized();
+    P[i] = P[i - 1] + dt * s.normalized();
+  }
+  Tick k;
+  k.agents = {agent_at(P[0])};
+  k.members = {0};
+  k.goals = {goal};
+  k.obstacles = {sphere_at(c_obs, 0.5)};
+  PlannerConfig c = bare_paper();
+  c.bezier_order = 3;
+  CmaPlanner p(c, 1);
+  Vec3 x = P[0];
+  for (int m = 1; m <= 3; ++m) {
+    const double t = m / 3.0, u = 1 - t;
+    const Vec3 B =
+        u * u * u * P[0] + 3 * u * u * t * P[1] + 3 * u * t * t * P[2] + t * t * t * P[3];
+    const auto out = k.run(p, dt);
+    EXPECT_NEAR((out[0].v_setpoint_W - (B - x) / dt).norm(), 0.0, 1e-9) << m;
+    x += out[0].v_setpoint_W * dt;
+    k.agents[0].p_W = x;
+    k.agents[0].v_W = out[0].v_setpoint_W;
+    k.t += dt;
+  }
+  EXPECT_NEAR((x - P[3]).norm(), 0.0, 1e-9);  // the last point of the curve is reached
+}
+
+// A busy scene: 7 vehicles of two communities around two obstacles, one moving.
+Tick busy_scene() {
+  Tick k;
+  k.agents = {agent_at({1, 1, 1}, {0.2, 0, 0}, 0, 0.06),
+              agent_at({1.3, 1.2, 1}, {0, 0.1, 0}, 0, 0.06),
+              agent_at({1.1, 1.5, 1.2}, Vec3::Zero(), 0, 0.06),
+              agent_at({1.6, 0.9, 0.9}, {0.1, 0.1, 0}, 0, 0.06),
+              agent_at({2.2, 1.1, 1}, {-0.3, 0, 0}, 1, 0.06),
+              agent_at({2.4, 1.4, 1}, Vec3::Zero(), 1, 0.06),
+              agent_at({1.9, 1.3, 1.1}, {0, 0, 0.1}, 0, 0.06)};
+  k.obstacles = {sphere_at({2.0, 2.0, 1}, 0.4, {0, -0.5, 0}), sphere_at({1.5, 0.2, 1}, 0.3)};
+  k.members = {0, 1, 2, 3, 6};
+  k.goals = {Vec3(5, 5, 1), Vec3(5, 5.5, 1), Vec3(5.5, 5, 1), Vec3(5.5, 5.5, 1), Vec3(6, 6, 1)};
+  return k;
+}
+
+TEST(Cma, PermutingMembersPermutesTheOutputsExactly) {
+  const PlannerConfig c = default_planner_config(PlannerType::Cma);
+  Tick a = busy_scene();
+  Tick b = a;
+  const std::vector<int> perm = {3, 0, 4, 2, 1};  // b's slot s is a's slot perm[s]
+  for (std::size_t s = 0; s < perm.size(); ++s) {
+    b.members[s] = a.members[perm[s]];
+    b.goals[s] = a.goals[perm[s]];
+  }
+  CmaPlanner pa(c, 5), pb(c, 5);
+  for (int tick = 0; tick < 10; ++tick) {
+    const auto oa = a.run(pa), ob = b.run(pb);
+    for (std::size_t s = 0; s < perm.size(); ++s) {
+      EXPECT_EQ(ob[s].v_setpoint_W, oa[perm[s]].v_setpoint_W) << tick << " " << s;
+      EXPECT_EQ(ob[s].status, oa[perm[s]].status);
+    }
+    for (std::size_t s = 0; s < perm.size(); ++s) {  // move both worlds identically
+      a.agents[a.members[s]].p_W += oa[s].v_setpoint_W / 48.0;
+      a.agents[a.members[s]].v_W = oa[s].v_setpoint_W;
+    }
+    b.agents = a.agents;
+    a.t += 1.0 / 48;
+    b.t = a.t;
+  }
+}
+
+TEST(Cma, RunsAreBitIdentical) {
+  const auto run = [] {
+    return kinematic::run(scenarios::swap_sides(default_planner_config(PlannerType::Cma)));
+  };
+  const kinematic::Result r1 = run(), r2 = run();
+  ASSERT_EQ(r1.agents.size(), r2.agents.size());
+  for (std::size_t i = 0; i < r1.agents.size(); ++i) {
+    ASSERT_EQ(r1.agents[i].path_W.size(), r2.agents[i].path_W.size());
+    for (std::size_t k = 0; k < r1.agents[i].path_W.size(); ++k)
+      ASSERT_EQ(r1.agents[i].path_W[k], r2.agents[i].path_W[k]);
+  }
+}
+
+TEST(Cma, SetpointsAreFiniteAndWithinVmaxForEveryType) {
+  for (PlannerType type : {PlannerType::Cma, PlannerType::CmaPaper}) {
+    PlannerConfig c = default_planner_config(type);
+    c.vmax = 0.8;
+    Tick k = busy_scene();
+    CmaPlanner p(c, 5);
+    for (int tick = 0; tick < 100; ++tick) {
+      const auto out = k.run(p);
+      for (std::size_t s = 0; s < out.size(); ++s) {
+        ASSERT_TRUE(out[s].v_setpoint_W.allFinite());
+        ASSERT_LE(out[s].v_setpoint_W.norm(), 0.8 + 1e-12);
+        k.agents[k.members[s]].p_W += out[s].v_setpoint_W / 48.0;
+        k.agents[k.members[s]].v_W = out[s].v_setpoint_W;
+      }
+      k.t += 1.0 / 48;
+    }
+  }
+}
+
+TEST(Cma, BadInputIsHeldNotCrashed) {
+  Tick k;
+  k.agents = {agent_at({0, 0, 0}), agent_at({std::nan(""), 0, 0})};
+  k.members = {0, 1, 7};  // 7 is out of range
+  k.goals = {Vec3(1, 0, 0), Vec3(2, 0, 0), Vec3(3, 0, 0)};
+  CmaPlanner p(default_planner_config(PlannerType::Cma), 3);
+  const auto out = k.run(p);
+  EXPECT_TRUE(out[0].v_setpoint_W.allFinite());
+  EXPECT_GT(out[0].v_setpoint_W.norm(), 0.0);
+  EXPECT_EQ(out[1].v_setpoint_W, Vec3::Zero());
+  EXPECT_EQ(out[2].status, PlanStatus::Stalled);
+}
+
+TEST(Cma, ArrivedStatusInsideTheTolerance) {
+  Tick k;
+  k.agents = {agent_at({0, 0, 0})};
+  k.members = {0};
+  k.goals = {Vec3(0.2, 0, 0)};
+  CmaPlanner p(default_planner_config(PlannerType::Cma), 1);
+  EXPECT_EQ(k.run(p)[0].status, PlanStatus::Arrived);
+}
+
+// Closest approach within `horizon` of a sphere at c moving at v_o to a vehicle at x flying at v.
+double miss_distance(const Vec3& x, const Vec3& v, const Vec3& c, const Vec3& v_o, double horizon) {
+  const Vec3 d = c - x, w = v_o - v;
+  const double tau = std::clamp(-d.dot(w) / w.squaredNorm(), 0.0, horizon);
+  return (d + tau * w).norm();
+}
+
+TEST(Cma, AFastCrosserOnACollisionCourseIsAvoided) {
+  // A sphere (r 0.5) 3 m to the side, 1.2 m ahead, coming at 3 m/s. Safe miss distance:
+  // r + vehicle radius + allowance/2 = 0.81 m.
+  Tick k;
+  k.agents = {agent_at({0, 0, 0}, {1, 0, 0}, 0, 0.06)};
+  k.members = {0};
+  k.goals = {Vec3(10, 0, 0)};
+  k.obstacles = {sphere_at({1.2, 3.0, 0}, 0.5, {0, -3, 0})};
+  const Vec3 c = k.obstacles[0].p_W, v_o = k.obstacles[0].v_W;
+  PlannerConfig plain = default_planner_config(PlannerType::Cma);
+  plain.bezier_order = 0;
+  plain.interpolation = 0;
+  plain.braking = false;
+  plain.surface_guard = false;
+  CmaPlanner p0(plain, 1);
+  // The rule alone bends away but still passes 0.41 m from the centre.
+  EXPECT_LT(miss_distance(k.agents[0].p_W, k.run(p0)[0].v_setpoint_W, c, v_o, 2.0), 0.81);
+
+  PlannerConfig braking = plain;
+  braking.braking = true;
+  CmaPlanner p1(braking, 1);
+  const auto out = k.run(p1);
+  EXPECT_EQ(out[0].status, PlanStatus::Braking);
+  EXPECT_GE(miss_distance(k.agents[0].p_W, out[0].v_setpoint_W, c, v_o, 2.0), 0.81);
+
+  PlannerConfig guard = plain;
+  guard.surface_guard = true;  // fleeing at least as fast as it closes in also clears it
+  CmaPlanner p2(guard, 1);
+  EXPECT_GE(miss_distance(k.agents[0].p_W, k.run(p2)[0].v_setpoint_W, c, v_o, 2.0), 0.81);
+}
+
+}  // namespace
+}  // namespace cmasim::planner
