@@ -1,0 +1,45 @@
+#pragma once
+// The top-down paths plot (like the seed paper's 2D figures): every drone's path in its
+// community's colour, start (circle) and goal (cross) markers, the obstacles' footprints at
+// their start positions, the arena outline and axes in metres. Drawn directly into a raster
+// (no GL): x_W to the right, y_W up.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "cmasim/engine/observer.hpp"
+#include "cmasim/render/image.hpp"
+
+namespace cmasim::render {
+
+// Records drone positions every `interval_s` of simulated time. Memory is bounded: when a
+// drone's buffer holds `max_points_per_drone` points, every other point is dropped and the
+// interval doubles, so the whole path is kept at a coarser resolution.
+class PathRecorder : public SimObserver {
+ public:
+  explicit PathRecorder(double interval_s = 0.05, int max_points_per_drone = 4096);
+
+  void on_start(const WorldSpec& spec, const SimState& state) override;
+  void on_step(const WorldSpec& spec, const SimState& state) override;
+  void on_finish(const WorldSpec& spec, const SimState& state, bool complete) override;
+
+  int drones() const { return static_cast<int>(paths_.size()); }
+  const std::vector<Vec3>& path(int d) const { return paths_[static_cast<std::size_t>(d)]; }
+  double interval_s() const { return interval_s_; }
+
+ private:
+  void sample(const SimState& state);
+  double interval_s_;
+  int max_points_;
+  double next_t_ = 0.0;
+  std::vector<std::vector<Vec3>> paths_;
+};
+
+// Draws the plot; width/height in pixels (the arena is fitted inside the axes, 1:1 aspect).
+RgbaImage draw_paths_plot(const WorldSpec& spec, const PathRecorder& paths, int width = 1000,
+                          int height = 800);
+// draw_paths_plot + write_png. Throws RenderError.
+void write_paths_plot(const std::string& path, const WorldSpec& spec, const PathRecorder& paths,
+                      int width = 1000, int height = 800);
+
+}  // namespace cmasim::render

@@ -1,0 +1,21 @@
+#pragma once
+// PNG files through libpng. Writing is atomic: a temporary file next to the target, renamed
+// over it when complete, so a reader never sees half a frame.
+#include <cstdint>
+#include <string>
+
+#include "cmasim/render/image.hpp"
+
+namespace cmasim::render {
+
+// Writes 8-bit RGBA, rows top-down. zlib_level 1 trades size for speed (~3x faster than 6).
+// Throws RenderError.
+void write_png(const std::string& path, int width, int height, const std::uint8_t* rgba,
+               int zlib_level = 1);
+inline void write_png(const std::string& path, const RgbaImage& image, int zlib_level = 1) {
+  write_png(path, image.width, image.height, image.rgba.data(), zlib_level);
+}
+// Reads any PNG as 8-bit RGBA. Throws RenderError.
+RgbaImage read_png(const std::string& path);
+
+}  // namespace cmasim::render

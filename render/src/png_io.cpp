@@ -1,0 +1,124 @@
+// PNG through libpng's simplified API-free core: explicit setjmp error handling, no C++ objects
+// with destructors between setjmp and a possible longjmp.
+#include "cmasim/render/png_io.hpp"
+
+#include <png.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+#include "cmasim/render/render_error.hpp"
+
+namespace cmasim::render {
+namespace {
+
+// Returns nullptr on success, else libpng's message (static storage of the png struct).
+const char* write_rows(FILE* fp, int width, int height, const std::uint8_t* rgba, int level,
+                       png_bytep* rows) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  if (png == nullptr) return "out of memory";
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr) {
+    png_destroy_write_struct(&png, nullptr);
+    return "out of memory";
+  }
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return "libpng write error";
+  }
+  png_init_io(png, fp);
+  png_set_compression_level(png, level);
+  png_set_filter(png, 0, PNG_FILTER_SUB);  // cheap filter: most of the gain at level 1
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
+               PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  for (int y = 0; y < height; ++y) {
+    rows[y] = const_cast<png_bytep>(rgba + static_cast<std::size_t>(y) * width * 4);
+  }
+  png_write_info(png, info);
+  png_write_image(png, rows);
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return nullptr;
+}
+
+const char* read_rows(FILE* fp, RgbaImage* out) {
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  if (png == nullptr) return "out of memory";
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr) {
+    png_destroy_read_struct(&png, nullptr, nullptr);
+    return "out of memory";
+  }
+  // `rows` is raw memory so that a longjmp skips no destructor.
+  png_bytep* rows = nullptr;
+  if (setjmp(png_jmpbuf(png))) {
+    std::free(rows);
+    png_destroy_read_struct(&png, &info, nullptr);
+    return "not a valid PNG file";
+  }
+  png_init_io(png, fp);
+  png_read_info(png, info);
+  const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
+  if (w == 0 || h == 0 || w > 16384 || h > 16384) png_error(png, "bad size");
+  png_set_expand(png);
+  png_set_strip_16(png);
+  png_set_gray_to_rgb(png);
+  png_set_add_alpha(png, 0xff, PNG_FILLER_AFTER);
+  png_read_update_info(png, info);
+  if (png_get_rowbytes(png, info) != static_cast<std::size_t>(w) * 4) png_error(png, "format");
+  out->resize(static_cast<int>(w), static_cast<int>(h));
+  rows = static_cast<png_bytep*>(std::malloc(sizeof(png_bytep) * h));
+  if (rows == nullptr) png_error(png, "out of memory");
+  for (png_uint_32 y = 0; y < h; ++y)
+    rows[y] = out->rgba.data() + static_cast<std::size_t>(y) * w * 4;
+  png_read_image(png, rows);
+  png_read_end(png, nullptr);
+  std::free(rows);
+  png_destroy_read_struct(&png, &info, nullptr);
+  return nullptr;
+}
+
+}  // namespace
+
+void write_png(const std::string& path, int width, int height, const std::uint8_t* rgba,
+               int zlib_level) {
+  if (width <= 0 || height <= 0 || rgba == nullptr) {
+    throw RenderError("cannot write " + path + ": empty image");
+  }
+  const std::string tmp = path + ".tmp";
+  FILE* fp = std::fopen(tmp.c_str(), "wb");
+  if (fp == nullptr) {
+    throw RenderError("cannot write " + path + ": " + std::strerror(errno));
+  }
+  std::vector<png_bytep> rows(static_cast<std::size_t>(height));
+  const char* err = write_rows(fp, width, height, rgba, zlib_level, rows.data());
+  const bool flushed = std::fflush(fp) == 0;
+  const int saved_errno = errno;
+  const bool closed = std::fclose(fp) == 0;
+  if (err != nullptr || !flushed || !closed) {
+    std::remove(tmp.c_str());
+    throw RenderError("cannot write " + path + ": " +
+                      (err != nullptr ? err : std::strerror(saved_errno)));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    std::remove(tmp.c_str());
+    throw RenderError("cannot write " + path + ": " + std::strerror(e));
+  }
+}
+
+RgbaImage read_png(const std::string& path) {
+  FILE* fp = std::fopen(path.c_str(), "rb");
+  if (fp == nullptr) throw RenderError("cannot read " + path + ": " + std::strerror(errno));
+  RgbaImage image;
+  const char* err = read_rows(fp, &image);
+  std::fclose(fp);
+  if (err != nullptr) throw RenderError("cannot read " + path + ": " + err);
+  return image;
+}
+
+}  // namespace cmasim::render

@@ -1,0 +1,104 @@
+#include <gtest/gtest.h>
+
+#include "cmasim/render/paths_plot.hpp"
+#include "cmasim/render/png_io.hpp"
+#include "cmasim/render/renderer.hpp"
+#include "test_scenes.hpp"
+
+namespace cmasim::render {
+namespace {
+
+TEST(PathRecorder, SamplesAtItsIntervalAndStaysBounded) {
+  const WorldSpec w = test::small_world();
+  SimState s = test::initial_state(w);
+  PathRecorder rec(0.05, 64);
+  for (auto& d : s.drones) d.p_WB.x() = 0.0;
+  rec.on_start(w, s);
+  // 240 Hz for 10 s; x encodes time so the samples' times can be checked.
+  for (int tick = 1; tick <= 2400; ++tick) {
+    s.t = tick / 240.0;
+    s.tick = tick;
+    for (auto& d : s.drones) d.p_WB.x() = s.t;
+    rec.on_step(w, s);
+  }
+  rec.on_finish(w, s, true);
+  // 10 s at 0.05 s is 201 samples: more than 64, so it halved twice (0.2 s).
+  EXPECT_DOUBLE_EQ(rec.interval_s(), 0.2);
+  const auto& p = rec.path(0);
+  ASSERT_LE(p.size(), 65u);
+  for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+    EXPECT_NEAR(p[i].x(), 0.2 * i, 1.0 / 240.0) << i;  // evenly spaced after decimation
+  }
+  EXPECT_DOUBLE_EQ(p.back().x(), 10.0);  // the final position is always kept
+}
+
+TEST(PathsPlot, DrawsPathsObstaclesAndAxesWhereExpected) {
+  WorldSpec w = test::small_world();
+  SimState s = test::initial_state(w);
+  PathRecorder rec(0.1, 1000);
+  rec.on_start(w, s);
+  for (int k = 1; k <= 30; ++k) {
+    s.t = 0.1 * k;
+    s.drones[0].p_WB =
+        w.drones[0].start_W + (k / 30.0) * (w.drones[0].goal_W - w.drones[0].start_W);
+    rec.on_step(w, s);
+  }
+  const RgbaImage img = draw_paths_plot(w, rec, 500, 400);
+  ASSERT_EQ(img.width, 500);
+  // Locate the arena frame: the columns and the row that are dark over most of the plot.
+  auto dark = [&](int x, int y) {
+    const std::uint8_t* p = img.at(x, y);
+    return p[0] < 60 && p[1] < 60 && p[2] < 60;
+  };
+  int left = -1, right = -1, bottom = -1;
+  for (int x = 0; x < img.width; ++x) {
+    int n = 0;
+    for (int y = 100; y < 300; ++y) n += dark(x, y);
+    if (n > 180) {
+      if (left < 0) left = x;
+      right = x;
+    }
+  }
+  ASSERT_GT(right - left, 100);
+  for (int y = img.height - 1; y >= 0 && bottom < 0; --y) {
+    int n = 0;
+    for (int x = left; x <= right; ++x) n += dark(x, y);
+    if (n > 0.9 * (right - left)) bottom = y;
+  }
+  ASSERT_GT(bottom, 0);
+  const double ppm = (right - left) / w.arena.size.x();
+  // 1:1 aspect: the frame's height is the arena's y size at the same scale.
+  int top = -1;
+  for (int y = 0; y < bottom && top < 0; ++y) {
+    int n = 0;
+    for (int x = left; x <= right; ++x) n += dark(x, y);
+    if (n > 0.9 * (right - left)) top = y;
+  }
+  EXPECT_NEAR((bottom - top) / ppm, w.arena.size.y(), 2.0 / ppm);
+  auto pixel = [&](double x, double y) {
+    return img.at(static_cast<int>(left + x * ppm), static_cast<int>(bottom - y * ppm));
+  };
+  // The midpoint of drone 0's straight path has its community's colour.
+  const Vec3 mid = 0.5 * (w.drones[0].start_W + w.drones[0].goal_W);
+  const Eigen::Vector3f c = community_color(0);
+  const std::uint8_t* m = pixel(mid.x(), mid.y());
+  EXPECT_NEAR(m[0], c.x() * 255, 2);
+  EXPECT_NEAR(m[1], c.y() * 255, 2);
+  EXPECT_NEAR(m[2], c.z() * 255, 2);
+  // The sphere's centre is filled grey; (1.6, 2.2), 0.63 m from it (r = 0.4) and off the
+  // grid lines, is background.
+  const std::uint8_t* o = pixel(1.0, 2.0);
+  EXPECT_EQ(o[0], 200);
+  const std::uint8_t* bg = pixel(1.6, 2.2);
+  EXPECT_GT(bg[0], 240);
+  // The tick label "0.0" is drawn centred under the origin, below the tick mark.
+  int label = 0;
+  for (int y = bottom + 8; y < img.height; ++y) {
+    for (int x = left - 12; x < left + 12; ++x) label += dark(x, y);
+  }
+  EXPECT_GT(label, 10);
+  write_png(testing::TempDir() + "/paths.png", img);
+}
+
+}  // namespace
+}  // namespace cmasim::render
