@@ -1,16 +1,456 @@
-// Placeholder until the verify subcommand lands; it only registers the name.
+// `cmasim verify`: the paper's numerical verification (Section 2.4) and its extensions: every
+// static planner on seeded random fields, Fig. 4's single-obstacle optimization, and Moving AI
+// grid benchmarks. The protocol lives in cmasim_planner (planner/verify); this file parses
+// arguments, prints progress and writes the CSV, Markdown and PNG files atomically.
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
+#include "cmasim/planner/grid2d/movingai.hpp"
+#include "cmasim/planner/verify/movingai_run.hpp"
+#include "cmasim/planner/verify/statistics.hpp"
 #include "commands.hpp"
+#include "verify_plot.hpp"
 
 namespace cmasim::cli {
+namespace {
+
+namespace v = planner::verify;
+namespace g2 = planner::grid2d;
+
+constexpr std::uintmax_t kMaxInputBytes = 256u << 20;  // bound before reading a map or scen
+
+struct VerifyArgs {
+  std::string out = "out/verify";
+  std::string preset = "paper";
+  std::string obstacles, size, pairs;
+  int placements = -1, trials = -1, arc_segments = -1;
+  double clearance = -1, cell = -1, jitter = -1;
+  std::uint64_t seed = 1;
+  bool figure4 = false;
+  bool check = false;
+  std::string map, scen;
+  bool no_cma = false;
+  std::string cma_variant = "cma";
+};
+
+bool write_text(const std::string& path, const std::string& text, std::string& error) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f << text;
+    f.flush();
+    if (!f) {
+      error = "cannot write " + tmp;
+      return false;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    error = "cannot rename " + tmp + " to " + path + ": " + ec.message();
+    return false;
+  }
+  return true;
+}
+
+bool read_bounded(const std::string& path, std::string& text, std::string& error) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) {
+    error = path + ":1:1: error: cannot read file: " + ec.message();
+    return false;
+  }
+  if (size > kMaxInputBytes) {
+    error = path + ":1:1: error: file larger than " + std::to_string(kMaxInputBytes >> 20) + " MiB";
+    return false;
+  }
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  if (!f) {
+    error = path + ":1:1: error: cannot read file";
+    return false;
+  }
+  text = ss.str();
+  return true;
+}
+
+// "N" or "A..B".
+bool parse_range(const std::string& s, double& lo, double& hi) {
+  const std::size_t dots = s.find("..");
+  try {
+    std::size_t used = 0;
+    if (dots == std::string::npos) {
+      lo = hi = std::stod(s, &used);
+      return used == s.size();
+    }
+    const std::string a = s.substr(0, dots), b = s.substr(dots + 2);
+    lo = std::stod(a, &used);
+    if (used != a.size()) return false;
+    hi = std::stod(b, &used);
+    return used == b.size() && lo <= hi;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+std::string fmt(const char* f, double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, x);
+  return buf;
+}
+
+std::string range_cells(const v::Range& r, const char* f) {
+  if (r.count == 0) return "– | – | –";
+  return fmt(f, r.mean) + " | " + fmt(f, r.min) + " | " + fmt(f, r.max);
+}
+
+std::string settings_text(const v::ProtocolOptions& o, std::string_view preset) {
+  std::ostringstream s;
+  s << "- preset `" << preset << "`: field " << o.field_width << " x " << o.field_height << " cm, "
+    << o.min_obstacles << ".." << o.max_obstacles << " square obstacles of side " << o.size_min
+    << (o.size_max > o.size_min ? ".." + fmt("%g", o.size_max) : std::string()) << " cm, "
+    << o.placements << " placements x " << o.trials << " trials, seed " << o.seed
+    << "\n- start/goal: "
+    << (o.pairs == v::PairMode::Crossing
+            ? "left-to-right crossing at mid-height, " + fmt("%g", o.margin) +
+                  " cm from the side walls; trials > 0 shift the line's height by up to +-" +
+                  fmt("%g", o.jitter) + " cm"
+            : std::string("random pairs, at least ") + fmt("%g", o.min_pair_distance) + " cm apart")
+    << "\n- clearance (vehicle radius) " << o.clearance << " cm for every planner; grid cell "
+    << o.cell << " cm; corners grown with " << o.arc_segments
+    << " tangent edges per quarter arc (at most "
+    << fmt("%.4f", g2::arc_overshoot(o.clearance, o.arc_segments))
+    << " cm outside the exact rounded square)\n"
+    << "- CMA: kinematic planar mode at 1 cm = 0.1 m with the planner's defaults (vmax 1 m/s, "
+       "48 Hz), arrival within "
+    << o.tolerance << " cm, given up after " << o.time_factor << "x the straight-line time\n";
+  return s.str();
+}
+
+std::string summary_table(const std::vector<v::Summary>& summaries) {
+  std::ostringstream s;
+  s << "| obstacles | planner | reached | stalled | contact | mean [cm] | min | max | vs A* mean "
+       "[%] | min | max | vs optimum mean [%] | min | max |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const v::Summary& x : summaries) {
+    s << "| " << x.obstacles << " | " << v::to_string(x.method) << " | " << x.reached << "/"
+      << x.runs << " | " << x.stalled << " | " << x.with_contact << " | "
+      << range_cells(x.length, "%.2f") << " | " << range_cells(x.vs_astar, "%+.2f") << " | "
+      << range_cells(x.vs_optimum, "%+.2f") << " |\n";
+  }
+  return s.str();
+}
+
+struct Acceptance {
+  std::string text;
+  bool pass = true;
+};
+
+Acceptance acceptance(const std::vector<v::Summary>& summaries, int violations) {
+  Acceptance a;
+  std::ostringstream s;
+  for (const v::Method m : {v::Method::Cma, v::Method::CmaPaper}) {
+    bool band = true, success = true, goal = true;
+    double worst = -INFINITY, worst_mean = -INFINITY;
+    for (const v::Summary& x : summaries) {
+      if (x.method != m) continue;
+      success &= x.reached == x.runs;
+      band &= x.vs_astar.count > 0 && x.vs_astar.mean >= -0.5 && x.vs_astar.mean <= 1.5;
+      worst = std::max(worst, x.vs_optimum.count ? x.vs_optimum.max : INFINITY);
+      worst_mean = std::max(worst_mean, x.vs_optimum.count ? x.vs_optimum.mean : INFINITY);
+    }
+    goal = worst_mean <= 2.0 && worst <= 5.0;
+    s << "- `" << v::to_string(m) << "`: mean deviation from A* within -0.5% .. +1.5% at every "
+      << "obstacle count: " << (band ? "yes" : "NO")
+      << "; 100% success: " << (success ? "yes" : "NO") << "; above the optimum: worst mean "
+      << fmt("%+.2f", worst_mean) << "%, worst run " << fmt("%+.2f", worst) << "%";
+    if (m == v::Method::Cma) {
+      s << " (goal <= +2% / <= +5%: " << (goal ? "met" : "NOT met") << ")";
+      a.pass &= goal;
+    }
+    s << "\n";
+    a.pass &= band && success;
+  }
+  s << "- ordering optimum <= Theta* <= A* (1e-9 cm): " << violations << " violations\n";
+  a.pass &= violations == 0;
+  a.text = s.str();
+  return a;
+}
+
+std::string csv_rows(const std::vector<v::InstanceResult>& results) {
+  std::ostringstream s;
+  s << "obstacles,placement,trial,planner,length_cm,reached,ticks,stall_ticks,contact_ticks,"
+       "start_x_cm,start_y_cm,goal_x_cm,goal_y_cm\n";
+  char buf[256];
+  for (const v::InstanceResult& r : results) {
+    for (const v::MethodResult& m : r.methods) {
+      std::snprintf(buf, sizeof buf, "%d,%d,%d,%s,%.6f,%d,%d,%d,%d,%.3f,%.3f,%.3f,%.3f\n",
+                    r.instance.obstacles, r.instance.placement, r.instance.trial,
+                    std::string(v::to_string(m.method)).c_str(), m.reached ? m.length : NAN,
+                    m.reached ? 1 : 0, m.ticks, m.stall_ticks, m.contact_ticks,
+                    r.instance.start_F.x(), r.instance.start_F.y(), r.instance.goal_F.x(),
+                    r.instance.goal_F.y());
+      s << buf;
+    }
+  }
+  return s.str();
+}
+
+bool apply_preset(const VerifyArgs& a, v::ProtocolOptions& o, std::string& error) {
+  if (a.preset == "hard") {
+    o.min_obstacles = o.max_obstacles = 20;
+    o.size_min = 10;
+    o.size_max = 60;
+  } else if (a.preset != "paper") {
+    error = "--preset must be paper or hard";
+    return false;
+  }
+  double lo = 0, hi = 0;
+  if (!a.obstacles.empty()) {
+    if (!parse_range(a.obstacles, lo, hi) || lo != std::floor(lo) || hi != std::floor(hi)) {
+      error = "--obstacles expects N or A..B (whole numbers)";
+      return false;
+    }
+    o.min_obstacles = static_cast<int>(lo);
+    o.max_obstacles = static_cast<int>(hi);
+  }
+  if (!a.size.empty()) {
+    if (!parse_range(a.size, lo, hi)) {
+      error = "--size expects S or A..B [cm]";
+      return false;
+    }
+    o.size_min = lo;
+    o.size_max = hi;
+  }
+  if (!a.pairs.empty()) {
+    if (a.pairs == "crossing") {
+      o.pairs = v::PairMode::Crossing;
+    } else if (a.pairs == "random") {
+      o.pairs = v::PairMode::Random;
+    } else {
+      error = "--pairs must be crossing or random";
+      return false;
+    }
+  }
+  if (a.placements >= 0) o.placements = a.placements;
+  if (a.trials >= 0) o.trials = a.trials;
+  if (a.arc_segments >= 0) o.arc_segments = a.arc_segments;
+  if (a.clearance >= 0) o.clearance = a.clearance;
+  if (a.cell >= 0) o.cell = a.cell;
+  if (a.jitter >= 0) o.jitter = a.jitter;
+  o.seed = a.seed;
+  error = v::check_options(o);
+  return error.empty();
+}
+
+int run_study(const VerifyArgs& a, const v::ProtocolOptions& o) {
+  const std::vector<v::Instance> instances =
+      v::generate_instances(o, v::cma_config(v::Method::Cma, o));
+  std::vector<v::InstanceResult> results;
+  results.reserve(instances.size());
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    results.push_back(v::run_instance(instances[i], o, false));
+    if (i + 1 == instances.size() || instances[i + 1].obstacles != instances[i].obstacles)
+      std::cerr << "verify: " << instances[i].obstacles << " obstacle(s) done, " << i + 1 << "/"
+                << instances.size() << " instances\n";
+  }
+  const std::vector<v::Summary> summaries = v::summarize(results);
+  const int violations = v::ordering_violations(results, 1e-9);
+  const Acceptance acc = acceptance(summaries, violations);
+
+  // The example: the instance whose optimum detours most from the straight line.
+  std::size_t best = 0;
+  double best_detour = -1;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const double d = results[i].get(v::Method::Optimum).length -
+                     (results[i].instance.goal_F - results[i].instance.start_F).norm();
+    if (d > best_detour) best_detour = d, best = i;
+  }
+  std::string error;
+  std::ostringstream md;
+  md << "# cmasim verify (" << a.preset << ")\n\n"
+     << settings_text(o, a.preset)
+     << "\nLengths over the runs that arrived; deviations per instance, (L - L_ref) / L_ref.\n\n"
+     << summary_table(summaries) << "\n## Acceptance\n\n"
+     << acc.text;
+  std::filesystem::create_directories(a.out);
+  bool ok = write_text(a.out + "/verify.csv", csv_rows(results), error) &&
+            write_text(a.out + "/verify.md", md.str(), error) &&
+            write_png(a.out + "/verify.png", verify_figure(summaries, "cmasim verify: " + a.preset),
+                      error);
+  if (ok && !results.empty()) {
+    const v::InstanceResult ex = v::run_instance(results[best].instance, o, true);
+    char title[128];
+    std::snprintf(title, sizeof title, "%d obstacles, placement %d, trial %d",
+                  ex.instance.obstacles, ex.instance.placement, ex.instance.trial);
+    ok = write_png(a.out + "/example.png",
+                   field_figure(ex, o, {v::kAllMethods.begin(), v::kAllMethods.end()}, title),
+                   error);
+  }
+  if (!ok) {
+    std::cerr << "cmasim verify: " << error << "\n";
+    return kExitFailure;
+  }
+  std::cout << summary_table(summaries) << "\n"
+            << acc.text << "wrote " << a.out << "/verify.csv, verify.md, verify.png, example.png\n";
+  return a.check && !acc.pass ? kExitFailure : kExitOk;
+}
+
+int run_figure4(const VerifyArgs& a, const v::ProtocolOptions& o) {
+  const v::Instance inst = v::figure4_instance(o, o.size_min);
+  const v::InstanceResult r = v::run_instance(inst, o, true);
+  std::ostringstream md;
+  md << "# cmasim verify --figure4\n\nOne " << o.size_min << " cm square on the crossing line ("
+     << "1 cm off-centre), start " << inst.start_F.transpose() << ", goal "
+     << inst.goal_F.transpose() << " [cm]; clearance " << o.clearance << " cm.\n\n"
+     << "| planner | length [cm] | reached |\n|---|---|---|\n";
+  for (const v::MethodResult& m : r.methods)
+    md << "| " << v::to_string(m.method) << " | " << fmt("%.2f", m.length) << " | "
+       << (m.reached ? "yes" : "no") << " |\n";
+  md << "\n";
+  for (const auto& [opt, raw] : {std::pair{v::Method::CmaPaper, v::Method::CmaPaperRaw},
+                                 std::pair{v::Method::Cma, v::Method::CmaRaw}}) {
+    const v::MethodResult& o1 = r.get(opt);
+    const v::MethodResult& r1 = r.get(raw);
+    const double red = 100.0 * (r1.length - o1.length) / r1.length;
+    const double opt_len = r.get(v::Method::Optimum).length;
+    md << "- `" << v::to_string(opt) << "`: the optimizations shorten the path by "
+       << fmt("%.1f", red) << "% (raw " << fmt("%.2f", r1.length) << " cm -> "
+       << fmt("%.2f", o1.length) << " cm; the paper reports 56%); the raw path's excess over "
+       << "the optimum drops from " << fmt("%.2f", r1.length - opt_len) << " to "
+       << fmt("%.2f", o1.length - opt_len) << " cm\n";
+  }
+  std::string error;
+  std::filesystem::create_directories(a.out);
+  const bool ok = write_text(a.out + "/figure4.md", md.str(), error) &&
+                  write_png(a.out + "/figure4.png",
+                            field_figure(r, o,
+                                         {v::Method::CmaPaperRaw, v::Method::CmaPaper,
+                                          v::Method::CmaRaw, v::Method::Cma, v::Method::Optimum},
+                                         "Fig. 4: one obstacle, optimizations off (dashed) and on"),
+                            error);
+  if (!ok) {
+    std::cerr << "cmasim verify: " << error << "\n";
+    return kExitFailure;
+  }
+  std::cout << md.str() << "wrote " << a.out << "/figure4.md, figure4.png\n";
+  return kExitOk;
+}
+
+int run_movingai_files(const VerifyArgs& a, const v::ProtocolOptions& o) {
+  std::string map_text, scen_text, error;
+  if (!read_bounded(a.map, map_text, error) || !read_bounded(a.scen, scen_text, error)) {
+    std::cerr << error << "\n";
+    return kExitBadInput;
+  }
+  g2::MovingAiMap map;
+  std::vector<g2::MovingAiScenario> scen;
+  g2::ParseError pe;
+  if (!g2::parse_movingai_map(map_text, a.map, map, pe) ||
+      !g2::parse_movingai_scen(scen_text, a.scen, &map, scen, pe)) {
+    std::cerr << pe.format() << "\n";
+    return kExitBadInput;
+  }
+  const v::Method cma = a.cma_variant == "cma-paper" ? v::Method::CmaPaper : v::Method::Cma;
+  std::cerr << "verify: " << scen.size() << " scenarios on a " << map.width << "x" << map.height
+            << " map\n";
+  const std::vector<v::MovingAiOutcome> out = v::run_movingai(map, scen, o, !a.no_cma, cma);
+  const v::MovingAiSummary s = v::summarize_movingai(out);
+  std::ostringstream csv, md;
+  csv << "line,optimal,astar,astar_matches,thetastar,cma_reached,cma_length\n";
+  for (const v::MovingAiOutcome& x : out)
+    csv << x.line << "," << fmt("%.8f", x.optimal) << "," << fmt("%.8f", x.astar.length) << ","
+        << (x.astar_matches ? 1 : 0) << "," << fmt("%.8f", x.theta.length) << ","
+        << (x.cma.reached ? 1 : 0) << "," << fmt("%.6f", x.cma.reached ? x.cma.length : NAN)
+        << "\n";
+  md << "# cmasim verify --map " << a.map << "\n\n"
+     << "- A* matches the published optimal length within 1e-6: " << s.astar_matches << "/"
+     << s.scenarios << " (largest error " << fmt("%.3g", s.astar_max_error) << ")\n"
+     << "- Theta*: " << s.theta_reached << "/" << s.scenarios << " solved, length / optimal mean "
+     << fmt("%.4f", s.theta_ratio.mean) << " (min " << fmt("%.4f", s.theta_ratio.min) << ", max "
+     << fmt("%.4f", s.theta_ratio.max) << ")\n";
+  if (!a.no_cma)
+    md << "- " << v::to_string(cma) << " (blocked cells as unit boxes): " << s.cma_reached << "/"
+       << s.cma_runs << " arrived ("
+       << fmt("%.1f", s.cma_runs ? 100.0 * s.cma_reached / s.cma_runs : 0.0)
+       << "%), length / optimal mean " << fmt("%.4f", s.cma_ratio.mean) << " (min "
+       << fmt("%.4f", s.cma_ratio.min) << ", max " << fmt("%.4f", s.cma_ratio.max) << ")\n";
+  std::filesystem::create_directories(a.out);
+  if (!write_text(a.out + "/movingai.csv", csv.str(), error) ||
+      !write_text(a.out + "/movingai.md", md.str(), error)) {
+    std::cerr << "cmasim verify: " << error << "\n";
+    return kExitFailure;
+  }
+  std::cout << md.str() << "wrote " << a.out << "/movingai.csv, movingai.md\n";
+  return s.astar_matches == s.scenarios ? kExitOk : kExitFailure;
+}
+
+}  // namespace
 
 void register_verify_command(CLI::App& app, int& exit_code) {
-  CLI::App* cmd = app.add_subcommand("verify", "(not available in this build yet)");
-  cmd->callback([&exit_code] {
-    std::cerr << "cmasim verify: not available in this build yet\n";
-    exit_code = kExitFailure;
+  auto args = std::make_shared<VerifyArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "verify",
+      "The paper's numerical verification: CMA vs A*, Theta* and the exact optimum on seeded "
+      "random static 2D fields (see docs/verify.md)");
+  cmd->add_option("--out", args->out, "output directory")->capture_default_str();
+  cmd->add_option("--preset", args->preset,
+                  "paper (1..4 obstacles of 5 cm) or hard (20 of 10..60 cm)")
+      ->capture_default_str();
+  cmd->add_option("--obstacles", args->obstacles, "obstacle count N or range A..B (max 200)");
+  cmd->add_option("--size", args->size, "obstacle side S or range A..B [cm]");
+  cmd->add_option("--placements", args->placements, "random placements per count (paper: 5)");
+  cmd->add_option("--trials", args->trials, "trials per placement (paper: 3)");
+  cmd->add_option("--pairs", args->pairs, "crossing (default) or random start/goal pairs");
+  cmd->add_option("--clearance", args->clearance,
+                  "vehicle radius every planner avoids by [cm] (default 2.5)");
+  cmd->add_option("--cell", args->cell, "A*/Theta* grid cell [cm] (default 1)");
+  cmd->add_option("--arc-segments", args->arc_segments, "edges per grown quarter arc (default 8)");
+  cmd->add_option("--jitter", args->jitter,
+                  "crossing: start/goal height jitter of trials > 0 [cm] (default 5)");
+  cmd->add_option("--seed", args->seed, "seed of every random draw")->capture_default_str();
+  cmd->add_flag("--figure4", args->figure4, "Fig. 4: one obstacle, optimizations on vs off");
+  cmd->add_flag("--check", args->check, "exit 1 if an acceptance check fails");
+  cmd->add_option("--map", args->map, "Moving AI .map file (with --scen)");
+  cmd->add_option("--scen", args->scen, "Moving AI .scen file (with --map)");
+  cmd->add_flag("--no-cma", args->no_cma, "Moving AI: skip CMA");
+  cmd->add_option("--cma", args->cma_variant, "Moving AI: cma or cma-paper")->capture_default_str();
+  cmd->callback([args, &exit_code] {
+    v::ProtocolOptions o;
+    std::string error;
+    if (!apply_preset(*args, o, error)) {
+      std::cerr << "cmasim verify: " << error << "\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    if (args->map.empty() != args->scen.empty()) {
+      std::cerr << "cmasim verify: --map and --scen go together\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    if (args->cma_variant != "cma" && args->cma_variant != "cma-paper") {
+      std::cerr << "cmasim verify: --cma must be cma or cma-paper\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    try {
+      if (!args->map.empty()) {
+        exit_code = run_movingai_files(*args, o);
+      } else if (args->figure4) {
+        exit_code = run_figure4(*args, o);
+      } else {
+        exit_code = run_study(*args, o);
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "cmasim verify: " << e.what() << "\n";
+      exit_code = kExitFailure;
+    }
   });
 }
 

@@ -1,0 +1,153 @@
+// Moving AI readers: the generated maps and scenarios in tests/data/movingai/, A* against the
+// files' optimal lengths and the independent Dijkstra, and malformed files.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "cmasim/planner/grid2d/grid_search.hpp"
+#include "cmasim/planner/grid2d/movingai.hpp"
+#include "dijkstra.hpp"
+
+namespace cmasim::planner::grid2d {
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+const std::string kDir = std::string(CMASIM_SOURCE_DIR) + "/tests/data/movingai/";
+
+class GeneratedMaps : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(GeneratedMaps, AStarMatchesEveryOptimalLengthAndTheReferenceDijkstra) {
+  const std::string name = GetParam();
+  MovingAiMap map;
+  ParseError e;
+  ASSERT_TRUE(parse_movingai_map(slurp(kDir + name + ".map"), name + ".map", map, e)) << e.format();
+  std::vector<MovingAiScenario> scen;
+  ASSERT_TRUE(
+      parse_movingai_scen(slurp(kDir + name + ".map.scen"), name + ".map.scen", &map, scen, e))
+      << e.format();
+  ASSERT_GE(scen.size(), 30u);
+  const OccupancyGrid grid = map.to_grid();
+  EXPECT_EQ(grid.blocked_count(), std::count(map.blocked.begin(), map.blocked.end(), 1));
+  for (const MovingAiScenario& s : scen) {
+    const GridPath p = astar(grid, s.start, s.goal);
+    ASSERT_TRUE(p.found) << "line " << s.line;
+    EXPECT_NEAR(p.length, s.optimal, 1e-6) << "line " << s.line;
+    const double ref = test::reference_dijkstra(
+        map.width, map.height, [&](int x, int y) { return map.is_blocked(x, y); }, s.start.x,
+        s.start.y, s.goal.x, s.goal.y);
+    EXPECT_NEAR(p.length, ref, 1e-9) << "line " << s.line;
+    const GridPath t = theta_star(grid, s.start, s.goal);
+    ASSERT_TRUE(t.found);
+    EXPECT_LE(t.length, p.length + 1e-9);
+    EXPECT_GE(t.length, std::hypot(s.goal.x - s.start.x, s.goal.y - s.start.y) - 1e-9);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Data, GeneratedMaps, ::testing::Values("rooms", "random20", "random35"));
+
+TEST(MovingAiMap, ReadsPassableAndBlockedCharacters) {
+  MovingAiMap m;
+  ParseError e;
+  ASSERT_TRUE(parse_movingai_map("type octile\r\nheight 2\r\nwidth 4\r\nmap\r\n.GS@\r\nTW.O\r\n",
+                                 "m.map", m, e))
+      << e.format();
+  EXPECT_EQ(m.width, 4);
+  EXPECT_EQ(m.height, 2);
+  EXPECT_FALSE(m.is_blocked(0, 0));
+  EXPECT_FALSE(m.is_blocked(1, 0));
+  EXPECT_FALSE(m.is_blocked(2, 0));
+  EXPECT_TRUE(m.is_blocked(3, 0));
+  EXPECT_TRUE(m.is_blocked(0, 1));
+  EXPECT_FALSE(m.is_blocked(2, 1));
+  EXPECT_TRUE(m.is_blocked(4, 0));  // outside
+}
+
+struct BadCase {
+  const char* text;
+  const char* expected;  // the formatted error
+};
+
+TEST(MovingAiMap, MalformedFilesGiveFileLineColumnErrors) {
+  const BadCase cases[] = {
+      {"", "b.map:1:1: error: empty file, expected 'type octile'"},
+      {"type tile\n", "b.map:1:1: error: expected 'type octile'"},
+      {"type octile\nheight x\n", "b.map:2:8: error: not an integer"},
+      {"type octile\nheight 99999\n", "b.map:2:8: error: height must be in 1..8192"},
+      {"type octile\nheight 2\nwidth 0\n", "b.map:3:7: error: width must be in 1..8192"},
+      {"type octile\nwidth 2\n", "b.map:2:1: error: expected 'height <value>'"},
+      {"type octile\nheight 2\nwidth 3\nmop\n", "b.map:4:1: error: expected 'map'"},
+      {"type octile\nheight 2\nwidth 3\nmap\n...\n..\n",
+       "b.map:6:3: error: row has 2 characters, expected 3"},
+      {"type octile\nheight 2\nwidth 3\nmap\n...\n",
+       "b.map:6:1: error: expected 2 map rows, got 1"},
+      {"type octile\nheight 1\nwidth 3\nmap\n. .\n", "b.map:5:2: error: not a map character"},
+      {"type octile\nheight 1\nwidth 1\nmap\n.\nextra\n",
+       "b.map:6:1: error: unexpected text after the map rows"},
+  };
+  for (const BadCase& c : cases) {
+    MovingAiMap m;
+    ParseError e;
+    EXPECT_FALSE(parse_movingai_map(c.text, "b.map", m, e)) << c.text;
+    EXPECT_EQ(e.format(), c.expected);
+  }
+}
+
+TEST(MovingAiScen, MalformedFilesGiveFileLineColumnErrors) {
+  MovingAiMap map;
+  ParseError e;
+  ASSERT_TRUE(parse_movingai_map("type octile\nheight 2\nwidth 3\nmap\n..@\n...\n", "m", map, e));
+  const BadCase cases[] = {
+      {"", "b.scen:1:1: error: empty file, expected 'version 1'"},
+      {"version 2\n", "b.scen:1:1: error: expected 'version 1'"},
+      {"version 1\n0\tm\t3\t2\t0\t0\t1\n",
+       "b.scen:2:14: error: expected 9 tab-separated fields, got 7"},
+      {"version 1\n0\tm\t3\t2\tx\t0\t1\t1\t1.0\n", "b.scen:2:9: error: not an integer"},
+      {"version 1\n0\tm\t3\t2\t0\t0\t1\t1\tfast\n",
+       "b.scen:2:17: error: not a non-negative number"},
+      {"version 1\n0\tm\t3\t2\t0\t0\t5\t1\t1.0\n", "b.scen:2:13: error: x outside the map"},
+      {"version 1\n0\tm\t4\t2\t0\t0\t1\t1\t1.0\n",
+       "b.scen:2:5: error: map size 4x2 differs from the map's 3x2"},
+      {"version 1\n0\tm\t3\t2\t2\t0\t1\t1\t1.0\n", "b.scen:2:9: error: start cell is blocked"},
+      {"version 1\n0\tm\t3\t2\t0\t0\t1\t1\t1.0\t9\n", "b.scen:2:21: error: more than 9 fields"},
+  };
+  for (const BadCase& c : cases) {
+    std::vector<MovingAiScenario> scen;
+    EXPECT_FALSE(parse_movingai_scen(c.text, "b.scen", &map, scen, e)) << c.text;
+    EXPECT_EQ(e.format(), c.expected);
+  }
+  std::vector<MovingAiScenario> scen;
+  ASSERT_TRUE(parse_movingai_scen("version 1\n3\tm\t3\t2\t0\t0\t2\t1\t2.41421356\n\n", "ok.scen",
+                                  &map, scen, e))
+      << e.format();
+  ASSERT_EQ(scen.size(), 1u);
+  EXPECT_EQ(scen[0].bucket, 3);
+  EXPECT_EQ(scen[0].goal, (Cell{2, 1}));
+  EXPECT_DOUBLE_EQ(scen[0].optimal, 2.41421356);
+  EXPECT_EQ(scen[0].line, 2);
+}
+
+TEST(MovingAiFormat, WrittenFilesReadBack) {
+  MovingAiMap map{3, 2, {0, 1, 0, 0, 0, 0}};
+  MovingAiMap back;
+  ParseError e;
+  ASSERT_TRUE(parse_movingai_map(format_movingai_map(map), "w", back, e)) << e.format();
+  EXPECT_EQ(back.blocked, map.blocked);
+  std::vector<MovingAiScenario> scen(1), scen_back;
+  scen[0].map = "w.map";
+  scen[0].map_width = 3;
+  scen[0].map_height = 2;
+  scen[0].goal = {2, 0};
+  scen[0].optimal = 2 + std::sqrt(2.0) * 1e-3;
+  ASSERT_TRUE(parse_movingai_scen(format_movingai_scen(scen), "w.scen", &back, scen_back, e));
+  EXPECT_EQ(scen_back[0].optimal, scen[0].optimal);  // 17 digits round-trip exactly
+}
+
+}  // namespace
+}  // namespace cmasim::planner::grid2d
