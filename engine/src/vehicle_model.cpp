@@ -1,0 +1,25 @@
+#include <algorithm>
+#include <cmath>
+
+#include "cmasim/engine/world_spec.hpp"
+
+namespace cmasim {
+
+double VehicleModel::bounding_radius() const {
+  switch (collision) {
+    case CollisionKind::Sphere:
+      return collision_radius;
+    case CollisionKind::Cylinder:
+      return std::hypot(collision_radius, 0.5 * collision_height);
+    case CollisionKind::Box:
+      return 0.5 * collision_size.norm();
+  }
+  return collision_radius;
+}
+
+double VehicleModel::hover_rpm(double g) const {
+  if (rotors.empty() || kf <= 0.0 || g <= 0.0) return 0.0;
+  return std::sqrt(mass * g / (static_cast<double>(rotors.size()) * kf));
+}
+
+}  // namespace cmasim

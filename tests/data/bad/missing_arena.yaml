@@ -1,0 +1,2 @@
+# expect: 2:1: missing required key 'arena'
+duration: 10
