@@ -112,7 +112,7 @@ TEST_P(FailureMode, PaperRuleFails) {
 INSTANTIATE_TEST_SUITE_P(Scenarios, FailureMode,
                          ::testing::Values(Mode{"head_on", sc::head_on, true},
                                            Mode{"u_trap", sc::u_trap, true},
-                                           Mode{"gap", sc::gap, false},
+                                           Mode{"gap", sc::gap, true},
                                            Mode{"goal_near_obstacle", sc::goal_near_obstacle, true},
                                            Mode{"cohesion_vs_goal", sc::cohesion_vs_goal, true},
                                            Mode{"fast_crosser", sc::fast_crosser, true},

@@ -66,17 +66,20 @@ inline kinematic::Scenario u_trap(const PlannerConfig& c) {
 }
 
 // A row of cylinders across the arena with one gap of 2.5 x allowance (surface to surface); a
-// community of three (0.7 m apart, more than allowance + two radii) passes it. The other gaps are 5
-// cm (closed for the vehicles).
+// community of three (a 2-column grid 0.7 m apart, more than allowance + two radii) passes it. The
+// other gaps are 5 cm (closed for the vehicles).
 inline kinematic::Scenario gap(const PlannerConfig& c) {
   kinematic::Scenario s = base(c, Vec3(20, 11, 3), 1);
   const double r = 0.5, w = 2.5 * c.allowance, small = 0.05;
   for (int side = -1; side <= 1; side += 2)
-    for (int k = 0; k < 6; ++k)
+    for (int k = 0; k < 5; ++k)
       s.obstacles.push_back(
           cylinder({10, 5.5 + side * (w / 2 + r + k * (2 * r + small)), kZ}, r, 3.0));
-  s.agents = {agent({3, 4.8, kZ}, {17, 4.8, kZ}, 0), agent({3, 5.5, kZ}, {17, 5.5, kZ}, 0),
-              agent({3, 6.2, kZ}, {17, 6.2, kZ}, 0)};
+  // The world loader's grid: ceil(sqrt(3)) = 2 columns along x, rows along y.
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 offset(0.7 * (k % 2), 0.7 * (k / 2), 0.0);
+    s.agents.push_back(agent(Vec3(3, 4.8, kZ) + offset, Vec3(17, 4.8, kZ) + offset, 0));
+  }
   return s;
 }
 
@@ -88,11 +91,17 @@ inline kinematic::Scenario goal_near_obstacle(const PlannerConfig& c) {
   return s;
 }
 
-// Two members of one community start side by side with goals in opposite directions:
-// cohesion and velocity matching pull each of them against its goal.
+// A community of four in a wide formation (2 x 2, 3 m apart; each goal keeps its start offset)
+// with cohesion weighted twice the goal: near its goal each member is pulled inward, toward the
+// others, harder than toward its goal.
 inline kinematic::Scenario cohesion_vs_goal(const PlannerConfig& c) {
-  kinematic::Scenario s = base(c, Vec3(20, 10, 3), 1);
-  s.agents = {agent({9.8, 5, kZ}, {2, 5, kZ}, 0), agent({10.2, 5, kZ}, {18, 5, kZ}, 0)};
+  PlannerConfig strong = c;
+  strong.weights.cohesion = 2.0 * c.weights.goal;
+  kinematic::Scenario s = base(strong, Vec3(20, 10, 3), 1);
+  for (int k = 0; k < 4; ++k) {
+    const Vec3 start(3 + 3.0 * (k % 2), 3.5 + 3.0 * (k / 2), kZ);
+    s.agents.push_back(agent(start, start + Vec3(12, 0, 0), 0));
+  }
   return s;
 }
 
