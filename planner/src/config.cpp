@@ -74,8 +74,8 @@ const std::array<ParamDesc, 28> kParams = {
     CMASIM_BOOL("stall_escape", stall_escape,
                 "cma: detect a stall in a local minimum and escape by boundary following"),
     CMASIM_BOOL("surface_guard", surface_guard,
-                "cma: inside a field, never move toward the obstacle's surface (faster than it "
-                "moves); within the allowance of a vehicle, never move toward it"),
+                "cma: inside a field, never move toward the obstacle's surface faster than it "
+                "moves; within half the allowance of a vehicle, never move toward it"),
     CMASIM_BOOL(
         "tie_break", tie_break,
         "cma: repulsion from a neighbour or obstacle ahead is bent to the right of the goal "

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "cmasim/planner/config.hpp"
 
@@ -50,6 +52,17 @@ TEST(PlannerConfig, PaperTypeSwitchesEveryExtensionOff) {
   EXPECT_TRUE(d.real_bodies && d.arrival && d.braking && d.stall_escape && d.surface_guard &&
               d.tie_break && d.goal_priority && d.goal_clearance);
   EXPECT_EQ(c.motion_mode, MotionMode::Paper);
+}
+
+TEST(PlannerConfig, EveryKeyIsDocumented) {
+  std::ifstream in(std::string(CMASIM_SOURCE_DIR) + "/docs/planner.md");
+  ASSERT_TRUE(in) << "docs/planner.md is missing";
+  std::stringstream text;
+  text << in.rdbuf();
+  for (const ParamDesc& p : planner_params())
+    EXPECT_NE(text.str().find("| `" + std::string(p.key) + "` | " + std::string(p.unit) + " |"),
+              std::string::npos)
+        << p.key << " has no row with its unit in docs/planner.md";
 }
 
 }  // namespace
