@@ -1,1 +1,7 @@
-# placeholder
+# Benchmarks. Performance targets are checked here (make bench), never in unit tests.
+add_subdirectory(swarm)
+foreach(area planner render)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()

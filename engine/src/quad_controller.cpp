@@ -11,7 +11,7 @@ constexpr double kPi = 3.14159265358979323846;
 RotorMixer::RotorMixer(const VehicleModel& model)
     : n_(static_cast<int>(model.rotors.size())),
       f_max_(model.kf * model.max_rpm * model.max_rpm),
-      A_(4, n_) {
+      A_(Eigen::Matrix<double, 4, kMaxRotors>::Zero()) {
   const double torque_per_thrust = model.km / model.kf;  // [m]
   for (int i = 0; i < n_; ++i) {
     const RotorSpec& r = model.rotors[i];
@@ -23,14 +23,14 @@ RotorMixer::RotorMixer(const VehicleModel& model)
     A_(3, i) = -r.spin * torque_per_thrust;
   }
   const Eigen::Matrix4d AAt = A_ * A_.transpose();
-  Apinv_ = A_.transpose() * AAt.inverse();
+  Apinv_ = A_.transpose() * AAt.inverse();  // rows beyond n_ are zero, as A_'s columns
 }
 
 void RotorMixer::allocate(double thrust, const Vec3& tau_B, std::array<double, kMaxRotors>& f) const {
   // Split the allocation into the part that holds attitude (thrust, roll, pitch) and yaw.
-  Eigen::Matrix<double, kMaxRotors, 1> f_rp, f_yaw;
-  f_rp.head(n_) = Apinv_ * Eigen::Vector4d(thrust, tau_B.x(), tau_B.y(), 0.0);
-  f_yaw.head(n_) = Apinv_ * Eigen::Vector4d(0.0, 0.0, 0.0, tau_B.z());
+  Eigen::Matrix<double, kMaxRotors, 1> f_rp =
+      Apinv_ * Eigen::Vector4d(thrust, tau_B.x(), tau_B.y(), 0.0);
+  const Eigen::Matrix<double, kMaxRotors, 1> f_yaw = Apinv_.col(3) * tau_B.z();
 
   // Roll/pitch: the differential part d = f_rp - mean must fit in [0, f_max] around the mean
   // thrust. Shift the mean into range first (roll/pitch win over collective), then scale the
@@ -57,15 +57,22 @@ void RotorMixer::allocate(double thrust, const Vec3& tau_B, std::array<double, k
 }
 
 Eigen::Vector4d RotorMixer::wrench(const std::array<double, kMaxRotors>& f) const {
-  Eigen::Vector4d w = Eigen::Vector4d::Zero();
-  for (int i = 0; i < n_; ++i) w += A_.col(i) * f[i];
-  return w;
+  return A_ * Eigen::Map<const Eigen::Matrix<double, kMaxRotors, 1>>(f.data());
 }
 
 QuadController::QuadController(const VehicleModel& model, const Vec3& gravity_W)
-    : model_(model), gains_(model.gains), gravity_W_(gravity_W), mixer_(model) {}
+    : model_(model),
+      gains_(model.gains),
+      gravity_W_(gravity_W),
+      mixer_(model),
+      tan_max_tilt_(std::tan(model.gains.max_tilt_deg * kPi / 180.0)) {}
 
 void QuadController::reset() { v_error_integral_W_.setZero(); }
+
+void QuadController::set_yaw_setpoint(double yaw_rad) {
+  yaw_sp_ = yaw_rad;
+  heading_W_ = Vec3(std::cos(yaw_rad), std::sin(yaw_rad), 0.0);
+}
 
 void QuadController::update(const QuadMeasurement& m, const Vec3& v_setpoint_W, double dt,
                             std::array<double, kMaxRotors>& rotor_cmd_rpm) {
@@ -90,10 +97,9 @@ void QuadController::update(const QuadMeasurement& m, const Vec3& v_setpoint_W, 
   // Desired force: cancel gravity and the model's linear drag, then limit the tilt.
   const Vec3 drag_W = R_WB * model_.drag.cwiseProduct(R_WB.transpose() * m.v_WB_W);
   Vec3 f_des_W = mass * (a_des_W - gravity_W_) + drag_W;
-  const double max_tilt = g.max_tilt_deg * kPi / 180.0;
   f_des_W.z() = std::max(f_des_W.z(), 0.05 * mass * gravity_W_.norm());
   const double f_xy = f_des_W.head<2>().norm();
-  const double f_xy_max = f_des_W.z() * std::tan(max_tilt);
+  const double f_xy_max = f_des_W.z() * tan_max_tilt_;
   if (f_xy > f_xy_max) f_des_W.head<2>() *= f_xy_max / f_xy;
 
   // Collective thrust: the projection of the desired force on the current body z axis.
@@ -102,7 +108,7 @@ void QuadController::update(const QuadMeasurement& m, const Vec3& v_setpoint_W, 
 
   // Desired attitude: body z along the desired force, heading held at the yaw setpoint.
   const Vec3 z_d = f_des_W.normalized();
-  const Vec3 x_c(std::cos(yaw_sp_), std::sin(yaw_sp_), 0.0);
+  const Vec3& x_c = heading_W_;
   Vec3 y_d = z_d.cross(x_c);
   y_d.normalize();
   const Vec3 x_d = y_d.cross(z_d);

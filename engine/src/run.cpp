@@ -87,6 +87,7 @@ RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
   result.obstacle_energy_initial = sim.obstacle_kinetic_energy();
 
   const bool show_progress = options.progress && ::isatty(STDERR_FILENO);
+  const auto loop_start = Clock::now();
   auto next_progress = wall_start + std::chrono::seconds(2);
   StepStatus status = StepStatus::Running;
   while (status == StepStatus::Running) {
@@ -103,6 +104,7 @@ RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
       next_progress = Clock::now() + std::chrono::milliseconds(500);
     }
   }
+  result.loop_wall_time = std::chrono::duration<double>(Clock::now() - loop_start).count();
   if (show_progress) std::fprintf(stderr, "\n");
   if (status == StepStatus::Diverged) {
     result.outcome = RunOutcome::Diverged;

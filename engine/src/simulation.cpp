@@ -217,18 +217,23 @@ StepStatus Simulation::step() {
     const Eigen::Matrix3d R_WB = d.q_WB.toRotationMatrix();
     const Vec3 z_B_W = R_WB.col(2);
     const double alpha = I.motor_alpha[spec.drones[i].model];
-    double yaw_torque_B = 0.0;
+    // Each rotor's thrust acts at its hub: summed here into the equivalent force and torque
+    // about the centre of mass (what Bullet's applyForce(f, r) does per call), plus each
+    // rotor's drag reaction about z_B.
+    double thrust = 0.0, yaw_torque_B = 0.0;
+    Vec3 hub_torque_B = Vec3::Zero();
     for (std::size_t r = 0; r < m.rotors.size(); ++r) {
       double& rpm = d.rotor_rpm[r];
       rpm = std::clamp(rpm + (d.rotor_cmd_rpm[r] - rpm) * alpha, 0.0, m.max_rpm);
-      const double w2 = rpm * rpm;
-      I.physics.apply_drone_force(i, z_B_W * (m.kf * w2), R_WB * m.rotors[r].p_B);
-      yaw_torque_B -= m.rotors[r].spin * m.km * w2;
+      const double f = m.kf * rpm * rpm;
+      thrust += f;
+      hub_torque_B += m.rotors[r].p_B.cross(Vec3(0.0, 0.0, f));
+      yaw_torque_B -= m.rotors[r].spin * m.km * rpm * rpm;
     }
-    I.physics.apply_drone_torque(i, z_B_W * yaw_torque_B);
     // Linear drag in body axes.
     const Vec3 v_B = R_WB.transpose() * d.v_WB_W;
-    I.physics.apply_drone_central_force(i, -(R_WB * m.drag.cwiseProduct(v_B)));
+    I.physics.apply_drone_wrench(i, z_B_W * thrust - R_WB * m.drag.cwiseProduct(v_B),
+                                 R_WB * (hub_torque_B + Vec3(0.0, 0.0, yaw_torque_B)));
   }
 
   // 4b. physics: exactly one Bullet step of h.

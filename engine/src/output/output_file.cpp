@@ -58,7 +58,7 @@ OutputFile::OutputFile(std::string path, bool hash)
     : path_(std::move(path)), partial_path_(path_ + ".partial") {
   fd_ = ::open(partial_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) fail("cannot create", partial_path_);
-  buffer_.reserve(2 * kFlushBytes);
+  buffer_ = std::make_unique<char[]>(kCapacity + 1);
   if (hash) sha_ = std::make_unique<Sha256>();
 }
 
@@ -72,10 +72,15 @@ OutputFile::~OutputFile() {
 }
 
 void OutputFile::flush() {
-  if (buffer_.empty()) return;
-  if (sha_) sha_->update(buffer_.data(), buffer_.size());
-  write_all(fd_, buffer_.data(), buffer_.size(), partial_path_);
-  buffer_.clear();
+  if (size_ == 0) return;
+  if (sha_) sha_->update(buffer_.get(), size_);
+  write_all(fd_, buffer_.get(), size_, partial_path_);
+  size_ = 0;
+}
+
+void OutputFile::write_through(std::string_view text) {
+  if (sha_) sha_->update(text.data(), text.size());
+  write_all(fd_, text.data(), text.size(), partial_path_);
 }
 
 void OutputFile::commit() {

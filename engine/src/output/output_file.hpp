@@ -4,10 +4,10 @@
 // `<path>` only when the run ended normally, so a truncated file never looks complete.
 // Optionally keeps a SHA-256 of every byte written.
 #include <cstddef>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <string_view>
-#include <vector>
 
 namespace cmasim {
 
@@ -35,20 +35,22 @@ class OutputFile {
 
   // Appends text to the buffer; writes the buffer out once it is large.
   void append(std::string_view text) {
-    buffer_.insert(buffer_.end(), text.begin(), text.end());
-    if (buffer_.size() >= kFlushBytes) flush();
+    if (size_ + text.size() > kCapacity) flush();
+    if (text.size() > kCapacity) return write_through(text);
+    std::memcpy(buffer_.get() + size_, text.data(), text.size());
+    size_ += text.size();
   }
-  // The buffer's tail, for writing numbers in place: reserve `n` bytes, then commit `used`.
+  // Room for `n` bytes (n <= 64 KiB) at the buffer's tail, for writing a row in place; then
+  // commit_reserved(used) keeps the first `used` of them.
   char* reserve(std::size_t n) {
-    pending_ = buffer_.size();
-    buffer_.resize(pending_ + n);
-    return buffer_.data() + pending_;
+    if (size_ + n > kCapacity) flush();
+    return buffer_.get() + size_;
   }
-  void commit_reserved(std::size_t used) { buffer_.resize(pending_ + used); }
-  // Ends a row: flushes if the buffer is large.
+  void commit_reserved(std::size_t used) { size_ += used; }
+  // Ends a row: flushes once the buffer holds more than kFlushBytes.
   void end_row() {
-    buffer_.push_back('\n');
-    if (buffer_.size() >= kFlushBytes) flush();
+    buffer_[size_++] = '\n';
+    if (size_ >= kFlushBytes) flush();
   }
 
   void flush();  // writes every complete buffered byte to the file
@@ -58,12 +60,16 @@ class OutputFile {
   const std::string& path() const { return path_; }
 
  private:
+  void write_through(std::string_view text);
+
   static constexpr std::size_t kFlushBytes = 1 << 16;
+  // Room for one more row of any width after kFlushBytes (end_row needs no bounds check).
+  static constexpr std::size_t kCapacity = kFlushBytes + (1 << 16);
   std::string path_;
   std::string partial_path_;
   int fd_ = -1;
-  std::vector<char> buffer_;
-  std::size_t pending_ = 0;
+  std::unique_ptr<char[]> buffer_;
+  std::size_t size_ = 0;
   std::unique_ptr<Sha256> sha_;
   bool committed_ = false;
 };

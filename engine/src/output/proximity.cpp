@@ -57,6 +57,7 @@ Proximity::Proximity(const WorldSpec& spec, double range) : spec_(spec), range_(
   drone_radius_.reserve(spec.drones.size());
   for (const DroneSpec& d : spec.drones)
     drone_radius_.push_back(spec.models[d.model].bounding_radius());
+  obstacle_radius_.reserve(spec.obstacles.size());
   for (const ObstacleSpec& o : spec.obstacles) {
     double r = 0.0;
     switch (o.shape) {
@@ -69,6 +70,7 @@ Proximity::Proximity(const WorldSpec& spec, double range) : spec_(spec), range_(
         break;
       }
     }
+    obstacle_radius_.push_back(r);
     max_obstacle_radius_ = std::max(max_obstacle_radius_, r);
   }
   // A cell at least as large as the search range (plus the largest obstacle and drone radii)
@@ -96,16 +98,17 @@ void Proximity::compute(const SimState& state, std::vector<double>& separation,
     std::sort(grid.begin(), grid.end(),
               [](const Entry& a, const Entry& b) { return a.key < b.key || (a.key == b.key && a.index < b.index); });
   };
+  // Keys order cells by x, then y, then z, so the three z-neighbours of a column are one run.
   auto visit = [](const std::vector<Entry>& grid, const Vec3& p, double cell, auto&& f) {
     const Cell c = cell_of(p, cell);
     for (std::int64_t dx = -1; dx <= 1; ++dx)
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dz = -1; dz <= 1; ++dz) {
-          const std::uint64_t key = pack(c.x + dx, c.y + dy, c.z + dz);
-          auto it = std::lower_bound(grid.begin(), grid.end(), key,
-                                     [](const Entry& e, std::uint64_t k) { return e.key < k; });
-          for (; it != grid.end() && it->key == key; ++it) f(it->index);
-        }
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        const std::uint64_t lo = pack(c.x + dx, c.y + dy, c.z - 1);
+        const std::uint64_t hi = pack(c.x + dx, c.y + dy, c.z + 1);
+        auto it = std::lower_bound(grid.begin(), grid.end(), lo,
+                                   [](const Entry& e, std::uint64_t k) { return e.key < k; });
+        for (; it != grid.end() && it->key <= hi; ++it) f(it->index);
+      }
   };
 
   fill(drones_, n, drone_cell_, [&](int i) { return state.drones[i].p_WB; });
@@ -114,10 +117,13 @@ void Proximity::compute(const SimState& state, std::vector<double>& separation,
     const Vec3& p = state.drones[i].p_WB;
     visit(drones_, p, drone_cell_, [&](int j) {
       if (j == i) return;
-      const double d = (state.drones[j].p_WB - p).norm();
-      if (d <= range_) separation[i] = std::min(separation[i], d);
+      const double d2 = (state.drones[j].p_WB - p).squaredNorm();
+      if (d2 <= range_ * range_) separation[i] = std::min(separation[i], std::sqrt(d2));
     });
     visit(obstacles_, p, obstacle_cell_, [&](int j) {
+      // Cheap reject: the obstacle's bounding sphere is out of range.
+      const double reach = range_ + drone_radius_[i] + obstacle_radius_[j];
+      if ((state.obstacles[j].p_WO - p).squaredNorm() > reach * reach) return;
       const double d =
           obstacle_surface_distance(spec_, spec_.obstacles[j], state.obstacles[j], p) -
           drone_radius_[i];

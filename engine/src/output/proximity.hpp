@@ -38,6 +38,7 @@ class Proximity {
   double range_;
   double drone_cell_, obstacle_cell_;
   std::vector<double> drone_radius_;
+  std::vector<double> obstacle_radius_;  // bounding spheres
   double max_obstacle_radius_ = 0.0;
   std::vector<Entry> drones_, obstacles_;
 };

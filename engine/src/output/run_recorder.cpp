@@ -1,25 +1,63 @@
 #include "output/run_recorder.hpp"
 
+#include "output/fixed_format.hpp"
+
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 
 namespace cmasim {
 namespace {
 
-// Appends a number in shortest round-trip form (bit-exact when read back).
-void put(OutputFile& f, double v) {
-  char* p = f.reserve(32);
-  const auto r = std::to_chars(p, p + 32, v);
-  f.commit_reserved(static_cast<std::size_t>(r.ptr - p));
-}
-void put(OutputFile& f, long long v) {
-  char* p = f.reserve(24);
-  const auto r = std::to_chars(p, p + 24, v);
-  f.commit_reserved(static_cast<std::size_t>(r.ptr - p));
-}
-void sep(OutputFile& f) { f.append(","); }
+// Column precisions: time to 1 ns, lengths and speeds to 1 um and 1 um/s, quaternions to
+// 1e-9, rotor speeds to 0.01 rpm (docs/output.md lists them per column).
+constexpr int kTimeDecimals = 9, kLinearDecimals = 6, kQuatDecimals = 9, kRpmDecimals = 2;
+
+// Writes one CSV row straight into the file's buffer: fields are appended with a ',' before
+// each but the first.
+class RowWriter {
+ public:
+  RowWriter(OutputFile& f, std::size_t max_bytes) : f_(f), begin_(f.reserve(max_bytes)), p_(begin_) {}
+  ~RowWriter() {
+    f_.commit_reserved(static_cast<std::size_t>(p_ - begin_));
+    f_.end_row();
+  }
+  RowWriter& num(double v, int decimals) {
+    comma();
+    p_ = format_fixed(p_, v, decimals);
+    return *this;
+  }
+  RowWriter& vec(const Vec3& v, int decimals) { return num(v.x(), decimals).num(v.y(), decimals).num(v.z(), decimals); }
+  RowWriter& quat(const Quat& q) {
+    return num(q.w(), kQuatDecimals).num(q.x(), kQuatDecimals).num(q.y(), kQuatDecimals).num(q.z(), kQuatDecimals);
+  }
+  RowWriter& integer(long long v) {
+    comma();
+    p_ = format_int(p_, v);
+    return *this;
+  }
+  RowWriter& text(std::string_view s) {
+    comma();
+    std::memcpy(p_, s.data(), s.size());
+    p_ += s.size();
+    return *this;
+  }
+  RowWriter& empty() {
+    comma();
+    return *this;
+  }
+
+ private:
+  void comma() {
+    if (p_ != begin_) *p_++ = ',';
+  }
+  OutputFile& f_;
+  char* begin_;
+  char* p_;
+};
+
+// Bytes a row can take at most: 40 per number field, plus the text fields.
+constexpr std::size_t kFieldBytes = 41;
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -37,10 +75,15 @@ double min_or_none(double current, double sample) {
 }  // namespace
 
 // Metrics look for neighbours within this range [m]; farther ones are reported as "none".
-constexpr double kProximityRange = 5.0;
+// Small ranges keep the grid query cheap; near misses are what the metrics are for.
+constexpr double kProximityRange = 1.0;
+// Proximity metrics are sampled at most this often (contacts themselves are exact, per step).
+constexpr double kMaxMetricsRateHz = 30.0;
 
 RunRecorder::RunRecorder(const WorldSpec& spec, const std::string& out_dir)
-    : spec_(spec), proximity_(spec, kProximityRange) {
+    : spec_(spec),
+      proximity_(spec, kProximityRange),
+      metrics_rate_hz_(std::min(kMaxMetricsRateHz, spec.record.rate_hz)) {
   const std::size_t n = spec.drones.size();
   for (const VehicleModel& m : spec.models)
     rotor_columns_ = std::max(rotor_columns_, static_cast<int>(m.rotors.size()));
@@ -109,14 +152,11 @@ void RunRecorder::on_step(const WorldSpec& /*spec*/, const SimState& state) {
       default: break;
     }
     if (events_) {
-      put(*events_, state.t);
-      events_->append(",");
-      events_->append(to_string(e.kind));
-      sep(*events_);
-      put(*events_, static_cast<long long>(e.a));
-      sep(*events_);
-      put(*events_, static_cast<long long>(e.b));
-      events_->end_row();
+      RowWriter(*events_, 4 * kFieldBytes)
+          .num(state.t, kTimeDecimals)
+          .text(to_string(e.kind))
+          .integer(e.a)
+          .integer(e.b);
     }
   }
   if (state.tick >= next_record_tick_) record_rows(state);
@@ -126,46 +166,40 @@ void RunRecorder::record_rows(const SimState& state) {
   ++records_done_;
   next_record_tick_ = static_cast<std::int64_t>(std::ceil(
       static_cast<double>(records_done_) * spec_.physics.rate_hz / spec_.record.rate_hz - 1e-9));
-  sample_metrics(state);
+  if (state.tick >= next_metrics_tick_) {
+    ++metrics_done_;
+    next_metrics_tick_ = static_cast<std::int64_t>(std::ceil(
+        static_cast<double>(metrics_done_) * spec_.physics.rate_hz / metrics_rate_hz_ - 1e-9));
+    sample_metrics(state);
+  }
   if (!trajectory_) return;
 
   for (std::size_t i = 0; i < state.drones.size(); ++i) {
     const DroneState& d = state.drones[i];
-    OutputFile& f = *trajectory_;
-    put(f, state.t);
-    sep(f);
-    put(f, static_cast<long long>(i));
-    sep(f);
-    f.append(community_field_[spec_.drones[i].community]);
-    for (double v : {d.p_WB.x(), d.p_WB.y(), d.p_WB.z(), d.q_WB.w(), d.q_WB.x(), d.q_WB.y(),
-                     d.q_WB.z(), d.v_WB_W.x(), d.v_WB_W.y(), d.v_WB_W.z(), d.w_WB_B.x(),
-                     d.w_WB_B.y(), d.w_WB_B.z(), d.v_setpoint_W.x(), d.v_setpoint_W.y(),
-                     d.v_setpoint_W.z()}) {
-      sep(f);
-      put(f, v);
-    }
-    sep(f);
-    put(f, static_cast<long long>(d.status));
+    const std::string& community = community_field_[spec_.drones[i].community];
+    RowWriter row(*trajectory_, (20 + rotor_columns_) * kFieldBytes + community.size());
+    row.num(state.t, kTimeDecimals).integer(static_cast<long long>(i)).text(community);
+    row.vec(d.p_WB, kLinearDecimals).quat(d.q_WB);
+    row.vec(d.v_WB_W, kLinearDecimals).vec(d.w_WB_B, kLinearDecimals);
+    row.vec(d.v_setpoint_W, kLinearDecimals).integer(static_cast<long long>(d.status));
     const int n_rotors = static_cast<int>(spec_.models[spec_.drones[i].model].rotors.size());
     for (int r = 0; r < rotor_columns_; ++r) {
-      sep(f);
-      if (r < n_rotors) put(f, d.rotor_rpm[r]);
+      if (r < n_rotors) {
+        row.num(d.rotor_rpm[r], kRpmDecimals);
+      } else {
+        row.empty();
+      }
     }
-    f.end_row();
   }
   for (std::size_t i = 0; i < state.obstacles.size(); ++i) {
     const ObstacleState& o = state.obstacles[i];
-    OutputFile& f = *obstacles_;
-    put(f, state.t);
-    sep(f);
-    put(f, static_cast<long long>(i));
-    for (double v : {o.p_WO.x(), o.p_WO.y(), o.p_WO.z(), o.v_WO_W.x(), o.v_WO_W.y(), o.v_WO_W.z(),
-                     o.q_WO.w(), o.q_WO.x(), o.q_WO.y(), o.q_WO.z(), o.w_WO_W.x(), o.w_WO_W.y(),
-                     o.w_WO_W.z()}) {
-      sep(f);
-      put(f, v);
-    }
-    f.end_row();
+    RowWriter(*obstacles_, 15 * kFieldBytes)
+        .num(state.t, kTimeDecimals)
+        .integer(static_cast<long long>(i))
+        .vec(o.p_WO, kLinearDecimals)
+        .vec(o.v_WO_W, kLinearDecimals)
+        .quat(o.q_WO)
+        .vec(o.w_WO_W, kLinearDecimals);
   }
 }
 

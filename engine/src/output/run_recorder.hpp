@@ -37,6 +37,9 @@ class RunRecorder final : public SimObserver {
   int rotor_columns_ = 0;
   std::int64_t records_done_ = 0;
   std::int64_t next_record_tick_ = 0;
+  double metrics_rate_hz_;
+  std::int64_t metrics_done_ = 0;
+  std::int64_t next_metrics_tick_ = 0;
   std::vector<Vec3> last_p_W_;
   std::vector<DroneResult> drones_;
   std::vector<double> separation_, clearance_;

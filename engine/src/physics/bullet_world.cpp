@@ -234,14 +234,9 @@ void BulletWorld::read_obstacle(int i, ObstacleState& s) const {
   s.w_WO_W = eig(b->getAngularVelocity());
 }
 
-void BulletWorld::apply_drone_force(int i, const Vec3& f_W, const Vec3& r_W) {
-  drones_[i]->applyForce(bt(f_W), bt(r_W));
-}
-void BulletWorld::apply_drone_torque(int i, const Vec3& tau_W) {
-  drones_[i]->applyTorque(bt(tau_W));
-}
-void BulletWorld::apply_drone_central_force(int i, const Vec3& f_W) {
+void BulletWorld::apply_drone_wrench(int i, const Vec3& f_W, const Vec3& tau_W) {
   drones_[i]->applyCentralForce(bt(f_W));
+  drones_[i]->applyTorque(bt(tau_W));
 }
 
 void BulletWorld::step(double h) {

@@ -38,11 +38,9 @@ class BulletWorld {
   void read_drone(int i, DroneState& s) const;
   void read_obstacle(int i, ObstacleState& s) const;
 
-  // Adds a force [N] at a point offset r_W [m] from the drone's centre of mass (world axes),
-  // and a torque [N m] in world axes. Accumulated until the next step.
-  void apply_drone_force(int i, const Vec3& f_W, const Vec3& r_W);
-  void apply_drone_torque(int i, const Vec3& tau_W);
-  void apply_drone_central_force(int i, const Vec3& f_W);
+  // Adds a force [N] through the drone's centre of mass and a torque [N m] about it, both in
+  // world axes. Accumulated until the next step.
+  void apply_drone_wrench(int i, const Vec3& f_W, const Vec3& tau_W);
 
   // Advances exactly one internal step of h seconds.
   void step(double h);

@@ -39,8 +39,10 @@ class RotorMixer {
  private:
   int n_;
   double f_max_;
-  Eigen::Matrix<double, 4, Eigen::Dynamic> A_;     // [T tx ty tz]^T = A f
-  Eigen::Matrix<double, Eigen::Dynamic, 4> Apinv_; // minimum-norm right inverse of A
+  // Fixed sizes (unused rotor columns are zero) keep the per-step products allocation-free
+  // and fast.
+  Eigen::Matrix<double, 4, kMaxRotors> A_;      // [T tx ty tz]^T = A f
+  Eigen::Matrix<double, kMaxRotors, 4> Apinv_;  // minimum-norm right inverse of A
 };
 
 class QuadController {
@@ -53,15 +55,17 @@ class QuadController {
 
   void reset();
   double yaw_setpoint() const { return yaw_sp_; }
-  void set_yaw_setpoint(double yaw_rad) { yaw_sp_ = yaw_rad; }
+  void set_yaw_setpoint(double yaw_rad);
 
  private:
   const VehicleModel& model_;
   const ControllerGains& gains_;
   Vec3 gravity_W_;
   RotorMixer mixer_;
+  double tan_max_tilt_;
   Vec3 v_error_integral_W_ = Vec3::Zero();
   double yaw_sp_ = 0.0;
+  Vec3 heading_W_ = Vec3::UnitX();  // (cos yaw_sp, sin yaw_sp, 0)
 };
 
 }  // namespace cmasim

@@ -31,7 +31,7 @@ struct DroneResult {
   bool reached = false;
   double time_to_goal = -1.0;    // [s], -1 if never reached
   double path_length = 0.0;      // [m], summed over physics steps
-  // Sampled at the record rate, within a 5 m range; NaN (null in JSON) if nothing came that close.
+  // Sampled at min(record rate, 30 Hz), within a 1 m range; NaN (null in JSON) if nothing came that close.
   double min_separation = NAN;   // [m], centre to nearest other drone's centre
   double min_clearance = NAN;    // [m], bounding sphere to nearest obstacle surface (< 0: overlap)
   int collisions = 0;            // contacts started with obstacles, drones or the arena
@@ -55,7 +55,8 @@ struct RunResult {
   RunOutcome outcome = RunOutcome::Completed;
   std::string failure;           // for Diverged
   double sim_time = 0.0;         // [s]
-  double wall_time = 0.0;        // [s]
+  double wall_time = 0.0;        // [s], set-up and output included
+  double loop_wall_time = 0.0;   // [s], the tick loop alone (for benchmarks)
   long long steps = 0;
   std::string trajectory_sha256;
   int collisions[5] = {0, 0, 0, 0, 0};  // by ContactKind
