@@ -1,70 +1,10 @@
 #include "output/run_recorder.hpp"
 
-#include "output/fixed_format.hpp"
-
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 
 namespace cmasim {
 namespace {
-
-// Column precisions: time to 1 ns, lengths and speeds to 1 um and 1 um/s, quaternions to
-// 1e-9, rotor speeds to 0.01 rpm (docs/output.md lists them per column).
-constexpr int kTimeDecimals = 9, kLinearDecimals = 6, kQuatDecimals = 9, kRpmDecimals = 2;
-
-// Writes one CSV row straight into the file's buffer: fields are appended with a ',' before
-// each but the first.
-class RowWriter {
- public:
-  RowWriter(OutputFile& f, std::size_t max_bytes) : f_(f), begin_(f.reserve(max_bytes)), p_(begin_) {}
-  ~RowWriter() {
-    f_.commit_reserved(static_cast<std::size_t>(p_ - begin_));
-    f_.end_row();
-  }
-  RowWriter& num(double v, int decimals) {
-    comma();
-    p_ = format_fixed(p_, v, decimals);
-    return *this;
-  }
-  RowWriter& vec(const Vec3& v, int decimals) { return num(v.x(), decimals).num(v.y(), decimals).num(v.z(), decimals); }
-  RowWriter& quat(const Quat& q) {
-    return num(q.w(), kQuatDecimals).num(q.x(), kQuatDecimals).num(q.y(), kQuatDecimals).num(q.z(), kQuatDecimals);
-  }
-  RowWriter& integer(long long v) {
-    comma();
-    p_ = format_int(p_, v);
-    return *this;
-  }
-  RowWriter& text(std::string_view s) {
-    comma();
-    std::memcpy(p_, s.data(), s.size());
-    p_ += s.size();
-    return *this;
-  }
-  RowWriter& empty() {
-    comma();
-    return *this;
-  }
-
- private:
-  void comma() {
-    if (p_ != begin_) *p_++ = ',';
-  }
-  OutputFile& f_;
-  char* begin_;
-  char* p_;
-};
-
-// Bytes a row can take at most: 40 per number field, plus the text fields.
-constexpr std::size_t kFieldBytes = 41;
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
 
 // Minimum where NaN means "no sample yet" and non-finite samples are ignored.
 double min_or_none(double current, double sample) {
@@ -72,21 +12,24 @@ double min_or_none(double current, double sample) {
   return std::isnan(current) ? sample : std::min(current, sample);
 }
 
-}  // namespace
+// Metrics look for neighbours within a range of 0.5 m or three drone radii, whichever is
+// larger; farther ones are reported as "none". Near misses are what the metrics are for, and
+// a small range keeps the grid query cheap.
+double proximity_range(const WorldSpec& spec) {
+  double r = 0.0;
+  for (const VehicleModel& m : spec.models) r = std::max(r, m.bounding_radius());
+  return std::max(0.5, 3.0 * r);
+}
 
-// Metrics look for neighbours within this range [m]; farther ones are reported as "none".
-// Small ranges keep the grid query cheap; near misses are what the metrics are for.
-constexpr double kProximityRange = 1.0;
+}  // namespace
 // Proximity metrics are sampled at most this often (contacts themselves are exact, per step).
 constexpr double kMaxMetricsRateHz = 30.0;
 
 RunRecorder::RunRecorder(const WorldSpec& spec, const std::string& out_dir)
     : spec_(spec),
-      proximity_(spec, kProximityRange),
+      proximity_(spec, proximity_range(spec)),
       metrics_rate_hz_(std::min(kMaxMetricsRateHz, spec.record.rate_hz)) {
   const std::size_t n = spec.drones.size();
-  for (const VehicleModel& m : spec.models)
-    rotor_columns_ = std::max(rotor_columns_, static_cast<int>(m.rotors.size()));
   last_p_W_.resize(n);
   drones_.resize(n);
   separation_.resize(n);
@@ -97,24 +40,11 @@ RunRecorder::RunRecorder(const WorldSpec& spec, const std::string& out_dir)
   community_drone_drone_.assign(spec.communities.size(), 0);
   order_sum_.assign(spec.communities.size(), 0.0);
   order_samples_.assign(spec.communities.size(), 0);
-  for (const CommunitySpec& c : spec.communities) community_field_.push_back(csv_field(c.name));
   for (std::size_t i = 0; i < n; ++i) {
     drones_[i].id = static_cast<int>(i);
     drones_[i].community = spec.drones[i].community;
   }
-  if (out_dir.empty()) return;
-
-  std::filesystem::create_directories(out_dir);
-  trajectory_ = std::make_unique<OutputFile>(out_dir + "/trajectory.csv", /*hash=*/true);
-  obstacles_ = std::make_unique<OutputFile>(out_dir + "/obstacles.csv", false);
-  events_ = std::make_unique<OutputFile>(out_dir + "/events.csv", false);
-  trajectory_->append("t,drone,community,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,vsx,vsy,vsz,status");
-  for (int r = 0; r < rotor_columns_; ++r) trajectory_->append(",rpm" + std::to_string(r));
-  trajectory_->end_row();
-  obstacles_->append("t,obstacle,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz");
-  obstacles_->end_row();
-  events_->append("t,kind,a,b");
-  events_->end_row();
+  if (!out_dir.empty()) writer_ = std::make_unique<TrajectoryWriter>(spec, out_dir);
 }
 
 void RunRecorder::on_start(const WorldSpec& /*spec*/, const SimState& state) {
@@ -151,13 +81,7 @@ void RunRecorder::on_step(const WorldSpec& /*spec*/, const SimState& state) {
       case ContactKind::DroneArena: ++drones_[e.a].collisions; break;
       default: break;
     }
-    if (events_) {
-      RowWriter(*events_, 4 * kFieldBytes)
-          .num(state.t, kTimeDecimals)
-          .text(to_string(e.kind))
-          .integer(e.a)
-          .integer(e.b);
-    }
+    if (writer_) writer_->add_event(state.t, e);
   }
   if (state.tick >= next_record_tick_) record_rows(state);
 }
@@ -172,35 +96,7 @@ void RunRecorder::record_rows(const SimState& state) {
         static_cast<double>(metrics_done_) * spec_.physics.rate_hz / metrics_rate_hz_ - 1e-9));
     sample_metrics(state);
   }
-  if (!trajectory_) return;
-
-  for (std::size_t i = 0; i < state.drones.size(); ++i) {
-    const DroneState& d = state.drones[i];
-    const std::string& community = community_field_[spec_.drones[i].community];
-    RowWriter row(*trajectory_, (20 + rotor_columns_) * kFieldBytes + community.size());
-    row.num(state.t, kTimeDecimals).integer(static_cast<long long>(i)).text(community);
-    row.vec(d.p_WB, kLinearDecimals).quat(d.q_WB);
-    row.vec(d.v_WB_W, kLinearDecimals).vec(d.w_WB_B, kLinearDecimals);
-    row.vec(d.v_setpoint_W, kLinearDecimals).integer(static_cast<long long>(d.status));
-    const int n_rotors = static_cast<int>(spec_.models[spec_.drones[i].model].rotors.size());
-    for (int r = 0; r < rotor_columns_; ++r) {
-      if (r < n_rotors) {
-        row.num(d.rotor_rpm[r], kRpmDecimals);
-      } else {
-        row.empty();
-      }
-    }
-  }
-  for (std::size_t i = 0; i < state.obstacles.size(); ++i) {
-    const ObstacleState& o = state.obstacles[i];
-    RowWriter(*obstacles_, 15 * kFieldBytes)
-        .num(state.t, kTimeDecimals)
-        .integer(static_cast<long long>(i))
-        .vec(o.p_WO, kLinearDecimals)
-        .vec(o.v_WO_W, kLinearDecimals)
-        .quat(o.q_WO)
-        .vec(o.w_WO_W, kLinearDecimals);
-  }
+  if (writer_) writer_->add_frame(state);
 }
 
 void RunRecorder::sample_metrics(const SimState& state) {
@@ -229,13 +125,12 @@ void RunRecorder::sample_metrics(const SimState& state) {
 }
 
 void RunRecorder::finish() {
-  for (auto* f : {trajectory_.get(), obstacles_.get(), events_.get()})
-    if (f) f->commit();
+  if (writer_) writer_->finish();
 }
 
 void RunRecorder::fill(RunResult& result, const SimState& state) {
   for (int k = 0; k < kContactKinds; ++k) result.collisions[k] = collisions_[k];
-  if (trajectory_) result.trajectory_sha256 = trajectory_->sha256_hex();
+  if (writer_) result.trajectory_sha256 = writer_->trajectory_sha256();
   result.drones = drones_;
   for (std::size_t i = 0; i < state.drones.size(); ++i) {
     result.drones[i].reached = state.drones[i].reached;

@@ -1,14 +1,13 @@
 #pragma once
-// RunRecorder: the observer that writes trajectory.csv, obstacles.csv and events.csv, and keeps
-// the per-drone and per-community metrics for summary.json. Rows are written at the record rate
-// (events at every step), with numbers in shortest round-trip form, so equal runs give equal bytes.
+// RunRecorder: the observer that keeps the per-drone and per-community metrics for summary.json
+// and hands states to the TrajectoryWriter at the record rate (contacts at every step).
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "cmasim/engine/observer.hpp"
 #include "cmasim/engine/run.hpp"
-#include "output/output_file.hpp"
+#include "output/trajectory_writer.hpp"
 #include "output/proximity.hpp"
 
 namespace cmasim {
@@ -21,8 +20,8 @@ class RunRecorder final : public SimObserver {
   void on_start(const WorldSpec& spec, const SimState& state) override;
   void on_step(const WorldSpec& spec, const SimState& state) override;
 
-  // Flushes and renames the CSV files to their final names (a run that ended, even by an
-  // interruption, leaves whole files; only a crash leaves *.partial files).
+  // Writes what is left and renames the CSV files to their final names (a run that ended, even
+  // by an interruption, leaves whole files; only a crash leaves *.partial files).
   void finish();
   // Fills the metric parts of `result` (drones, communities, collisions, sha).
   void fill(RunResult& result, const SimState& state);
@@ -32,9 +31,8 @@ class RunRecorder final : public SimObserver {
   void sample_metrics(const SimState& state);
 
   const WorldSpec& spec_;
-  std::unique_ptr<OutputFile> trajectory_, obstacles_, events_;
+  std::unique_ptr<TrajectoryWriter> writer_;
   Proximity proximity_;
-  int rotor_columns_ = 0;
   std::int64_t records_done_ = 0;
   std::int64_t next_record_tick_ = 0;
   double metrics_rate_hz_;
@@ -49,7 +47,6 @@ class RunRecorder final : public SimObserver {
   std::vector<int> community_drone_drone_;  // per community
   std::vector<double> order_sum_;  // per community
   std::vector<int> order_samples_;
-  std::vector<std::string> community_field_;  // CSV-quoted community names
   int collisions_[kContactKinds] = {0, 0, 0, 0, 0};
 };
 

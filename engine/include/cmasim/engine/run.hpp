@@ -31,7 +31,7 @@ struct DroneResult {
   bool reached = false;
   double time_to_goal = -1.0;    // [s], -1 if never reached
   double path_length = 0.0;      // [m], summed over physics steps
-  // Sampled at min(record rate, 30 Hz), within a 1 m range; NaN (null in JSON) if nothing came that close.
+  // Sampled at min(record rate, 30 Hz), within max(0.5 m, 3 drone radii); NaN (null in JSON) if nothing came that close.
   double min_separation = NAN;   // [m], centre to nearest other drone's centre
   double min_clearance = NAN;    // [m], bounding sphere to nearest obstacle surface (< 0: overlap)
   int collisions = 0;            // contacts started with obstacles, drones or the arena
