@@ -35,11 +35,11 @@ struct World {
   ArenaBounds arena;
 };
 
-World make_world(int n, bool planar) {
+World make_world(int n, bool planar, double min_side = 0.0) {
   World w;
   Rng rng{42};
   const double height = planar ? 1.0 : 10.0;
-  const double side = std::sqrt(2.0 * n / height);
+  const double side = std::max(min_side, std::sqrt(2.0 * n / height));
   w.arena = ArenaBounds{Vec3::Zero(), Vec3(side, side, height)};
   for (int i = 0; i < n; ++i) {
     AgentState a;
@@ -64,9 +64,9 @@ World make_world(int n, bool planar) {
   return w;
 }
 
-void run(benchmark::State& state, PlannerConfig config) {
+void run(benchmark::State& state, PlannerConfig config, double min_side = 0.0) {
   const int n = static_cast<int>(state.range(0));
-  World w = make_world(n, config.planar);
+  World w = make_world(n, config.planar, min_side);
   const double dt = 1.0 / config.rate;
   auto planner = make_planner(config, n);
   std::vector<PlanOutput> out(n);
@@ -105,10 +105,15 @@ void BM_CmaNoBezier(benchmark::State& state) {
   c.bezier_order = 0;
   run(state, c);
 }
+// The baseline in a 24 m arena (3D grid of 0.25 m cells, 24 x 24 x 10 m: 368640 cells), every
+// member replanning every 0.5 s: the mean tick includes the replans.
 void BM_AStarIntervals(benchmark::State& state) {
+  run(state, default_planner_config(PlannerType::AStarIntervals), 24.0);
+}
+void BM_AStarIntervalsPlanar(benchmark::State& state) {
   PlannerConfig c = default_planner_config(PlannerType::AStarIntervals);
-  c.cell = 0.5;
-  run(state, c);
+  c.planar = true;
+  run(state, c, 24.0);
 }
 
 BENCHMARK(BM_Cma)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
@@ -116,5 +121,6 @@ BENCHMARK(BM_CmaPaper)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicros
 BENCHMARK(BM_CmaPlanar)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CmaNoBezier)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AStarIntervals)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AStarIntervalsPlanar)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -59,9 +59,11 @@ Vec3 AStarIntervalsPlanner::centre_of(int c) const {
   return p;
 }
 
-void AStarIntervalsPlanner::mark_blocked(const Snapshot& s, double radius) {
+void AStarIntervalsPlanner::mark_blocked(const Snapshot& s, double body_radius) {
   std::fill(blocked_.begin(), blocked_.end(), 0);
   const bool planar = config_.planar;
+  // Conservative: a cell is blocked when any part of it is within the body radius of a shape.
+  const double radius = body_radius + 0.5 * cell_ * std::sqrt(planar ? 2.0 : 3.0);
   for (const ObstacleState& o : s.obstacles) {
     if (!o.p_W.allFinite()) continue;
     const double reach = o.bounding_radius + radius;
@@ -134,8 +136,17 @@ bool AStarIntervalsPlanner::search(int start, int goal, std::vector<Vec3>& path,
     std::fill(stamp_.begin(), stamp_.end(), 0);
     generation_ = 1;
   }
-  const Vec3 goal_c = centre_of(goal);
-  auto h = [&](int c) { return static_cast<float>((centre_of(c) - goal_c).norm()); };
+  // The exact free-space cost of a 26- (8-) connected grid path: the octile distance, in cells.
+  const int gx = goal % n_[0], gy = (goal / n_[0]) % n_[1], gz = goal / (n_[0] * n_[1]);
+  const double k3 = std::sqrt(3.0) - std::sqrt(2.0), k2 = std::sqrt(2.0) - 1.0;
+  auto h = [&](int c) {
+    int d[3] = {std::abs(c % n_[0] - gx), std::abs((c / n_[0]) % n_[1] - gy),
+                std::abs(c / (n_[0] * n_[1]) - gz)};
+    std::sort(d, d + 3);
+    // Slightly inflated (1e-6) so that ties go to the deeper node; paths stay within 1e-6 of
+    // the optimum.
+    return static_cast<float>(cell_ * (k3 * d[0] + k2 * d[1] + d[2]) * (1.0 + 1e-6));
+  };
   auto touch = [&](int c) {
     if (stamp_[c] != generation_) {
       stamp_[c] = generation_;
@@ -240,12 +251,25 @@ void AStarIntervalsPlanner::plan(const Snapshot& snapshot, const CommunityTask& 
       o.status = d_goal <= task.tolerance ? PlanStatus::Arrived : PlanStatus::Stalled;
       continue;
     }
-    // Aim at the first waypoint more than one cell away (the last is the goal itself).
-    while (m.next + 1 < m.path.size() && (m.path[m.next] - x).norm() < cell_) ++m.next;
-    const Vec3 to = m.path[std::min(m.next, m.path.size() - 1)] - x;
+    // Pursue the point one step ahead along the path (by arc length): the vehicle flies the
+    // polyline of cell centres, cutting each corner by less than one step.
     const double speed = config_.vmax * std::min(1.0, d_goal / config_.braking_distance);
-    const double n = to.norm();
-    Vec3 v = n > 1e-12 ? Vec3(to * (std::min(speed, n / std::max(dt, 1e-9)) / n)) : Vec3::Zero();
+    const double step = speed * std::max(dt, 1e-9);
+    double remaining = step;
+    Vec3 from = x, target = m.path.back();
+    while (m.next < m.path.size()) {
+      const Vec3 seg = m.path[m.next] - from;
+      const double len = seg.norm();
+      if (len >= remaining) {
+        target = from + seg * (remaining / len);
+        break;
+      }
+      remaining -= len;
+      from = m.path[m.next];
+      target = from;
+      ++m.next;
+    }
+    Vec3 v = (target - x) / std::max(dt, 1e-9);
     if (planar) v.z() = 0.0;
     o.v_setpoint_W = v.allFinite() ? v : Vec3::Zero();
     o.status = d_goal <= task.tolerance ? PlanStatus::Arrived : PlanStatus::Moving;

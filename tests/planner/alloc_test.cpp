@@ -15,6 +15,8 @@ namespace {
 std::atomic<long> g_allocations{0};
 }
 
+// GCC sees malloc/free inside the replaced operators as a new/free mismatch: it is not one.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n ? n : 1)) return p;

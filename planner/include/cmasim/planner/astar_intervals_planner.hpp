@@ -5,12 +5,16 @@
 // ramping the speed down inside braking_distance of the goal.
 //
 // Grid: 3D over the whole arena (26-connected), or, with `planar`, one layer (8-connected) with z
-// ignored. A cell is blocked when its centre lies within the vehicle radius of an obstacle's
-// shape. The start and goal cells are always treated as free (the vehicle may start in a grown
-// region). Step costs are Euclidean, the heuristic the Euclidean distance (admissible, so paths
-// are shortest on the grid). Other vehicles are not obstacles for this baseline.
-// Storage (grid, open list, paths) is allocated when the arena is first seen (or changes) and
-// reused; a grid larger than kMaxCells cells gets coarser cells instead.
+// ignored. Obstacles are grown by the vehicle radius and rasterised conservatively: a cell is
+// blocked when any part of it may lie within the radius of a shape (its centre is within radius +
+// half the cell diagonal). The vehicle pursues the point one step ahead along the polyline of
+// cell centres (which stays inside free cells), so it cuts corners by less than vmax dt. The start
+// and goal cells are always treated as free (the vehicle may start in a grown region). Step costs
+// are Euclidean; the heuristic is the octile distance (the exact cost of a grid path in free space,
+// so admissible and consistent; inflated by 1e-6 to break ties toward deeper nodes), so paths are
+// shortest on the grid to within 1e-6. Other vehicles are not obstacles for this baseline. Storage
+// (grid, open list, paths) is allocated when the arena is first seen (or changes) and reused; a
+// grid larger than kMaxCells cells gets coarser cells instead.
 #include <cstdint>
 #include <vector>
 
