@@ -29,7 +29,7 @@ struct VerifyArgs {
   std::string preset = "paper";
   std::string obstacles, size, pairs;
   int placements = -1, trials = -1, arc_segments = -1;
-  double clearance = -1, cell = -1, jitter = -1;
+  double clearance = -1, cell = -1, jitter = -1, cma_rate = -1;
   std::uint64_t seed = 1;
   bool figure4 = false;
   bool check = false;
@@ -244,6 +244,7 @@ bool apply_preset(const VerifyArgs& a, v::ProtocolOptions& o, std::string& error
   if (a.clearance >= 0) o.clearance = a.clearance;
   if (a.cell >= 0) o.cell = a.cell;
   if (a.jitter >= 0) o.jitter = a.jitter;
+  if (a.cma_rate >= 0) o.cma_rate = a.cma_rate;
   o.seed = a.seed;
   error = v::check_options(o);
   return error.empty();
@@ -304,37 +305,70 @@ int run_study(const VerifyArgs& a, const v::ProtocolOptions& o) {
 
 int run_figure4(const VerifyArgs& a, const v::ProtocolOptions& o) {
   const v::Instance inst = v::figure4_instance(o, o.size_min);
-  const v::InstanceResult r = v::run_instance(inst, o, true);
+  // The planner's rate sets the step per tick (vmax / rate); the paper does not give its step,
+  // so the reduction is measured at the default 48 Hz and at coarser steps.
+  const double default_rate = v::cma_config(v::Method::Cma, o).rate;
+  const std::vector<double> rates = o.cma_rate > 0 ? std::vector<double>{o.cma_rate}
+                                                   : std::vector<double>{default_rate, 12.0, 4.8};
+  std::vector<v::InstanceResult> runs;
+  for (const double rate : rates) {
+    v::ProtocolOptions oo = o;
+    oo.cma_rate = rate;
+    runs.push_back(v::run_instance(inst, oo, true));
+  }
+  const v::InstanceResult& r = runs.front();
   std::ostringstream md;
   md << "# cmasim verify --figure4\n\nOne " << o.size_min << " cm square on the crossing line ("
-     << "1 cm off-centre), start " << inst.start_F.transpose() << ", goal "
-     << inst.goal_F.transpose() << " [cm]; clearance " << o.clearance << " cm.\n\n"
-     << "| planner | length [cm] | reached |\n|---|---|---|\n";
-  for (const v::MethodResult& m : r.methods)
-    md << "| " << v::to_string(m.method) << " | " << fmt("%.2f", m.length) << " | "
-       << (m.reached ? "yes" : "no") << " |\n";
-  md << "\n";
-  for (const auto& [opt, raw] : {std::pair{v::Method::CmaPaper, v::Method::CmaPaperRaw},
-                                 std::pair{v::Method::Cma, v::Method::CmaRaw}}) {
-    const v::MethodResult& o1 = r.get(opt);
-    const v::MethodResult& r1 = r.get(raw);
-    const double red = 100.0 * (r1.length - o1.length) / r1.length;
-    const double opt_len = r.get(v::Method::Optimum).length;
-    md << "- `" << v::to_string(opt) << "`: the optimizations shorten the path by "
-       << fmt("%.1f", red) << "% (raw " << fmt("%.2f", r1.length) << " cm -> "
-       << fmt("%.2f", o1.length) << " cm; the paper reports 56%); the raw path's excess over "
-       << "the optimum drops from " << fmt("%.2f", r1.length - opt_len) << " to "
-       << fmt("%.2f", o1.length - opt_len) << " cm\n";
+     << "1 cm off-centre), start (" << inst.start_F.x() << ", " << inst.start_F.y() << "), goal ("
+     << inst.goal_F.x() << ", " << inst.goal_F.y() << ") cm; clearance " << o.clearance
+     << " cm. A* " << fmt("%.2f", r.get(v::Method::AStar).length) << " cm, Theta* "
+     << fmt("%.2f", r.get(v::Method::ThetaStar).length) << " cm, optimum "
+     << fmt("%.2f", r.get(v::Method::Optimum).length) << " cm.\n\n"
+     << "Reduction = (raw - optimized) / raw, raw = interpolation and Bezier off; the paper "
+        "reports 56%.\n\n"
+     << "| CMA rate [Hz] | step [cm] | cma-paper raw | cma-paper | reduction | cma raw | cma | "
+        "reduction |\n|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const auto cell = [&](v::Method m) {
+      const v::MethodResult& x = runs[i].get(m);
+      return x.reached ? fmt("%.2f", x.length) : std::string("no arrival");
+    };
+    const auto reduction = [&](v::Method raw, v::Method opt) {
+      const v::MethodResult &x = runs[i].get(raw), &y = runs[i].get(opt);
+      return x.reached && y.reached ? fmt("%.1f%%", 100.0 * (x.length - y.length) / x.length)
+                                    : std::string("–");
+    };
+    const double step_cm = v::cma_config(v::Method::Cma, o).vmax / rates[i] * 10.0;
+    md << "| " << fmt("%g", rates[i]) << " | " << fmt("%.2f", step_cm) << " | "
+       << cell(v::Method::CmaPaperRaw) << " | " << cell(v::Method::CmaPaper) << " | "
+       << reduction(v::Method::CmaPaperRaw, v::Method::CmaPaper) << " | " << cell(v::Method::CmaRaw)
+       << " | " << cell(v::Method::Cma) << " | " << reduction(v::Method::CmaRaw, v::Method::Cma)
+       << " |\n";
+  }
+  const std::vector<v::Method> drawn = {v::Method::CmaPaperRaw, v::Method::CmaPaper,
+                                        v::Method::CmaRaw, v::Method::Cma, v::Method::Optimum};
+  const v::Vec2 mid = 0.5 * (inst.start_F + inst.goal_F);
+  const v::Vec2 zlo = mid - v::Vec2(50, 20), zhi = mid + v::Vec2(50, 20);
+  std::vector<Canvas> panels;
+  panels.push_back(field_figure(r, o, drawn, "Fig. 4: optimizations off (dashed) and on"));
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    panels.push_back(field_figure(
+        runs[i], o, drawn,
+        "zoom, CMA at " + fmt("%g", rates[i]) + " Hz (" +
+            fmt("%.2f", v::cma_config(v::Method::Cma, o).vmax / rates[i] * 10.0) + " cm per tick)",
+        zlo, zhi));
+  int w = 0, h = 0;
+  for (const Canvas& p : panels) w = std::max(w, p.width()), h += p.height();
+  Canvas all(w, h, {255, 255, 255});
+  int y = 0;
+  for (const Canvas& p : panels) {
+    all.blit(p, 0, y);
+    y += p.height();
   }
   std::string error;
   std::filesystem::create_directories(a.out);
   const bool ok = write_text(a.out + "/figure4.md", md.str(), error) &&
-                  write_png(a.out + "/figure4.png",
-                            field_figure(r, o,
-                                         {v::Method::CmaPaperRaw, v::Method::CmaPaper,
-                                          v::Method::CmaRaw, v::Method::Cma, v::Method::Optimum},
-                                         "Fig. 4: one obstacle, optimizations off (dashed) and on"),
-                            error);
+                  write_png(a.out + "/figure4.png", all, error);
   if (!ok) {
     std::cerr << "cmasim verify: " << error << "\n";
     return kExitFailure;
@@ -380,7 +414,8 @@ int run_movingai_files(const VerifyArgs& a, const v::ProtocolOptions& o) {
        << s.cma_runs << " arrived ("
        << fmt("%.1f", s.cma_runs ? 100.0 * s.cma_reached / s.cma_runs : 0.0)
        << "%), length / optimal mean " << fmt("%.4f", s.cma_ratio.mean) << " (min "
-       << fmt("%.4f", s.cma_ratio.min) << ", max " << fmt("%.4f", s.cma_ratio.max) << ")\n";
+       << fmt("%.4f", s.cma_ratio.min) << ", max " << fmt("%.4f", s.cma_ratio.max) << "); "
+       << s.cma_with_contact << " runs entered a blocked cell\n";
   std::filesystem::create_directories(a.out);
   if (!write_text(a.out + "/movingai.csv", csv.str(), error) ||
       !write_text(a.out + "/movingai.md", md.str(), error)) {
@@ -414,6 +449,8 @@ void register_verify_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--arc-segments", args->arc_segments, "edges per grown quarter arc (default 8)");
   cmd->add_option("--jitter", args->jitter,
                   "crossing: start/goal height jitter of trials > 0 [cm] (default 5)");
+  cmd->add_option("--cma-rate", args->cma_rate,
+                  "CMA planner rate [Hz]; sets the step per tick (default: the planner's 48)");
   cmd->add_option("--seed", args->seed, "seed of every random draw")->capture_default_str();
   cmd->add_flag("--figure4", args->figure4, "Fig. 4: one obstacle, optimizations on vs off");
   cmd->add_flag("--check", args->check, "exit 1 if an acceptance check fails");

@@ -112,7 +112,8 @@ std::string format_tick(double v, double step) {
 Canvas::Canvas(int width, int height, Rgb background)
     : width_(std::max(1, width)),
       height_(std::max(1, height)),
-      pixels_(static_cast<std::size_t>(width_) * height_ * 3) {
+      pixels_(static_cast<std::size_t>(width_) * height_ * 3),
+      clip_{0, 0, width_ - 1, height_ - 1} {
   for (std::size_t i = 0; i < pixels_.size(); i += 3) {
     pixels_[i] = background.r;
     pixels_[i + 1] = background.g;
@@ -128,10 +129,16 @@ Rgb Canvas::get(int x, int y) const {
 
 void Canvas::set(int x, int y, Rgb c) {
   if (x < 0 || y < 0 || x >= width_ || y >= height_) return;
+  if (x < clip_[0] || y < clip_[1] || x > clip_[2] || y > clip_[3]) return;
   const std::size_t i = (static_cast<std::size_t>(y) * width_ + x) * 3;
   pixels_[i] = c.r;
   pixels_[i + 1] = c.g;
   pixels_[i + 2] = c.b;
+}
+
+void Canvas::blit(const Canvas& other, int x, int y) {
+  for (int j = 0; j < other.height(); ++j)
+    for (int i = 0; i < other.width(); ++i) set(x + i, y + j, other.get(i, j));
 }
 
 void Canvas::fill_rect(int x0, int y0, int x1, int y1, Rgb c) {
@@ -411,18 +418,29 @@ Canvas verify_figure(const std::vector<planner::verify::Summary>& summaries,
 
 Canvas field_figure(const planner::verify::InstanceResult& result,
                     const planner::verify::ProtocolOptions& o,
-                    const std::vector<planner::verify::Method>& methods, std::string_view title) {
-  const double scale = std::min(4.0, 960.0 / std::max(o.field_width, o.field_height * 4.0 / 3.0));
+                    const std::vector<planner::verify::Method>& methods, std::string_view title,
+                    planner::verify::Vec2 lo, planner::verify::Vec2 hi) {
+  if (!((hi - lo).array() > 0).all()) {
+    lo.setZero();
+    hi = planner::verify::Vec2(o.field_width, o.field_height);
+  }
+  const double vw = hi.x() - lo.x(), vh = hi.y() - lo.y();
+  const double scale = std::min(960.0 / vw, 720.0 / vh);
   const int legend_h = 16 + 14 * static_cast<int>(methods.size());
-  const int fw = static_cast<int>(std::ceil(o.field_width * scale));
-  const int fh = static_cast<int>(std::ceil(o.field_height * scale));
+  const int fw = static_cast<int>(std::ceil(vw * scale));
+  const int fh = static_cast<int>(std::ceil(vh * scale));
   const int x0 = 20, y0 = 36;
-  Canvas cv(fw + 40, fh + y0 + 20 + legend_h, kWhite);
+  Canvas cv(std::max(fw + 40, 700), fh + y0 + 20 + legend_h, kWhite);
   cv.text(x0, 8, title, kBlack, 2);
   const auto px = [&](const planner::verify::Vec2& p) {
-    return std::pair<double, double>(x0 + p.x() * scale, y0 + (o.field_height - p.y()) * scale);
+    return std::pair<double, double>(x0 + (p.x() - lo.x()) * scale, y0 + (hi.y() - p.y()) * scale);
   };
   cv.rect(x0 - 1, y0 - 1, x0 + fw, y0 + fh, kBlack);
+  char view_text[96];
+  std::snprintf(view_text, sizeof view_text, "view %.0f..%.0f x %.0f..%.0f cm", lo.x(), hi.x(),
+                lo.y(), hi.y());
+  cv.text(x0 + fw - Canvas::text_width(view_text), y0 + fh + 4, view_text, kGrey);
+  cv.clip(x0, y0, x0 + fw - 1, y0 + fh - 1);
   for (const planner::grid2d::ConvexPolygon& g :
        planner::verify::grown_obstacles(result.instance, o)) {
     std::vector<std::pair<double, double>> pts;
@@ -442,11 +460,13 @@ Canvas field_figure(const planner::verify::InstanceResult& result,
     const Rgb c = method_color(m);
     const bool dashed =
         m == planner::verify::Method::CmaRaw || m == planner::verify::Method::CmaPaperRaw;
+    cv.clip(x0, y0, x0 + fw - 1, y0 + fh - 1);
     for (std::size_t i = 1; i < r.path_F.size(); ++i) {
       const auto a = px(r.path_F[i - 1]);
       const auto b = px(r.path_F[i]);
       cv.line(a.first, a.second, b.first, b.second, c, 2.0, dashed ? 4.0 : 0.0);
     }
+    cv.unclip();
     char buf[96];
     if (r.reached) {
       std::snprintf(buf, sizeof buf, "%-14s %8.2f cm", std::string(to_string(m)).c_str(), r.length);
@@ -457,9 +477,11 @@ Canvas field_figure(const planner::verify::InstanceResult& result,
     cv.text(x0 + 28, ly, buf, kBlack);
     ly += 14;
   }
+  cv.clip(x0, y0, x0 + fw - 1, y0 + fh - 1);
   const auto s = px(result.instance.start_F), g = px(result.instance.goal_F);
   cv.disc(s.first, s.second, 5, {0, 170, 0});
   cv.disc(g.first, g.second, 5, {220, 0, 0});
+  cv.unclip();
   return cv;
 }
 

@@ -2,6 +2,7 @@
 // PNG output of `cmasim verify`: a tiny raster canvas (lines, discs, rectangles, polygons, a
 // 5x7 bitmap font), simple line charts, and the study's figures. Image y grows downwards; the
 // drawing helpers for fields flip the field's y up. Files are written atomically.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -24,7 +25,10 @@ class Canvas {
   int height() const { return height_; }
   const std::vector<std::uint8_t>& rgb() const { return pixels_; }  // row-major, top row first
   Rgb get(int x, int y) const;
-  void set(int x, int y, Rgb c);                          // ignores points outside
+  void set(int x, int y, Rgb c);  // ignores points outside the canvas or the clip box
+  void clip(int x0, int y0, int x1, int y1) { clip_ = {x0, y0, x1, y1}; }  // inclusive
+  void unclip() { clip_ = {0, 0, width_ - 1, height_ - 1}; }
+  void blit(const Canvas& other, int x, int y);  // copies `other` with its top-left at (x, y)
   void fill_rect(int x0, int y0, int x1, int y1, Rgb c);  // inclusive corners, any order
   void rect(int x0, int y0, int x1, int y1, Rgb c);       // outline
   void disc(double cx, double cy, double radius, Rgb c);
@@ -42,6 +46,7 @@ class Canvas {
  private:
   int width_, height_;
   std::vector<std::uint8_t> pixels_;
+  std::array<int, 4> clip_;
 };
 
 // Writes RGB8 PNG to `path` via a temporary file and rename. Returns false and sets `error`.
@@ -69,8 +74,11 @@ Canvas verify_figure(const std::vector<planner::verify::Summary>& summaries,
                      std::string_view title);
 
 // One field with the grown obstacles and every method's path.
+// The view box [view_lo, view_hi] (field cm) defaults to the whole field when empty.
 Canvas field_figure(const planner::verify::InstanceResult& result,
                     const planner::verify::ProtocolOptions& options,
-                    const std::vector<planner::verify::Method>& methods, std::string_view title);
+                    const std::vector<planner::verify::Method>& methods, std::string_view title,
+                    planner::verify::Vec2 view_lo = planner::verify::Vec2::Zero(),
+                    planner::verify::Vec2 view_hi = planner::verify::Vec2::Zero());
 
 }  // namespace cmasim::cli

@@ -53,6 +53,7 @@ PlannerConfig cma_config(Method method, const ProtocolOptions& options) {
     c.bezier_order = 0;
   }
   c.planar = true;
+  if (options.cma_rate > 0) c.rate = options.cma_rate;
   return c;
 }
 
@@ -90,8 +91,10 @@ MethodResult run_cma(const PlannerConfig& config, std::span<const BoxObstacle> b
     sc.obstacles.push_back(o);
   }
   sc.planners.push_back(config);
-  sc.tolerance = options.tolerance * kMetresPerCm;
   sc.dt = 1.0 / config.rate;
+  // At constant speed (no arrival ramp) a vehicle can step over a goal tolerance smaller than one
+  // step; the tolerance is never below one step.
+  sc.tolerance = std::max(options.tolerance * kMetresPerCm, config.vmax * sc.dt);
   const double straight_m = (goal_F - start_F).norm() * kMetresPerCm;
   sc.duration = options.time_factor * straight_m / config.vmax + 1.0;
   sc.planar = true;
@@ -103,7 +106,20 @@ MethodResult run_cma(const PlannerConfig& config, std::span<const BoxObstacle> b
   m.reached = a.arrived;
   m.ticks = r.ticks;
   m.stall_ticks = a.stall_ticks;
-  m.contact_ticks = a.contact_ticks;
+  // Counted here rather than taken from the harness: a point vehicle (clearance 0) must still
+  // count as colliding when it is inside a box.
+  m.contact_ticks = 0;
+  for (const Vec3& p_W : a.path_W) {
+    const Vec2 p_F(p_W.x() / kMetresPerCm, p_W.y() / kMetresPerCm);
+    for (const BoxObstacle& b : boxes) {
+      const Vec2 d = (p_F - b.center_F).cwiseAbs() - b.half_F;
+      const bool inside = d.x() < 0.0 && d.y() < 0.0;
+      if (inside || (clearance > 0.0 && d.cwiseMax(0.0).norm() < clearance)) {
+        ++m.contact_ticks;
+        break;
+      }
+    }
+  }
   // Arrival is declared inside the tolerance; the last leg to the goal itself is added so every
   // planner's length runs from start to goal exactly.
   const Vec3 last_W = a.path_W.empty() ? agent.start_W : a.path_W.back();

@@ -56,6 +56,7 @@ MovingAiSummary summarize_movingai(const std::vector<MovingAiOutcome>& outcomes)
     }
     if (o.cma.method == Method::Cma || o.cma.method == Method::CmaPaper) {
       ++s.cma_runs;
+      if (o.cma.contact_ticks > 0) ++s.cma_with_contact;
       if (o.cma.reached) {
         ++s.cma_reached;
         if (o.optimal > 0) s.cma_ratio.add(o.cma.length / o.optimal);

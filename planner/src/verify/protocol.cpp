@@ -67,6 +67,7 @@ std::string check_options(const ProtocolOptions& o) {
   if (!(o.clearance >= 0) || o.clearance > 0.25 * std::min(o.field_width, o.field_height))
     return "clearance must be in 0..a quarter of the field";
   if (o.arc_segments < 1 || o.arc_segments > 64) return "arc segments must be in 1..64";
+  if (!(o.cma_rate >= 0) || o.cma_rate > 10000) return "CMA rate must be in 0..10000 Hz";
   if (!(o.tolerance > 0) || !(o.time_factor >= 1))
     return "tolerance must be positive, time factor >= 1";
   if (o.margin < 0 || 2 * o.margin >= o.field_width) return "margin must fit the field";

@@ -25,7 +25,7 @@ struct MethodResult {
   double length = 0.0;       // [cm]; meaningful only when reached
   int ticks = 0;             // CMA: planner ticks run
   int stall_ticks = 0;       // CMA: ticks spent Stalled or Escaping
-  int contact_ticks = 0;     // CMA: ticks inside a grown obstacle (a collision at real size)
+  int contact_ticks = 0;     // CMA: path points inside an obstacle grown by the clearance
   std::vector<Vec2> path_F;  // [cm], when asked for
 };
 

@@ -25,7 +25,8 @@ struct MovingAiSummary {
   Range theta_ratio;  // L / optimal
   int cma_runs = 0;
   int cma_reached = 0;
-  Range cma_ratio;  // L / optimal, over arrived runs
+  int cma_with_contact = 0;  // runs that entered a blocked cell
+  Range cma_ratio;           // L / optimal, over arrived runs
 };
 
 // `run_cma` false skips CMA (it is the slow part on big maps). `cma_method` is Cma or CmaPaper.

@@ -2,8 +2,8 @@
 // The paper's numerical verification (Section 2.4) as data: a 2D field of 240 x 180 (cm), 1..4
 // square obstacles of 25 cm^2 cross-section, each count at 5 random placements x 3 trials.
 // Start and goal are not in the paper; by default a left-to-right crossing at mid-height, and
-// trial t > 0 shifts the crossing line's height (see docs/verify.md). Everything here is in the field's
-// units (cm) and frame F (origin at the lower-left corner, x right, y up).
+// trial t > 0 shifts the crossing line's height (see docs/verify.md). Everything here is in the
+// field's units (cm) and frame F (origin at the lower-left corner, x right, y up).
 #include <cstdint>
 #include <vector>
 
@@ -35,8 +35,9 @@ struct ProtocolOptions {
   double min_pair_distance = 60.0;  // random pairs: start and goal at least this far apart [cm]
   std::uint64_t seed = 1;
   // CMA in kinematic mode, at 1 field cm = 0.1 m (see methods.hpp).
+  double cma_rate = 0.0;     // planner ticks per second; 0 keeps the default (48 Hz) [Hz]
   double time_factor = 8.0;  // a run ends unarrived after this many straight-line times
-  double tolerance = 1.0;    // arrival tolerance [cm]
+  double tolerance = 1.0;    // arrival tolerance [cm], never below one CMA step
 };
 
 struct Instance {
