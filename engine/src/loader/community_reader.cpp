@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 
+#include "loader/obstacle_reader.hpp"
 #include "loader/planner_reader.hpp"
 #include "loader/spawn_checks.hpp"
 #include "loader/sphere_grid.hpp"
@@ -116,6 +117,11 @@ std::vector<YAML::Node> read_communities(Reader& r, const YAML::Node& seq,
 void check_spawns(Reader& r, const std::vector<YAML::Node>& nodes,
                   const std::vector<ObstacleSpec>& fixed, WorldSpec& world) {
   const double g = world.physics.gravity_W.norm();
+  // Fixed obstacles by bounding sphere, so each start is tested exactly against few of them.
+  SphereGrid obstacles(2.0);
+  for (std::size_t k = 0; k < fixed.size(); ++k)
+    obstacles.add(fixed[k].p_WO, obstacle_bounding_radius(fixed[k], world.meshes),
+                  static_cast<int>(k));
   SphereGrid drones(1.0);
   std::vector<std::pair<int, int>> who;  // grid id -> (community, member)
   std::size_t total = 0;
@@ -155,13 +161,13 @@ void check_spawns(Reader& r, const std::vector<YAML::Node>& nodes,
         if (bad_goal < 0) bad_goal = i;
       }
       if (hit_member < 0) {
-        for (std::size_t k = 0; k < fixed.size(); ++k) {
-          if (distance_to_obstacle(fixed[k], world.meshes, start) < radius) {
-            hit_member = i;
-            hit_obstacle = static_cast<int>(k);
-            break;
-          }
-        }
+        obstacles.any_overlap(start, radius, [&](int index) {
+          const int k = obstacles.id(index);
+          if (distance_to_obstacle(fixed[k], world.meshes, start) >= radius) return false;
+          hit_member = i;
+          hit_obstacle = k;
+          return true;
+        });
       }
       if (hit_other < 0) {
         const int id = drones.find_overlap(start, radius);

@@ -106,6 +106,12 @@ std::optional<RandomBlock> read_random(Reader& r, const YAML::Node& node) {
       }
     }
   }
+  if (b.mass[0] == 0.0 && b.mass[1] > 0.0)
+    r.error(node["mass"],
+            "a random block's mass is either 0 (static obstacles) or a range of "
+            "positive masses, not a range that includes 0");
+  else if (b.mass[1] == 0.0 && b.speed[1] > 0.0)
+    r.error(node["speed"], "static random obstacles (mass 0) cannot have a speed");
   if (r.diag().error_count() > errors_before) return std::nullopt;
   return b;
 }

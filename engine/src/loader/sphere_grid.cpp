@@ -32,33 +32,12 @@ void SphereGrid::add(const Vec3& c, double r, int id) {
 }
 
 int SphereGrid::find_overlap(const Vec3& c, double r) const {
-  const auto hit = [&](int i) {
-    const Item& it = items_[i];
-    const double d = r + it.radius;
-    return (c - it.centre).squaredNorm() < d * d;
-  };
-  for (int i : large_)
-    if (hit(i)) return i;
-  if (cells_.empty()) return -1;
-  const double reach = r + small_max_radius_;
-  const std::int64_t k =
-      std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(reach / cell_)));
-  if (k > 32) {  // a huge query: scanning the items is cheaper than the cells
-    for (const auto& [cell_key, list] : cells_)
-      for (int i : list)
-        if (hit(i)) return i;
-    return -1;
-  }
-  const std::int64_t cx = cell_index(c.x()), cy = cell_index(c.y()), cz = cell_index(c.z());
-  for (std::int64_t ix = cx - k; ix <= cx + k; ++ix)
-    for (std::int64_t iy = cy - k; iy <= cy + k; ++iy)
-      for (std::int64_t iz = cz - k; iz <= cz + k; ++iz) {
-        auto it = cells_.find(key(ix, iy, iz));
-        if (it == cells_.end()) continue;
-        for (int i : it->second)
-          if (hit(i)) return i;
-      }
-  return -1;
+  int found = -1;
+  any_overlap(c, r, [&found](int i) {
+    found = i;
+    return true;
+  });
+  return found;
 }
 
 }  // namespace cmasim::loader
