@@ -185,17 +185,18 @@ Acceptance acceptance(const std::vector<v::Summary>& summaries, int violations) 
 
 std::string csv_rows(const std::vector<v::InstanceResult>& results) {
   std::ostringstream s;
-  s << "obstacles,placement,trial,planner,length_cm,reached,ticks,stall_ticks,contact_ticks,"
+  // Lengths in cm; a run that never arrived has no length (empty field).
+  s << "obstacles,placement,trial,planner,length,reached,ticks,stall_ticks,contact_ticks,"
        "start_x_cm,start_y_cm,goal_x_cm,goal_y_cm\n";
   char buf[256];
   for (const v::InstanceResult& r : results) {
     for (const v::MethodResult& m : r.methods) {
-      std::snprintf(buf, sizeof buf, "%d,%d,%d,%s,%.6f,%d,%d,%d,%d,%.3f,%.3f,%.3f,%.3f\n",
+      const std::string length = m.reached ? fmt("%.6f", m.length) : std::string();
+      std::snprintf(buf, sizeof buf, "%d,%d,%d,%s,%s,%d,%d,%d,%d,%.3f,%.3f,%.3f,%.3f\n",
                     r.instance.obstacles, r.instance.placement, r.instance.trial,
-                    std::string(v::to_string(m.method)).c_str(), m.reached ? m.length : NAN,
-                    m.reached ? 1 : 0, m.ticks, m.stall_ticks, m.contact_ticks,
-                    r.instance.start_F.x(), r.instance.start_F.y(), r.instance.goal_F.x(),
-                    r.instance.goal_F.y());
+                    std::string(v::to_string(m.method)).c_str(), length.c_str(), m.reached ? 1 : 0,
+                    m.ticks, m.stall_ticks, m.contact_ticks, r.instance.start_F.x(),
+                    r.instance.start_F.y(), r.instance.goal_F.x(), r.instance.goal_F.y());
       s << buf;
     }
   }
@@ -401,7 +402,7 @@ int run_movingai_files(const VerifyArgs& a, const v::ProtocolOptions& o) {
   for (const v::MovingAiOutcome& x : out)
     csv << x.line << "," << fmt("%.8f", x.optimal) << "," << fmt("%.8f", x.astar.length) << ","
         << (x.astar_matches ? 1 : 0) << "," << fmt("%.8f", x.theta.length) << ","
-        << (x.cma.reached ? 1 : 0) << "," << fmt("%.6f", x.cma.reached ? x.cma.length : NAN)
+        << (x.cma.reached ? 1 : 0) << "," << (x.cma.reached ? fmt("%.6f", x.cma.length) : "")
         << "\n";
   md << "# cmasim verify --map " << a.map << "\n\n"
      << "- A* matches the published optimal length within 1e-6: " << s.astar_matches << "/"
