@@ -97,7 +97,7 @@ struct Renderer::Impl {
   RenderOptions options;
   GlContext ctx;
   GLuint mesh_prog = 0, flat_prog = 0;
-  GLint u_mesh_view_proj = -1, u_light = -1, u_flat_view_proj = -1;
+  GLint u_mesh_view_proj = -1, u_light = -1, u_fill = -1, u_flat_view_proj = -1;
   std::vector<MeshGpu> meshes;  // built-ins, then spec.meshes
   GLuint instance_vbo = 0;
   std::vector<float> instances;  // slots grouped by mesh
@@ -105,6 +105,7 @@ struct Renderer::Impl {
   std::vector<int> obstacle_slot, drone_slot;
   std::vector<Eigen::Matrix4f> obstacle_scale, drone_scale;  // shape scale, applied after pose
   std::vector<Rgba> obstacle_rgba, drone_rgba;
+  std::vector<double> drone_radius;  // [m], for min_drone_px
   GLuint static_vao = 0, static_vbo = 0;
   Range room_faces, grid_lines, goal_lines;
   GLuint trail_vao = 0, trail_vbo = 0;
@@ -169,6 +170,7 @@ struct Renderer::Impl {
     drone_scale.resize(nd);
     obstacle_rgba.resize(no);
     drone_rgba.resize(nd);
+    drone_radius.resize(nd);
     auto scale = [](const Vec3& s) {
       Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
       for (int k = 0; k < 3; ++k) m(k, k) = static_cast<float>(std::max(s[k], 1e-6));
@@ -207,6 +209,7 @@ struct Renderer::Impl {
       drone_rgba[i] = {c.x(), c.y(), c.z(), 1.0f};
       const bool model_ok = d.model >= 0 && d.model < static_cast<int>(spec.models.size());
       const VehicleModel* vm = model_ok ? &spec.models[static_cast<std::size_t>(d.model)] : nullptr;
+      drone_radius[i] = vm != nullptr && vm->collision_radius > 0 ? vm->collision_radius : 0.1;
       if (vm != nullptr && mesh_ok(vm->mesh)) {
         drone_mesh[i] = kBuiltinCount + vm->mesh;
         drone_scale[i] = Eigen::Matrix4f::Identity();
@@ -342,6 +345,7 @@ struct Renderer::Impl {
     flat_prog = build_program(shaders::kFlatVertex, shaders::kFlatFragment);
     u_mesh_view_proj = glGetUniformLocation(mesh_prog, "u_view_proj");
     u_light = glGetUniformLocation(mesh_prog, "u_light_W");
+    u_fill = glGetUniformLocation(mesh_prog, "u_fill_W");
     u_flat_view_proj = glGetUniformLocation(flat_prog, "u_view_proj");
     glGenBuffers(1, &instance_vbo);
     meshes.push_back(upload(unit_sphere(20, 12), true));
@@ -364,9 +368,10 @@ struct Renderer::Impl {
   }
 
   void write_instance(int slot, const Vec3& p, const Quat& q, const Eigen::Matrix4f& shape_scale,
-                      const Rgba& rgba) {
+                      const Rgba& rgba, double enlarge = 1.0) {
     Eigen::Matrix4f pose = Eigen::Matrix4f::Identity();
-    pose.topLeftCorner<3, 3>() = q.normalized().toRotationMatrix().cast<float>();
+    pose.topLeftCorner<3, 3>() =
+        static_cast<float>(enlarge) * q.normalized().toRotationMatrix().cast<float>();
     pose.topRightCorner<3, 1>() = p.cast<float>();
     const Eigen::Matrix4f m = pose * shape_scale;
     float* dst = instances.data() + static_cast<std::size_t>(slot) * kInstanceFloats;
@@ -374,7 +379,20 @@ struct Renderer::Impl {
     std::memcpy(dst + 16, rgba.data(), 4 * sizeof(float));
   }
 
-  void fill_instances(const SimState& state) {
+  // Factor that makes a drone of radius r at p_W at least options.min_drone_px pixels in radius.
+  double enlargement(const Camera& cam, double fy, const Vec3& forward, const Vec3& p_W,
+                     double r) const {
+    if (options.min_drone_px <= 0.0 || r <= 0.0) return 1.0;
+    double px = fy * r;
+    if (cam.projection == Projection::Perspective) {
+      const double z = (p_W - cam.eye_W).dot(forward);
+      if (z <= cam.near_m) return 1.0;
+      px /= z;
+    }
+    return px >= options.min_drone_px ? 1.0 : options.min_drone_px / px;
+  }
+
+  void fill_instances(const SimState& state, const Camera& cam, int w, int h) {
     for (std::size_t i = 0; i < spec.obstacles.size(); ++i) {
       const bool live = i < state.obstacles.size();
       const Vec3& p = live ? state.obstacles[i].p_WO : spec.obstacles[i].p_WO;
@@ -382,11 +400,14 @@ struct Renderer::Impl {
       write_instance(obstacle_slot[i], p, q, obstacle_scale[i], obstacle_rgba[i]);
     }
     if (!options.drones) return;
+    const double fy = intrinsics(cam, w, h).fy;
+    const Vec3 forward = pose_WC(cam).linear().col(2);
     for (std::size_t i = 0; i < spec.drones.size(); ++i) {
       const bool live = i < state.drones.size();
       const Vec3& p = live ? state.drones[i].p_WB : spec.drones[i].start_W;
       const Quat q = live ? state.drones[i].q_WB : Quat::Identity();
-      write_instance(drone_slot[i], p, q, drone_scale[i], drone_rgba[i]);
+      write_instance(drone_slot[i], p, q, drone_scale[i], drone_rgba[i],
+                     enlargement(cam, fy, forward, p, drone_radius[i]));
     }
   }
 
@@ -465,7 +486,7 @@ struct Renderer::Impl {
       glDrawArrays(GL_LINES, 0, trail_vertex_count);
     }
 
-    fill_instances(state);
+    fill_instances(state, cam, w, h);
     if (!instances.empty()) {
       glBindBuffer(GL_ARRAY_BUFFER, instance_vbo);
       glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(instances.size() * sizeof(float)),
@@ -475,6 +496,8 @@ struct Renderer::Impl {
     glUniformMatrix4fv(u_mesh_view_proj, 1, GL_FALSE, vp.data());
     const Eigen::Vector3f light = Eigen::Vector3f(0.3f, 0.5f, 1.0f).normalized();
     glUniform3fv(u_light, 1, light.data());
+    const Eigen::Vector3f fill = Eigen::Vector3f(-0.4f, -0.6f, -0.2f).normalized();
+    glUniform3fv(u_fill, 1, fill.data());
     constexpr GLsizei kStride = kInstanceFloats * sizeof(float);
     for (const Group& g : groups) {
       const MeshGpu& m = meshes[static_cast<std::size_t>(g.mesh)];

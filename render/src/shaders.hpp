@@ -23,15 +23,19 @@ void main() {
 }
 )";
 
-// Two-sided Lambert with ambient: imported meshes may have inconsistent winding.
+// Lambert with a key light and a weak fill from the other side, plus ambient. The normal is
+// flipped on back faces, as imported meshes may be wound inconsistently.
 inline constexpr const char* kMeshFragment = R"(#version 330 core
 in vec3 v_normal;
 in vec4 v_color;
 uniform vec3 u_light_W;
+uniform vec3 u_fill_W;
 out vec4 o_color;
 void main() {
-  float l = abs(dot(normalize(v_normal), u_light_W));
-  o_color = vec4(v_color.rgb * (0.38 + 0.62 * l), v_color.a);
+  vec3 n = normalize(v_normal);
+  if (!gl_FrontFacing) n = -n;
+  float l = 0.40 + 0.55 * max(dot(n, u_light_W), 0.0) + 0.18 * max(dot(n, u_fill_W), 0.0);
+  o_color = vec4(min(v_color.rgb * l, vec3(1.0)), v_color.a);
 }
 )";
 

@@ -165,6 +165,9 @@ void VideoPipe::close() {
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw RenderError("ffmpeg failed writing " + out_path_ + "; see " + log_path_);
   }
+  // A clean run with -loglevel error leaves an empty log: do not litter the output.
+  struct stat st {};
+  if (stat(log_path_.c_str(), &st) == 0 && st.st_size == 0) ::unlink(log_path_.c_str());
 }
 
 }  // namespace cmasim::render

@@ -27,7 +27,13 @@ struct FrameRecorderOptions {
   int height = 0;    // 0: spec.render.height
   double fps = 0.0;  // 0: spec.render.fps
   std::string ffmpeg = "ffmpeg";
-  RenderOptions render;
+  RenderOptions render = visible_drones();
+
+  static RenderOptions visible_drones() {
+    RenderOptions o;
+    o.min_drone_px = 5.0;
+    return o;
+  }
 };
 
 class FrameRecorder : public SimObserver {

@@ -23,6 +23,9 @@ struct RenderOptions {
   bool goals = true;
   int trail_points = 300;         // per drone
   double trail_interval_s = 0.1;  // simulated time between trail points
+  // Drones smaller on screen than this radius [px] are drawn enlarged about their centre, so a
+  // 12 cm drone stays visible in a 24 m room. 0: true size (what a depth sensor needs).
+  double min_drone_px = 0.0;
 };
 
 // RGB in [0, 1] of community c (a fixed palette, repeating).
