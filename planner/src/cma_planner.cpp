@@ -235,7 +235,7 @@ Vec3 CmaPlanner::guard(const Vec3& v_in, const Eval& e) const {
 Vec3 CmaPlanner::rule(int agent, const Vec3& x, const Vec3& v_own, const Vec3& v_prev,
                       const Vec3& goal, Eval* eval_out) const {
   Eval local;
-  Eval* eval = eval_out ? eval_out : (config_.surface_guard ? &local : nullptr);
+  Eval* eval = eval_out ? eval_out : &local;
   const Terms t = compute_terms(agent, x, v_own, goal, eval);
   const CmaWeights& w = config_.weights;
   Vec3 flock = w.alignment * t.alignment + w.cohesion * t.cohesion;
@@ -245,7 +245,9 @@ Vec3 CmaPlanner::rule(int agent, const Vec3& x, const Vec3& v_own, const Vec3& v
   }
   const Vec3 s = w.separation * t.separation + flock + w.goal * t.goal + w.obstacle * t.obstacle;
   double speed = config_.vmax;
-  if (config_.arrival) speed *= std::min(1.0, (goal - x).norm() / config_.braking_distance);
+  // Arrival slows down near the goal, but never while dodging an obstacle.
+  if (config_.arrival && !eval->in_field)
+    speed *= std::min(1.0, (goal - x).norm() / config_.braking_distance);
   const Vec3 v = unit_or_zero(s) * speed;
   const double r = config_.interpolation;
   Vec3 out = r > 0.0 ? Vec3((1.0 - r) * v + r * v_prev) : v;
@@ -437,7 +439,8 @@ void CmaPlanner::plan(const Snapshot& snapshot, const CommunityTask& task, doubl
                  config_.braking || config_.surface_guard ? &eval : nullptr);
       }
       if (config_.surface_guard) v = guard(v, eval);
-      if (config_.arrival) v = limit(v, vmax * std::min(1.0, d_goal / config_.braking_distance));
+      if (config_.arrival && !eval.in_field)
+        v = limit(v, vmax * std::min(1.0, d_goal / config_.braking_distance));
       if (config_.braking) {
         bool braked = false;
         v = apply_braking(a, x, v, eval, &braked);

@@ -72,6 +72,18 @@ TEST(Kinematic, AnyPlannerCanBePluggedIn) {
   EXPECT_NEAR(r.agents[0].path_length, 1.0, 1e-9);  // 1 s at 1 m/s
 }
 
+// The default world's kind of scene, over several obstacle draws: `cma` brings all five drones
+// in without a single contact.
+TEST(Kinematic, CmaCrossesTheMovingRoomWithoutContact) {
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const kinematic::Result r =
+        kinematic::run(sc::room(default_planner_config(PlannerType::Cma), seed));
+    EXPECT_TRUE(r.all_arrived) << seed;
+    EXPECT_EQ(r.contact_ticks, 0) << seed;
+    EXPECT_LT(r.makespan, 50.0) << seed;  // the straight diagonal is 25 m at 1 m/s
+  }
+}
+
 struct Mode {
   const char* name;
   kinematic::Scenario (*make)(const PlannerConfig&);

@@ -3,6 +3,9 @@
 // with the same geometry in worlds/scenarios/ (keep them in sync by hand).
 // All bodies are centred at z = 1.5 and obstacles span the arena height, so every vector is
 // horizontal; the planner runs in its 3D mode.
+#include <cmath>
+#include <cstdint>
+
 #include "cmasim/planner/kinematic.hpp"
 
 namespace cmasim::planner::scenarios {
@@ -123,6 +126,37 @@ inline kinematic::Scenario swap_sides(const PlannerConfig& c) {
     const double dx = 0.6 * (k % 2), dy = 0.6 * (k / 2) - 0.3;
     s.agents.push_back(agent({2 + dx, 5 + dy, kZ}, {17 + dx, 5 + dy, kZ}, 0));
     s.agents.push_back(agent({18 - dx, 5 + dy, kZ}, {3 - dx, 5 + dy, kZ}, 1));
+  }
+  return s;
+}
+
+// The paper's 3D room (worlds/default.yaml): five drones cross 24 x 18 x 10 m diagonally through
+// a moving box and 18 spheres (r 0.3..0.7 m, 0.3..1 m/s, random headings) that bounce off the
+// walls. `seed` draws the spheres (splitmix64; not the world loader's generator).
+inline kinematic::Scenario room(const PlannerConfig& c, std::uint64_t seed) {
+  auto uniform = [&seed] {
+    std::uint64_t z = (seed += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  kinematic::Scenario s = base(c, Vec3(24, 18, 10), 1);
+  s.freeze_on_arrival = false;  // parked drones keep planning (and dodging), as in the engine
+  s.obstacles.push_back(box({12, 9, 5}, {1, 1, 2}));
+  s.obstacles.back().v_W = Vec3(0.4, -0.3, 0.2);
+  for (int k = 0; k < 18; ++k) {
+    const double r = 0.3 + 0.4 * uniform();
+    const Vec3 p(2 + 20 * uniform(), 2 + 14 * uniform(), 1 + 8 * uniform());
+    const double speed = 0.3 + 0.7 * uniform(), heading = 6.283185307179586 * uniform();
+    const double pitch = 3.141592653589793 * (uniform() - 0.5);
+    s.obstacles.push_back(
+        sphere(p, r,
+               speed * Vec3(std::cos(heading) * std::cos(pitch),
+                            std::sin(heading) * std::cos(pitch), std::sin(pitch))));
+  }
+  for (int k = 0; k < 5; ++k) {
+    const Vec3 offset(0.5 * (k % 3), 0.5 * (k / 3), 0);
+    s.agents.push_back(agent(Vec3(1.5, 1.5, 1.5) + offset, Vec3(21.5, 15.5, 8) + offset, 0));
   }
   return s;
 }

@@ -35,7 +35,8 @@
 //   real_bodies: a region contains p when the distance from p to the scaled shape is at most the
 //     vehicle radius; repulsion points away from the nearest point of the obstacle itself;
 //     separation uses surface distance |p - p_j| - r - r_j.
-//   arrival: the speed is vmax * min(1, d_goal / braking_distance).
+//   arrival: the speed is vmax * min(1, d_goal / braking_distance), except inside an obstacle's
+//     field (a parked vehicle still dodges).
 //   tie_break: repulsion from a neighbour or obstacle ahead (cosine c > 0 to the goal direction)
 //     gains a sideways part 0.5 c |d| to the right of the goal direction.
 //   goal_priority: the part of c2 t2 + c3 t3 that points against the goal is removed.
