@@ -10,7 +10,9 @@ double VehicleModel::bounding_radius() const {
     case CollisionKind::Sphere:
       return collision_radius;
     case CollisionKind::Cylinder:
-      return std::hypot(collision_radius, 0.5 * collision_height);
+      // sqrt, not hypot: IEEE-exact everywhere, so spawn and placement checks are too.
+      return std::sqrt(collision_radius * collision_radius +
+                       0.25 * collision_height * collision_height);
     case CollisionKind::Box:
       return 0.5 * collision_size.norm();
   }

@@ -125,7 +125,7 @@ double obstacle_bounding_radius(const ObstacleSpec& o, const std::vector<MeshDat
     case ShapeKind::Box:
       return 0.5 * o.size.norm();
     case ShapeKind::Cylinder:
-      return std::hypot(o.radius, 0.5 * o.height);
+      return std::sqrt(o.radius * o.radius + 0.25 * o.height * o.height);
     case ShapeKind::Mesh: {
       if (o.mesh < 0 || o.mesh >= static_cast<int>(meshes.size())) return 0.0;
       double r2 = 0.0;

@@ -43,7 +43,7 @@ double max_bounding_radius(const RandomBlock& b) {
     case ShapeKind::Box:
       return 0.5 * std::sqrt(3.0) * b.size[1];
     case ShapeKind::Cylinder:
-      return std::hypot(b.radius[1], 0.5 * b.height[1]);
+      return std::sqrt(b.radius[1] * b.radius[1] + 0.25 * b.height[1] * b.height[1]);
     case ShapeKind::Mesh:
       break;
   }

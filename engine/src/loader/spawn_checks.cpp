@@ -34,10 +34,10 @@ double distance_to_obstacle(const ObstacleSpec& o, const std::vector<MeshData>& 
     case ShapeKind::Box:
       return box_distance(q, 0.5 * o.size);
     case ShapeKind::Cylinder: {
-      const double radial = std::hypot(q.x(), q.y()) - o.radius;
+      const double radial = std::sqrt(q.x() * q.x() + q.y() * q.y()) - o.radius;
       const double axial = std::abs(q.z()) - 0.5 * o.height;
-      return std::hypot(std::max(radial, 0.0), std::max(axial, 0.0)) +
-             std::min(std::max(radial, axial), 0.0);
+      const double out_r = std::max(radial, 0.0), out_a = std::max(axial, 0.0);
+      return std::sqrt(out_r * out_r + out_a * out_a) + std::min(std::max(radial, axial), 0.0);
     }
     case ShapeKind::Mesh: {
       if (o.mesh < 0 || o.mesh >= static_cast<int>(meshes.size())) return 1e300;
