@@ -282,5 +282,12 @@ TEST(LoadWorldFile, MissingFileIsAnError) {
   EXPECT_NE(diag.all()[0].message.find("cannot open"), std::string::npos);
 }
 
+TEST(LoadWorldFile, DirectoryIsAnError) {
+  Diagnostics diag;
+  EXPECT_EQ(load_world_file(test::data_path("good"), {}, diag), nullptr);
+  ASSERT_EQ(diag.error_count(), 1);
+  EXPECT_NE(diag.all()[0].message.find("not a regular file"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace cmasim
