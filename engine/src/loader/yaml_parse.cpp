@@ -4,6 +4,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <yaml-cpp/depthguard.h>
+
 #include "loader/yaml_reader.hpp"
 
 namespace cmasim::loader {
@@ -67,6 +69,10 @@ std::optional<YAML::Node> parse_yaml_map(std::string_view text, const std::strin
   YAML::Node root;
   try {
     root = YAML::Load(std::string(text));
+  } catch (const YAML::DeepRecursion& e) {
+    diag.error(r.loc(e.mark),
+               "YAML syntax error: nested more than " + std::to_string(e.depth()) + " levels deep");
+    return std::nullopt;
   } catch (const YAML::Exception& e) {
     diag.error(r.loc(e.mark), "YAML syntax error: " + e.msg);
     return std::nullopt;
