@@ -168,3 +168,32 @@ TEST(Cma, FliesStraightOnAnEmptyFieldAndRoundsOneObstacle) {
 
 }  // namespace
 }  // namespace cmasim::planner::verify
+
+namespace cmasim::planner::verify {
+namespace {
+
+// The acceptance measurement of the study (docs/verify.md): in the paper's setting, mean CMA
+// deviation from A* within -0.5% .. +1.5% at every obstacle count with 100% success, `cma`
+// at most +2% above the optimum on average and +5% in the worst run, and the ordering.
+TEST(Acceptance, PaperSettingReproducesThePublishedBand) {
+  const ProtocolOptions o;
+  std::vector<InstanceResult> results;
+  for (const Instance& in : generate_instances(o, cma_config(Method::Cma, o)))
+    results.push_back(run_instance(in, o, false));
+  ASSERT_EQ(results.size(), 60u);
+  EXPECT_EQ(ordering_violations(results, 1e-9), 0);
+  for (const Summary& s : summarize(results)) {
+    if (s.method != Method::Cma && s.method != Method::CmaPaper) continue;
+    SCOPED_TRACE(std::string(to_string(s.method)) + " at " + std::to_string(s.obstacles));
+    EXPECT_EQ(s.reached, s.runs);
+    EXPECT_GE(s.vs_astar.mean, -0.5);
+    EXPECT_LE(s.vs_astar.mean, 1.5);
+    if (s.method == Method::Cma) {
+      EXPECT_LE(s.vs_optimum.mean, 2.0);
+      EXPECT_LE(s.vs_optimum.max, 5.0);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace cmasim::planner::verify
