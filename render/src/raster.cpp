@@ -36,14 +36,26 @@ void line(RgbaImage& img, double x0, double y0, double x1, double y1, const Colo
   x1 = std::clamp(x1, -lim, lim);
   y0 = std::clamp(y0, -lim, lim);
   y1 = std::clamp(y1, -lim, lim);
-  const int steps = static_cast<int>(std::ceil(std::max(std::abs(x1 - x0), std::abs(y1 - y0))));
+  // Bresenham between the endpoints' pixels: integer steps, so no pixel is skipped.
+  int x = static_cast<int>(std::floor(x0)), y = static_cast<int>(std::floor(y0));
+  const int xe = static_cast<int>(std::floor(x1)), ye = static_cast<int>(std::floor(y1));
+  const int dx = std::abs(xe - x), dy = -std::abs(ye - y);
+  const int sx = x < xe ? 1 : -1, sy = y < ye ? 1 : -1;
   const int lo = -(thickness - 1) / 2, hi = thickness / 2;
-  for (int i = 0; i <= steps; ++i) {
-    const double t = steps == 0 ? 0.0 : static_cast<double>(i) / steps;
-    const int x = static_cast<int>(std::floor(x0 + t * (x1 - x0)));
-    const int y = static_cast<int>(std::floor(y0 + t * (y1 - y0)));
-    for (int dy = lo; dy <= hi; ++dy) {
-      for (int dx = lo; dx <= hi; ++dx) put(img, x + dx, y + dy, c);
+  int err = dx + dy;
+  for (;;) {
+    for (int by = lo; by <= hi; ++by) {
+      for (int bx = lo; bx <= hi; ++bx) put(img, x + bx, y + by, c);
+    }
+    if (x == xe && y == ye) break;
+    const int e2 = 2 * err;
+    if (e2 >= dy) {
+      err += dy;
+      x += sx;
+    }
+    if (e2 <= dx) {
+      err += dx;
+      y += sy;
     }
   }
 }

@@ -75,6 +75,12 @@ TEST(PathsPlot, DrawsPathsObstaclesAndAxesWhereExpected) {
     if (n > 0.9 * (right - left)) top = y;
   }
   EXPECT_NEAR((bottom - top) / ppm, w.arena.size.y(), 2.0 / ppm);
+  // The frame is unbroken (no pixel skipped by the line drawing).
+  for (int row : {top, bottom}) {
+    int n = 0;
+    for (int x = left; x <= right; ++x) n += dark(x, row);
+    EXPECT_EQ(n, right - left + 1) << "row " << row;
+  }
   auto pixel = [&](double x, double y) {
     return img.at(static_cast<int>(left + x * ppm), static_cast<int>(bottom - y * ppm));
   };
