@@ -1,8 +1,8 @@
 // One planner tick for a community of N drones among moving obstacles, reported per drone.
 // The drones fill an arena of about 2 m^3 per drone at random (seeded) positions, so each has a
 // handful of neighbours within the allowance; 1 obstacle per 50 drones (at least 20) moves at
-// 0.3..1 m/s. Every iteration is one tick; the snapshot advances kinematically between ticks
-// (outside the timing) so that Bezier curves and stall windows behave as in a run.
+// 0.3..1 m/s. Goals mirror the starts through the arena's centre. Every iteration is one tick;
+// per_drone is CPU time per drone per tick.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -48,7 +48,8 @@ World make_world(int n, bool planar, double min_side = 0.0) {
     a.radius = 0.06;
     w.agents.push_back(a);
     w.members.push_back(i);
-    w.goals.push_back(Vec3(side, side, 0.5 * height) - 0.1 * a.p_W);
+    // Mirrored goals: the crowd crosses itself but never piles up in one spot.
+    w.goals.push_back(Vec3(side - a.p_W.x(), side - a.p_W.y(), a.p_W.z()));
   }
   const int m = std::max(20, n / 50);
   for (int j = 0; j < m; ++j) {
@@ -64,6 +65,10 @@ World make_world(int n, bool planar, double min_side = 0.0) {
   return w;
 }
 
+// Episodes of 5 s: the snapshot advances kinematically between ticks (outside the timing), then
+// the world is drawn afresh, so long and short runs measure the same mix of situations.
+constexpr int kTicksPerEpisode = 240;
+
 void run(benchmark::State& state, PlannerConfig config, double min_side = 0.0) {
   const int n = static_cast<int>(state.range(0));
   World w = make_world(n, config.planar, min_side);
@@ -71,6 +76,7 @@ void run(benchmark::State& state, PlannerConfig config, double min_side = 0.0) {
   auto planner = make_planner(config, n);
   std::vector<PlanOutput> out(n);
   double t = 0.0;
+  int tick = 0;
   for (auto _ : state) {
     const Snapshot snap{t, w.agents, w.obstacles, w.arena};
     planner->plan(snap, CommunityTask{w.members, w.goals, 0.25}, dt, out);
@@ -82,6 +88,12 @@ void run(benchmark::State& state, PlannerConfig config, double min_side = 0.0) {
     }
     for (ObstacleState& o : w.obstacles) o.p_W += o.v_W * dt;
     t += dt;
+    if (++tick == kTicksPerEpisode) {  // start over: keep the statistics stationary
+      w = make_world(n, config.planar, min_side);
+      planner = make_planner(config, n);
+      t = 0.0;
+      tick = 0;
+    }
     state.ResumeTiming();
   }
   state.counters["per_drone"] =
