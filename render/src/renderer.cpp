@@ -280,7 +280,10 @@ struct Renderer::Impl {
     // Floor grid every metre (every 10 m in big arenas), darker every 5th line; arena edges.
     const int first_line = static_cast<int>(v.size() / kFlatFloats);
     if (options.arena) {
-      const double pitch = std::max(s.x(), s.y()) > 200.0 ? 10.0 : 1.0;
+      // 1 m, or the power of ten that keeps it to at most ~200 lines a side in huge arenas.
+      const double extent = std::max({s.x(), s.y(), 1.0});
+      const double pitch =
+          extent > 200.0 ? std::pow(10.0, std::ceil(std::log10(extent / 200.0))) : 1.0;
       const Rgba minor{0.74f, 0.74f, 0.74f, 1.0f}, major{0.62f, 0.62f, 0.64f, 1.0f};
       for (int i = 0; i * pitch <= s.x() + 1e-9; ++i) {
         const Rgba& col = i % 5 == 0 ? major : minor;
