@@ -251,6 +251,15 @@ bool apply_preset(const VerifyArgs& a, v::ProtocolOptions& o, std::string& error
   return error.empty();
 }
 
+// "paper: 1..4 obstacles of 5 cm, crossing" (the preset plus what the run actually used).
+std::string study_title(const VerifyArgs& a, const v::ProtocolOptions& o) {
+  std::string t = a.preset + ": " + std::to_string(o.min_obstacles);
+  if (o.max_obstacles > o.min_obstacles) t += ".." + std::to_string(o.max_obstacles);
+  t += " obstacles of " + fmt("%g", o.size_min);
+  if (o.size_max > o.size_min) t += ".." + fmt("%g", o.size_max);
+  return t + " cm, " + (o.pairs == v::PairMode::Crossing ? "crossing" : "random pairs");
+}
+
 int run_study(const VerifyArgs& a, const v::ProtocolOptions& o) {
   const std::vector<v::Instance> instances =
       v::generate_instances(o, v::cma_config(v::Method::Cma, o));
@@ -276,7 +285,7 @@ int run_study(const VerifyArgs& a, const v::ProtocolOptions& o) {
   }
   std::string error;
   std::ostringstream md;
-  md << "# cmasim verify (" << a.preset << ")\n\n"
+  md << "# cmasim verify: " << study_title(a, o) << "\n\n"
      << settings_text(o, a.preset)
      << "\nLengths over the runs that arrived; deviations per instance, (L - L_ref) / L_ref.\n\n"
      << summary_table(summaries) << "\n## Acceptance\n\n"
@@ -284,8 +293,8 @@ int run_study(const VerifyArgs& a, const v::ProtocolOptions& o) {
   std::filesystem::create_directories(a.out);
   bool ok = write_text(a.out + "/verify.csv", csv_rows(results), error) &&
             write_text(a.out + "/verify.md", md.str(), error) &&
-            write_png(a.out + "/verify.png", verify_figure(summaries, "cmasim verify: " + a.preset),
-                      error);
+            write_png(a.out + "/verify.png",
+                      verify_figure(summaries, "cmasim verify: " + study_title(a, o)), error);
   if (ok && !results.empty()) {
     const v::InstanceResult ex = v::run_instance(results[best].instance, o, true);
     char title[128];
