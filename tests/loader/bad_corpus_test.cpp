@@ -7,7 +7,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <optional>
+#include <vector>
 
 #include "test_util.hpp"
 
@@ -21,15 +22,33 @@ struct Expectation {
   std::string text;
 };
 
+// Parsed by hand: std::regex trips GCC 12's -Wmaybe-uninitialized in sanitizer builds.
 std::optional<Expectation> parse_expectation(const std::string& first_line) {
-  static const std::regex re(R"(^# expect: (?:([^:]+):)?(\d+):(\d+|\*): (.*)$)");
-  std::smatch m;
-  if (!std::regex_match(first_line, m, re)) return std::nullopt;
+  const std::string prefix = "# expect: ";
+  if (!first_line.starts_with(prefix)) return std::nullopt;
+  std::string rest = first_line.substr(prefix.size());
+  // Up to three ':'-separated fields before ": text"; the file name is the optional first.
+  std::vector<std::string> fields;
+  while (fields.size() < 3) {
+    const auto colon = rest.find(':');
+    if (colon == std::string::npos) return std::nullopt;
+    fields.push_back(rest.substr(0, colon));
+    rest = rest.substr(colon + 1);
+    if (rest.starts_with(" ")) break;
+  }
+  if (!rest.starts_with(" ") || fields.size() < 2) return std::nullopt;
+  const auto is_number = [](const std::string& f) {
+    return !f.empty() &&
+           std::all_of(f.begin(), f.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
   Expectation e;
-  e.file = m[1].str();
-  e.line = std::stoi(m[2].str());
-  e.column = m[3].str() == "*" ? -1 : std::stoi(m[3].str());
-  e.text = m[4].str();
+  if (fields.size() == 3) e.file = fields[0];
+  const std::string& line = fields[fields.size() - 2];
+  const std::string& col = fields[fields.size() - 1];
+  if (!is_number(line) || !(is_number(col) || col == "*")) return std::nullopt;
+  e.line = std::stoi(line);
+  e.column = col == "*" ? -1 : std::stoi(col);
+  e.text = rest.substr(1);
   return e;
 }
 

@@ -36,20 +36,22 @@ struct Leaf {
 void flatten(Reader& r, const YAML::Node& map, const std::string& prefix, std::vector<Leaf>& out,
              std::set<std::string>& seen) {
   for (auto it = map.begin(); it != map.end(); ++it) {
-    if (!it->first.IsScalar()) {
-      r.error(it->first,
-              "expected a key name in the planner block, got " + describe_node(it->first));
+    // Copies: `it->` yields a temporary proxy.
+    const YAML::Node key_node = it->first;
+    const YAML::Node value = it->second;
+    if (!key_node.IsScalar()) {
+      r.error(key_node, "expected a key name in the planner block, got " + describe_node(key_node));
       continue;
     }
-    const std::string key = prefix + it->first.Scalar();
+    const std::string key = prefix + key_node.Scalar();
     if (!seen.insert(key).second) {
-      r.error(it->first, "duplicate planner key '" + key + "'");
+      r.error(key_node, "duplicate planner key '" + key + "'");
       continue;
     }
-    if (it->second.IsMap() && is_group(key)) {
-      flatten(r, it->second, key + ".", out, seen);
+    if (value.IsMap() && is_group(key)) {
+      flatten(r, value, key + ".", out, seen);
     } else {
-      out.push_back({key, it->first, it->second});
+      out.push_back({key, key_node, value});
     }
   }
 }

@@ -118,7 +118,7 @@ void Reader::check_keys(const YAML::Node& map, std::span<const std::string_view>
                         std::string_view what) {
   std::set<std::string> seen;
   for (auto it = map.begin(); it != map.end(); ++it) {
-    const YAML::Node& k = it->first;
+    const YAML::Node k = it->first;  // a copy: `it->` yields a temporary proxy
     if (!k.IsScalar()) {
       error(k, "expected a key name in " + std::string(what) + ", got " + describe_node(k));
       continue;
