@@ -84,6 +84,26 @@ TEST(Kinematic, CmaCrossesTheMovingRoomWithoutContact) {
   }
 }
 
+// Twelve drones on a 7 m circle fly to the antipodes, all meeting in the middle: as one
+// community and as twelve.
+TEST(Kinematic, CmaAntipodalCircleSwapWithoutContact) {
+  for (bool separate : {false, true}) {
+    const int n = 12;
+    kinematic::Scenario s =
+        sc::base(default_planner_config(PlannerType::Cma), Vec3(20, 20, 3), separate ? n : 1);
+    s.freeze_on_arrival = false;
+    for (int k = 0; k < n; ++k) {
+      const double a = 2 * M_PI * k / n;
+      const Vec3 p(10 + 7 * std::cos(a), 10 + 7 * std::sin(a), 1.5);
+      s.agents.push_back(sc::agent(p, Vec3(20 - p.x(), 20 - p.y(), 1.5), separate ? k : 0));
+    }
+    const kinematic::Result r = kinematic::run(s);
+    EXPECT_TRUE(r.all_arrived) << separate;
+    EXPECT_EQ(r.contact_ticks, 0) << separate;
+    EXPECT_LT(r.makespan, 30.0) << separate;  // 14 m straight at 1 m/s
+  }
+}
+
 struct Mode {
   const char* name;
   kinematic::Scenario (*make)(const PlannerConfig&);
