@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "cmasim/planner/astar_intervals_planner.hpp"
@@ -101,6 +102,47 @@ void run(benchmark::State& state, PlannerConfig config, double min_side = 0.0) {
                                                      benchmark::Counter::kInvert);
 }
 
+// N drones in communities of 100, each community planned by its own planner on one snapshot.
+void BM_CmaCommunitiesOf100(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const PlannerConfig config = default_planner_config(PlannerType::Cma);
+  World w = make_world(n, false);
+  const int groups = (n + 99) / 100;
+  std::vector<std::unique_ptr<Planner>> planners;
+  std::vector<std::vector<int>> members(groups);
+  std::vector<std::vector<Vec3>> goals(groups);
+  std::vector<std::vector<PlanOutput>> out(groups);
+  for (int i = 0; i < n; ++i) {
+    members[i / 100].push_back(i);
+    goals[i / 100].push_back(w.goals[i]);
+    w.agents[i].community = i / 100;
+  }
+  for (int g = 0; g < groups; ++g) {
+    planners.push_back(make_planner(config, static_cast<int>(members[g].size())));
+    out[g].resize(members[g].size());
+  }
+  const double dt = 1.0 / config.rate;
+  double t = 0.0;
+  for (auto _ : state) {
+    const Snapshot snap{t, w.agents, w.obstacles, w.arena};
+    for (int g = 0; g < groups; ++g)
+      planners[g]->plan(snap, CommunityTask{members[g], goals[g], 0.25}, dt, out[g]);
+    state.PauseTiming();
+    for (int g = 0; g < groups; ++g)
+      for (std::size_t k = 0; k < members[g].size(); ++k) {
+        AgentState& a = w.agents[members[g][k]];
+        a.v_W = out[g][k].v_setpoint_W;
+        a.p_W += a.v_W * dt;
+      }
+    for (ObstacleState& o : w.obstacles) o.p_W += o.v_W * dt;
+    t += dt;
+    state.ResumeTiming();
+  }
+  state.counters["per_drone"] =
+      benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
+                                                     benchmark::Counter::kInvert);
+}
+
 void BM_Cma(benchmark::State& state) {
   run(state, default_planner_config(PlannerType::Cma));
 }
@@ -128,6 +170,7 @@ void BM_AStarIntervalsPlanar(benchmark::State& state) {
   run(state, c, 24.0);
 }
 
+BENCHMARK(BM_CmaCommunitiesOf100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cma)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CmaPaper)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CmaPlanar)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
