@@ -65,14 +65,11 @@ void CmaPlanner::prepare(const Snapshot& s, const CommunityTask& task) {
   p_.resize(n);
   v_.resize(n);
   r_max_ = 0.0;
-  double speed_max = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     p_[i] = flatten(s.agents[i].p_W, planar);
     v_[i] = flatten(s.agents[i].v_W, planar);
     r_max_ = std::max(r_max_, s.agents[i].radius);
-    speed_max = std::max(speed_max, v_[i].norm());
   }
-  (void)speed_max;
   const bool sep_on = config_.weights.separation > 0.0 && config_.allowance > 0.0;
   sep_reach_ = config_.allowance + (config_.real_bodies ? 2.0 * r_max_ : 0.0);
   if (sep_on) agent_hash_.build_points(p_, std::max(sep_reach_, 1e-3), planar);
