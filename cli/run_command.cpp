@@ -6,6 +6,9 @@
 #include <iostream>
 
 #include "cmasim/engine/run.hpp"
+#include "cmasim/render/frame_recorder.hpp"
+#include "cmasim/render/paths_plot.hpp"
+#include "cmasim/render/render_error.hpp"
 #include "commands.hpp"
 #include "world_input.hpp"
 
@@ -27,6 +30,9 @@ struct RunArgs {
   double duration = 0.0;
   std::uint64_t seed = 0;
   bool force = false;
+  bool frames = false;
+  bool video = false;
+  std::vector<std::string> cameras;
 };
 
 bool holds_results(const std::filesystem::path& dir) {
@@ -46,6 +52,13 @@ void register_run_command(CLI::App& app, int& exit_code) {
                        ->check(CLI::PositiveNumber);
   auto* seed = cmd->add_option("--seed", args->seed, "Random seed (overrides the file)");
   cmd->add_flag("--force", args->force, "Overwrite results already in the output directory");
+  auto* frames = cmd->add_flag("--frames", args->frames,
+                               "Render PNG frames to DIR/frames/<camera>/ at render.fps");
+  cmd->add_flag("--video", args->video, "Render DIR/<camera>.mp4 through ffmpeg at render.fps")
+      ->excludes(frames);
+  cmd->add_option("--camera", args->cameras,
+                  "Camera(s) for --frames/--video: overview, top, follow[:community], or a "
+                  "camera of the world file (default: overview)");
   cmd->callback([args, duration, seed, &exit_code] {
     LoadOptions load;
     if (duration->count() > 0) load.duration = args->duration;
@@ -67,13 +80,44 @@ void register_run_command(CLI::App& app, int& exit_code) {
     options.out_dir = out;
     options.stop = &g_stop;
     options.progress = true;
+
+    // Rendering observes the run; it never changes what is simulated.
+    std::unique_ptr<render::FrameRecorder> frame_recorder;
+    render::PathRecorder paths;
+    options.observers.push_back(&paths);
+    try {
+      if (args->frames || args->video) {
+        render::FrameRecorderOptions fo;
+        fo.out_dir = out;
+        fo.format = args->video ? render::FrameFormat::Video : render::FrameFormat::Png;
+        if (!args->cameras.empty()) fo.cameras = args->cameras;
+        std::filesystem::create_directories(out);
+        frame_recorder = std::make_unique<render::FrameRecorder>(*spec, fo);
+        options.observers.push_back(frame_recorder.get());
+      }
+      const render::FrameRecorder* fr = frame_recorder.get();
+      options.summary_numbers.push_back(
+          {"frames", [fr] { return fr ? static_cast<double>(fr->frame_count()) : 0.0; }});
+      const double fps = spec->render.fps;
+      options.summary_numbers.push_back({"render_fps", [fps] { return fps; }});
+    } catch (const std::exception& e) {
+      std::cerr << "cmasim: error: " << e.what() << '\n';
+      exit_code = kExitBadInput;
+      return;
+    }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     RunResult r;
     try {
       r = run_world(*spec, options);
+      render::write_paths_plot(out + "/paths.png", *spec, paths);
     } catch (const std::exception& e) {
       std::cerr << "cmasim: error: " << e.what() << '\n';
+      exit_code = kExitFailure;
+      return;
+    }
+    if (frame_recorder && frame_recorder->failed()) {
+      std::cerr << "cmasim: error: rendering failed: " << frame_recorder->error() << '\n';
       exit_code = kExitFailure;
       return;
     }
