@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# make bench: swarm-arena-v1 (raw Bullet vs the full cmasim loop), then the planner and render
+# benchmarks. Usage: tools/run-bench.sh BUILD_DIR
+set -euo pipefail
+build=${1:-build-release}
+echo "== swarm-arena-v1: 20x20x10 m, N crazyflie2 at z = 5 m, M spheres, 240 Hz, 10 s simulated"
+printf '%-12s %14s %10s %14s %10s %8s\n' "N x M" "raw steps/s" "raw RTF" "cmasim steps/s" "cmasim RTF" "ratio"
+for size in "10 50" "100 200" "1000 1000"; do
+  set -- $size
+  raw=$("$build/bench/swarm/swarm_raw_bullet" "$1" "$2")
+  full=$("$build/bench/swarm/swarm_cmasim" "$1" "$2")
+  # Each program prints "... : S steps/s, R x real time".
+  raw_sps=$(sed -E 's/.*: ([0-9.]+) steps\/s, ([0-9.]+)x real time/\1/' <<<"$raw")
+  raw_rtf=$(sed -E 's/.*: ([0-9.]+) steps\/s, ([0-9.]+)x real time/\2/' <<<"$raw")
+  full_sps=$(sed -E 's/.*: ([0-9.]+) steps\/s, ([0-9.]+)x real time/\1/' <<<"$full")
+  full_rtf=$(sed -E 's/.*: ([0-9.]+) steps\/s, ([0-9.]+)x real time/\2/' <<<"$full")
+  ratio=$(awk -v a="$full_sps" -v b="$raw_sps" 'BEGIN { printf "%.2f", a / b }')
+  printf '%-12s %14s %10s %14s %10s %8s\n' "$1x$2" "$raw_sps" "$raw_rtf" "$full_sps" "$full_rtf" "$ratio"
+done
+for b in planner/planner_bench render/render_bench; do
+  if [[ -x "$build/bench/$b" ]]; then
+    echo "== $b"
+    "$build/bench/$b" --benchmark_min_time=0.2
+  fi
+done
