@@ -13,5 +13,5 @@ obstacles:
 communities:
   - {name: alpha, model: crazyflie2, count: 5, start: [1.5, 1.5, 1.5], spacing: 0.5,
      goal: [21.5, 15.5, 8], tolerance: 0.25}
-planner: {type: straight, rate: 48, vmax: 1.0}
+planner: {type: cma, rate: 48, vmax: 1.0}
 record: {rate: 60}
