@@ -156,3 +156,21 @@ obstacles:
 
 }  // namespace
 }  // namespace cmasim
+
+namespace cmasim {
+namespace {
+
+// Box2D-style determinism guard: the trajectory of a fixed world hashes to a committed value.
+// A change that alters it (physics settings, controller, output format) must update this hash
+// on purpose, saying why in its commit.
+TEST(RunWorld, TrajectoryHashMatchesTheCommittedValue) {
+  auto spec = test::load_test_world(kSmallWorld);
+  ASSERT_TRUE(spec);
+  RunOptions options;
+  options.out_dir = fresh_dir("committed_hash").string();
+  const RunResult r = run_world(*spec, options);
+  EXPECT_EQ(r.trajectory_sha256, "d3e155b08558e976f55e89c12a072e7c181262bd3d1f2d8194f939716d02de15");
+}
+
+}  // namespace
+}  // namespace cmasim
