@@ -36,6 +36,7 @@ double tick_step(double span) {
 }
 
 std::string tick_label(double v, double step) {
+  if (std::abs(v) < 0.5 * step) v = 0.0;  // never "-0"
   char buf[32];
   if (step >= 1.0) {
     std::snprintf(buf, sizeof buf, "%.0f", v);
@@ -43,9 +44,7 @@ std::string tick_label(double v, double step) {
     const int digits = std::clamp(static_cast<int>(std::ceil(-std::log10(step) - 1e-9)), 1, 6);
     std::snprintf(buf, sizeof buf, "%.*f", digits, v);
   }
-  std::string s = buf;
-  if (s == "-0") s = "0";
-  return s;
+  return std::string(buf);
 }
 
 // Points whose convex hull is the obstacle's footprint in the xy plane, at its start pose.
