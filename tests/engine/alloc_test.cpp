@@ -1,0 +1,74 @@
+// The tick loop allocates nothing: a counting global operator new (this executable only)
+// around steady-state ticks of a world with drones under every planner type, colliding
+// obstacles, and recording to files. (Bullet's own pools use malloc and are not counted.)
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <new>
+
+#include "cmasim/engine/run.hpp"
+#include "test_worlds.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+}  // namespace
+
+// GCC sees malloc/free inside the replaced operators as a new/free mismatch: it is not one.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace cmasim {
+namespace {
+
+// Switches counting on after a warm-up (planners size their buffers on their first tick) and
+// off before the run ends (the end writes the summary).
+struct CountWindow : SimObserver {
+  double from_s, to_s;
+  void on_step(const WorldSpec&, const SimState& s) override {
+    g_counting.store(s.t >= from_s && s.t < to_s);
+  }
+};
+
+TEST(TickLoop, AllocatesNothingInSteadyState) {
+  auto spec = test::load_test_world(R"(
+duration: 4
+seed: 5
+arena: {size: [10, 8, 5]}
+obstacles:
+  - {random: {count: 30, shape: sphere, radius: [0.1, 0.3], speed: [1, 3]}}
+  - {shape: box, size: [0.5, 0.5, 0.5], position: [5, 4, 2.5], velocity: [1, 0, 0]}
+communities:
+  - {name: s, model: crazyflie2, count: 4, start: [1, 1, 1], goal: [8, 6, 3]}
+  - {name: c, model: crazyflie2, count: 4, start: [1, 6, 1], goal: [8, 2, 3], planner: {type: cma}}
+  - {name: p, model: quad1kg, count: 1, start: [8.5, 1.5, 1], goal: [1.5, 6.5, 3], planner: {type: cma-paper}}
+  - {name: a, model: crazyflie2, count: 2, start: [8, 7, 1], goal: [2, 1, 3], planner: {type: astar-intervals}}
+planner: {type: straight, rate: 48, vmax: 1.0}
+record: {rate: 60}
+)");
+  ASSERT_TRUE(spec);
+  CountWindow window;
+  window.from_s = 1.0;
+  window.to_s = 3.5;
+  RunOptions options;
+  options.out_dir = (std::filesystem::path(::testing::TempDir()) / "cmasim_alloc").string();
+  std::filesystem::remove_all(options.out_dir);
+  options.observers = {&window};
+  g_allocations = 0;
+  const RunResult r = run_world(*spec, options);
+  g_counting = false;
+  EXPECT_EQ(r.outcome, RunOutcome::Completed);
+  EXPECT_GT(r.collisions[3] + r.collisions[4], 0);  // the obstacles did collide meanwhile
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
+}  // namespace
+}  // namespace cmasim
