@@ -14,8 +14,8 @@ void register_verify_command(CLI::App& app, int& exit_code);
 
 // Exit codes shared by every command.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;    // runtime failure (divergence, I/O error, ...)
-inline constexpr int kExitBadInput = 2;   // bad world file or arguments
+inline constexpr int kExitFailure = 1;   // runtime failure (divergence, I/O error, ...)
+inline constexpr int kExitBadInput = 2;  // bad world file or arguments
 inline constexpr int kExitInterrupted = 130;
 
 }  // namespace cmasim::cli

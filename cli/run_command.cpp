@@ -44,12 +44,14 @@ bool holds_results(const std::filesystem::path& dir) {
 }  // namespace
 
 void register_run_command(CLI::App& app, int& exit_code) {
-  CLI::App* cmd = app.add_subcommand("run", "Run a world file (default: the embedded default world)");
+  CLI::App* cmd =
+      app.add_subcommand("run", "Run a world file (default: the embedded default world)");
   auto args = std::make_shared<RunArgs>();
   cmd->add_option("world", args->world, "World file (YAML); omit for the default world");
   cmd->add_option("--out", args->out, "Output directory (default: out/<world name>/)");
-  auto* duration = cmd->add_option("--duration", args->duration, "Simulated seconds (overrides the file)")
-                       ->check(CLI::PositiveNumber);
+  auto* duration =
+      cmd->add_option("--duration", args->duration, "Simulated seconds (overrides the file)")
+          ->check(CLI::PositiveNumber);
   auto* seed = cmd->add_option("--seed", args->seed, "Random seed (overrides the file)");
   cmd->add_flag("--force", args->force, "Overwrite results already in the output directory");
   auto* frames = cmd->add_flag("--frames", args->frames,
@@ -124,16 +126,19 @@ void register_run_command(CLI::App& app, int& exit_code) {
 
     // A short report; the details are in summary.json.
     std::cout << spec->name << ": " << r.sim_time << " s simulated in " << r.wall_time << " s ("
-              << (r.wall_time > 0 ? r.sim_time / r.wall_time : 0.0) << "x real time), "
-              << r.steps << " steps\n";
+              << (r.wall_time > 0 ? r.sim_time / r.wall_time : 0.0) << "x real time), " << r.steps
+              << " steps\n";
     for (const CommunityResult& c : r.communities) {
-      std::cout << "  community " << c.name << ": " << (c.success ? "all reached" : "not all reached")
-                << ", drone-obstacle contacts " << c.drone_obstacle_contacts
-                << ", drone-drone contacts " << c.drone_drone_contacts << '\n';
+      std::cout << "  community " << c.name << ": "
+                << (c.success ? "all reached" : "not all reached") << ", drone-obstacle contacts "
+                << c.drone_obstacle_contacts << ", drone-drone contacts " << c.drone_drone_contacts
+                << '\n';
     }
     std::cout << "  results in " << out << "/\n";
     switch (r.outcome) {
-      case RunOutcome::Completed: exit_code = kExitOk; break;
+      case RunOutcome::Completed:
+        exit_code = kExitOk;
+        break;
       case RunOutcome::Interrupted:
         std::cerr << "cmasim: interrupted; results so far kept (summary marked incomplete)\n";
         exit_code = kExitInterrupted;

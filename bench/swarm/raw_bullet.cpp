@@ -14,7 +14,9 @@ using namespace cmasim;
 
 namespace {
 
-btVector3 bt(const Vec3& v) { return btVector3(v.x(), v.y(), v.z()); }
+btVector3 bt(const Vec3& v) {
+  return btVector3(v.x(), v.y(), v.z());
+}
 
 struct RawWorld {
   btDefaultCollisionConfiguration config;
@@ -26,8 +28,8 @@ struct RawWorld {
   std::vector<std::unique_ptr<btRigidBody>> bodies;
   std::vector<btRigidBody*> drones;
 
-  btRigidBody* add(btCollisionShape* shape, double mass, const btVector3& inertia,
-                   const Vec3& p, bool gravity, double restitution, double friction) {
+  btRigidBody* add(btCollisionShape* shape, double mass, const btVector3& inertia, const Vec3& p,
+                   bool gravity, double restitution, double friction) {
     btRigidBody::btRigidBodyConstructionInfo ci(mass, nullptr, shape, inertia);
     ci.m_startWorldTransform.setIdentity();
     ci.m_startWorldTransform.setOrigin(bt(p));
@@ -85,13 +87,14 @@ int main(int argc, char** argv) {
   const VehicleModel& model = spec->models.empty() ? VehicleModel{} : spec->models[0];
   btCollisionShape* drone_shape = nullptr;
   if (!spec->drones.empty()) {
-    drone_shape = new btCylinderShapeZ(btVector3(model.collision_radius, model.collision_radius,
-                                                 0.5 * model.collision_height));
+    drone_shape = new btCylinderShapeZ(
+        btVector3(model.collision_radius, model.collision_radius, 0.5 * model.collision_height));
     drone_shape->setMargin(0.001);
     w.shapes.emplace_back(drone_shape);
   }
   for (const DroneSpec& d : spec->drones)
-    w.drones.push_back(w.add(drone_shape, model.mass, bt(model.inertia_B), d.start_W, true, 0.5, 0.5));
+    w.drones.push_back(
+        w.add(drone_shape, model.mass, bt(model.inertia_B), d.start_W, true, 0.5, 0.5));
   for (const ObstacleSpec& o : spec->obstacles) {
     auto* sphere = new btSphereShape(o.radius);
     w.shapes.emplace_back(sphere);
@@ -109,7 +112,8 @@ int main(int argc, char** argv) {
     for (btRigidBody* d : w.drones) d->applyCentralForce(hover);
     w.world.stepSimulation(h, 1, h);
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("raw-bullet %dx%d: %ld steps in %.3f s: %.0f steps/s, %.2fx real time\n", n, m, steps,
               wall, steps / wall, duration / wall);
   return 0;

@@ -26,9 +26,15 @@ std::string format_diagnostic(const Diagnostic& d) {
     if (d.loc.column > 0) out += ':' + std::to_string(d.loc.column);
   }
   switch (d.severity) {
-    case Severity::Error: out += ": error: "; break;
-    case Severity::Warning: out += ": warning: "; break;
-    case Severity::Note: out += ": note: "; break;
+    case Severity::Error:
+      out += ": error: ";
+      break;
+    case Severity::Warning:
+      out += ": warning: ";
+      break;
+    case Severity::Note:
+      out += ": note: ";
+      break;
   }
   return out + d.message;
 }

@@ -26,7 +26,8 @@ RotorMixer::RotorMixer(const VehicleModel& model)
   Apinv_ = A_.transpose() * AAt.inverse();  // rows beyond n_ are zero, as A_'s columns
 }
 
-void RotorMixer::allocate(double thrust, const Vec3& tau_B, std::array<double, kMaxRotors>& f) const {
+void RotorMixer::allocate(double thrust, const Vec3& tau_B,
+                          std::array<double, kMaxRotors>& f) const {
   // Split the allocation into the part that holds attitude (thrust, roll, pitch) and yaw.
   Eigen::Matrix<double, kMaxRotors, 1> f_rp =
       Apinv_ * Eigen::Vector4d(thrust, tau_B.x(), tau_B.y(), 0.0);
@@ -67,7 +68,9 @@ QuadController::QuadController(const VehicleModel& model, const Vec3& gravity_W)
       mixer_(model),
       tan_max_tilt_(std::tan(model.gains.max_tilt_deg * kPi / 180.0)) {}
 
-void QuadController::reset() { v_error_integral_W_.setZero(); }
+void QuadController::reset() {
+  v_error_integral_W_.setZero();
+}
 
 void QuadController::set_yaw_setpoint(double yaw_rad) {
   yaw_sp_ = yaw_rad;

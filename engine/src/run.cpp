@@ -36,8 +36,10 @@ std::string summary_json(const WorldSpec& spec, const RunResult& r, const RunOpt
   j["steps"] = r.steps;
   j["real_time_factor"] = r.wall_time > 0.0 ? r.sim_time / r.wall_time : 0.0;
   j["trajectory_sha256"] = r.trajectory_sha256;
-  j["collisions"] = {{"drone_obstacle", r.collisions[0]}, {"drone_drone", r.collisions[1]},
-                     {"drone_arena", r.collisions[2]}, {"obstacle_obstacle", r.collisions[3]},
+  j["collisions"] = {{"drone_obstacle", r.collisions[0]},
+                     {"drone_drone", r.collisions[1]},
+                     {"drone_arena", r.collisions[2]},
+                     {"obstacle_obstacle", r.collisions[3]},
                      {"obstacle_arena", r.collisions[4]}};
   j["obstacle_energy"] = {{"initial", r.obstacle_energy_initial},
                           {"final", r.obstacle_energy_final}};
@@ -63,8 +65,9 @@ std::string summary_json(const WorldSpec& spec, const RunResult& r, const RunOpt
          {"time_to_goal", cr.success ? json(cr.time_to_goal) : json(nullptr)},
          {"mean_path_length", cr.mean_path_length},
          {"path_ratio", cr.path_ratio},
-         {"contacts", {{"drone_obstacle", cr.drone_obstacle_contacts},
-                       {"drone_drone", cr.drone_drone_contacts}}},
+         {"contacts",
+          {{"drone_obstacle", cr.drone_obstacle_contacts},
+           {"drone_drone", cr.drone_drone_contacts}}},
          {"min_separation", number_or_null(cr.min_separation)},
          {"min_clearance", number_or_null(cr.min_clearance)},
          {"order_parameter", cr.order_parameter},

@@ -12,11 +12,16 @@ namespace cmasim {
 
 const char* to_string(ContactKind kind) {
   switch (kind) {
-    case ContactKind::DroneObstacle: return "drone-obstacle";
-    case ContactKind::DroneDrone: return "drone-drone";
-    case ContactKind::DroneArena: return "drone-arena";
-    case ContactKind::ObstacleObstacle: return "obstacle-obstacle";
-    case ContactKind::ObstacleArena: return "obstacle-arena";
+    case ContactKind::DroneObstacle:
+      return "drone-obstacle";
+    case ContactKind::DroneDrone:
+      return "drone-drone";
+    case ContactKind::DroneArena:
+      return "drone-arena";
+    case ContactKind::ObstacleObstacle:
+      return "obstacle-obstacle";
+    case ContactKind::ObstacleArena:
+      return "obstacle-arena";
   }
   return "?";
 }
@@ -56,7 +61,9 @@ planner::ObstacleState planner_obstacle_shape(const WorldSpec& spec, const Obsta
   return s;
 }
 
-bool finite(const Vec3& v) { return v.allFinite(); }
+bool finite(const Vec3& v) {
+  return v.allFinite();
+}
 
 }  // namespace
 
@@ -108,7 +115,8 @@ Simulation::Simulation(const WorldSpec& spec) : spec_(spec), impl_(std::make_uni
     const double hover = std::min(m.hover_rpm(g), m.max_rpm);
     for (int r = 0; r < n_rotors; ++r) d.rotor_rpm[r] = d.rotor_cmd_rpm[r] = hover;
   }
-  for (const VehicleModel& m : spec.models) I.motor_alpha.push_back(1.0 - std::exp(-h / m.motor_tau));
+  for (const VehicleModel& m : spec.models)
+    I.motor_alpha.push_back(1.0 - std::exp(-h / m.motor_tau));
 
   // Communities: members in spec order, one planner each.
   I.communities.resize(spec.communities.size());
@@ -152,11 +160,19 @@ Simulation::Simulation(const WorldSpec& spec) : spec_(spec), impl_(std::make_uni
 
 Simulation::~Simulation() = default;
 
-void Simulation::add_observer(SimObserver* observer) { impl_->observers.push_back(observer); }
+void Simulation::add_observer(SimObserver* observer) {
+  impl_->observers.push_back(observer);
+}
 
-double Simulation::obstacle_kinetic_energy() const { return impl_->physics.obstacle_kinetic_energy(); }
-Vec3 Simulation::obstacle_momentum() const { return impl_->physics.obstacle_momentum(); }
-bool Simulation::any_body_asleep() const { return impl_->physics.any_body_asleep(); }
+double Simulation::obstacle_kinetic_energy() const {
+  return impl_->physics.obstacle_kinetic_energy();
+}
+Vec3 Simulation::obstacle_momentum() const {
+  return impl_->physics.obstacle_momentum();
+}
+bool Simulation::any_body_asleep() const {
+  return impl_->physics.any_body_asleep();
+}
 
 StepStatus Simulation::step() {
   Impl& I = *impl_;
@@ -248,8 +264,7 @@ StepStatus Simulation::step() {
   StepStatus status = StepStatus::Running;
   for (int i = 0; i < n_drones && status == StepStatus::Running; ++i) {
     const DroneState& d = state_.drones[i];
-    if (!finite(d.p_WB) || !d.q_WB.coeffs().allFinite() || !finite(d.v_WB_W) ||
-        !finite(d.w_WB_B)) {
+    if (!finite(d.p_WB) || !d.q_WB.coeffs().allFinite() || !finite(d.v_WB_W) || !finite(d.w_WB_B)) {
       std::ostringstream msg;
       msg << "drone " << i << " (community '" << spec.communities[spec.drones[i].community].name
           << "') has a non-finite state at tick " << state_.tick << " (t = " << state_.t << " s)";
@@ -311,8 +326,7 @@ StepStatus Simulation::step() {
 
   for (SimObserver* o : I.observers) o->on_step(spec, state_);
 
-  if (status == StepStatus::Running &&
-      (state_.t >= spec.duration - 0.5 * h || all_inside))
+  if (status == StepStatus::Running && (state_.t >= spec.duration - 0.5 * h || all_inside))
     status = StepStatus::Finished;
   return status;
 }

@@ -8,8 +8,8 @@ namespace cmasim {
 namespace {
 
 const VehicleModel& crazyflie() {
-  static auto spec = test::load_test_world(test::single_drone_world(
-      "crazyflie2", "[4, 4, 4]", "[2, 2, 2]", "[2, 2, 2]", 1.0));
+  static auto spec = test::load_test_world(
+      test::single_drone_world("crazyflie2", "[4, 4, 4]", "[2, 2, 2]", "[2, 2, 2]", 1.0));
   return spec->models.at(0);
 }
 

@@ -10,14 +10,16 @@
 namespace cmasim {
 namespace {
 
-TEST(BulletPrecision, LibraryMatchesHeaders) { EXPECT_NO_THROW(check_bullet_precision()); }
+TEST(BulletPrecision, LibraryMatchesHeaders) {
+  EXPECT_NO_THROW(check_bullet_precision());
+}
 
 // A drone with its rotors off falls freely. Bullet integrates semi-implicitly (v first, then
 // p), so after n steps of h the drop is g h^2 n (n + 1) / 2: exactly that to 1e-9, and within
 // 0.1% of the continuous 1/2 g t^2 once n > 1000 (the relative gap is 1/n).
 TEST(Physics, FreeFallMatchesClosedForm) {
-  auto spec = test::load_test_world(test::single_drone_world(
-      "crazyflie2", "[10, 10, 200]", "[5, 5, 190]", "[5, 5, 190]", 10.0));
+  auto spec = test::load_test_world(
+      test::single_drone_world("crazyflie2", "[10, 10, 200]", "[5, 5, 190]", "[5, 5, 190]", 10.0));
   ASSERT_TRUE(spec);
   BulletWorld world(*spec);
   const double h = 1.0 / spec->physics.rate_hz, g = 9.81;

@@ -60,8 +60,8 @@ TEST_P(Flight, HoversAtTheClosedFormRotorSpeedWithoutDrifting) {
 // A 1 m/s velocity step: 10-90% rise in under 1 s, overshoot under 20%, yaw within 3 degrees,
 // rotors within their limit.
 TEST_P(Flight, VelocityStepResponse) {
-  auto spec = test::load_test_world(test::single_drone_world(GetParam(), "[200, 10, 10]",
-                                                             "[5, 5, 5]", "[190, 5, 5]", 8.0));
+  auto spec = test::load_test_world(
+      test::single_drone_world(GetParam(), "[200, 10, 10]", "[5, 5, 5]", "[190, 5, 5]", 8.0));
   ASSERT_TRUE(spec);
   Simulation sim(*spec);
   RotorLimitWatch watch;

@@ -63,16 +63,16 @@ TEST(RunWorld, WritesEveryOutputWithTheDocumentedColumns) {
   EXPECT_EQ(lines, 1 + 3 * 61);
 
   const auto j = nlohmann::json::parse(read_file(dir / "summary.json"));
-  for (const char* key : {"world", "seed", "complete", "sim_time", "wall_time", "steps",
-                          "real_time_factor", "trajectory_sha256", "collisions",
-                          "obstacle_energy", "drones"})
+  for (const char* key :
+       {"world", "seed", "complete", "sim_time", "wall_time", "steps", "real_time_factor",
+        "trajectory_sha256", "collisions", "obstacle_energy", "drones"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["world"], "small");
   EXPECT_EQ(j["complete"], true);
   EXPECT_EQ(j["steps"], 720);
   EXPECT_EQ(j["drones"].size(), 3u);
-  for (const char* key : {"drone_obstacle", "drone_drone", "drone_arena", "obstacle_obstacle",
-                          "obstacle_arena"})
+  for (const char* key :
+       {"drone_obstacle", "drone_drone", "drone_arena", "obstacle_obstacle", "obstacle_arena"})
     EXPECT_TRUE(j["collisions"].contains(key)) << key;
   for (const char* key : {"id", "community", "reached", "time_to_goal", "path_length",
                           "min_separation", "min_clearance", "collisions"})
@@ -169,7 +169,8 @@ TEST(RunWorld, TrajectoryHashMatchesTheCommittedValue) {
   RunOptions options;
   options.out_dir = fresh_dir("committed_hash").string();
   const RunResult r = run_world(*spec, options);
-  EXPECT_EQ(r.trajectory_sha256, "d3e155b08558e976f55e89c12a072e7c181262bd3d1f2d8194f939716d02de15");
+  EXPECT_EQ(r.trajectory_sha256,
+            "d3e155b08558e976f55e89c12a072e7c181262bd3d1f2d8194f939716d02de15");
 }
 
 }  // namespace

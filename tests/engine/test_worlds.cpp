@@ -16,14 +16,14 @@ std::unique_ptr<const WorldSpec> load_test_world(const std::string& yaml) {
 }
 
 std::string single_drone_world(const std::string& model, const std::string& arena,
-                               const std::string& start, const std::string& goal,
-                               double duration, double vmax) {
+                               const std::string& start, const std::string& goal, double duration,
+                               double vmax) {
   std::ostringstream w;
   w << "duration: " << duration << "\n"
     << "arena: {size: " << arena << "}\n"
     << "communities:\n"
-    << "  - {name: a, model: " << model << ", count: 1, start: " << start
-    << ", goal: " << goal << ", tolerance: 0.05}\n"
+    << "  - {name: a, model: " << model << ", count: 1, start: " << start << ", goal: " << goal
+    << ", tolerance: 0.05}\n"
     << "planner: {type: straight, rate: 48, vmax: " << vmax << ", braking_distance: 1.0}\n"
     << "record: {rate: 10}\n";
   return w.str();

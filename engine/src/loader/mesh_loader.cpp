@@ -23,6 +23,8 @@ std::string read_mesh(const std::string& path, double scale, MeshData& out) {
   // below rather than through aiProcess_GlobalScale, so it is exact for every format.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  // The world is z up: keep a Collada file's own axes instead of turning Z_UP files Y-up.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   const aiScene* scene =
       importer.ReadFile(path, aiProcess_Triangulate | aiProcess_PreTransformVertices |
                                   aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);

@@ -39,8 +39,12 @@ Sha256::Sha256() : ctx_(std::make_unique<Ctx>()) {
   if (!ctx_->md || EVP_DigestInit_ex(ctx_->md, EVP_sha256(), nullptr) != 1)
     throw std::runtime_error("OpenSSL: cannot initialise SHA-256");
 }
-Sha256::~Sha256() { EVP_MD_CTX_free(ctx_->md); }
-void Sha256::update(const void* data, std::size_t size) { EVP_DigestUpdate(ctx_->md, data, size); }
+Sha256::~Sha256() {
+  EVP_MD_CTX_free(ctx_->md);
+}
+void Sha256::update(const void* data, std::size_t size) {
+  EVP_DigestUpdate(ctx_->md, data, size);
+}
 std::string Sha256::hex_digest() {
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int len = 0;
@@ -90,7 +94,9 @@ void OutputFile::commit() {
   committed_ = true;
 }
 
-std::string OutputFile::sha256_hex() { return sha_ ? sha_->hex_digest() : std::string(); }
+std::string OutputFile::sha256_hex() {
+  return sha_ ? sha_->hex_digest() : std::string();
+}
 
 void write_file_atomically(const std::string& path, std::string_view text) {
   const std::string tmp = path + ".tmp";

@@ -61,9 +61,15 @@ Proximity::Proximity(const WorldSpec& spec, double range) : spec_(spec), range_(
   for (const ObstacleSpec& o : spec.obstacles) {
     double r = 0.0;
     switch (o.shape) {
-      case ShapeKind::Sphere: r = o.radius; break;
-      case ShapeKind::Box: r = 0.5 * o.size.norm(); break;
-      case ShapeKind::Cylinder: r = std::hypot(o.radius, 0.5 * o.height); break;
+      case ShapeKind::Sphere:
+        r = o.radius;
+        break;
+      case ShapeKind::Box:
+        r = 0.5 * o.size.norm();
+        break;
+      case ShapeKind::Cylinder:
+        r = std::hypot(o.radius, 0.5 * o.height);
+        break;
       case ShapeKind::Mesh: {
         const MeshData& m = spec.meshes[o.mesh];
         r = m.aabb_min.cwiseAbs().cwiseMax(m.aabb_max.cwiseAbs()).norm();
@@ -95,8 +101,9 @@ void Proximity::compute(const SimState& state, std::vector<double>& separation,
       const Cell c = cell_of(position(i), cell);
       grid[i] = {pack(c.x, c.y, c.z), i};
     }
-    std::sort(grid.begin(), grid.end(),
-              [](const Entry& a, const Entry& b) { return a.key < b.key || (a.key == b.key && a.index < b.index); });
+    std::sort(grid.begin(), grid.end(), [](const Entry& a, const Entry& b) {
+      return a.key < b.key || (a.key == b.key && a.index < b.index);
+    });
   };
   // Keys order cells by x, then y, then z, so the three z-neighbours of a column are one run.
   auto visit = [](const std::vector<Entry>& grid, const Vec3& p, double cell, auto&& f) {
@@ -124,9 +131,8 @@ void Proximity::compute(const SimState& state, std::vector<double>& separation,
       // Cheap reject: the obstacle's bounding sphere is out of range.
       const double reach = range_ + drone_radius_[i] + obstacle_radius_[j];
       if ((state.obstacles[j].p_WO - p).squaredNorm() > reach * reach) return;
-      const double d =
-          obstacle_surface_distance(spec_, spec_.obstacles[j], state.obstacles[j], p) -
-          drone_radius_[i];
+      const double d = obstacle_surface_distance(spec_, spec_.obstacles[j], state.obstacles[j], p) -
+                       drone_radius_[i];
       if (d <= range_) clearance[i] = std::min(clearance[i], d);
     });
   }

@@ -78,8 +78,11 @@ void RunRecorder::on_step(const WorldSpec& /*spec*/, const SimState& state) {
         ++drones_[e.b].collisions;
         break;
       }
-      case ContactKind::DroneArena: ++drones_[e.a].collisions; break;
-      default: break;
+      case ContactKind::DroneArena:
+        ++drones_[e.a].collisions;
+        break;
+      default:
+        break;
     }
     if (writer_) writer_->add_event(state.t, e);
   }

@@ -7,8 +7,8 @@
 
 #include "cmasim/engine/observer.hpp"
 #include "cmasim/engine/run.hpp"
-#include "output/trajectory_writer.hpp"
 #include "output/proximity.hpp"
+#include "output/trajectory_writer.hpp"
 
 namespace cmasim {
 
@@ -42,10 +42,10 @@ class RunRecorder final : public SimObserver {
   std::vector<DroneResult> drones_;
   std::vector<double> separation_, clearance_;
   std::vector<planner::PlanStatus> last_status_;
-  std::vector<int> stall_events_;  // per drone
+  std::vector<int> stall_events_;           // per drone
   std::vector<int> drone_obstacle_;         // per drone
   std::vector<int> community_drone_drone_;  // per community
-  std::vector<double> order_sum_;  // per community
+  std::vector<double> order_sum_;           // per community
   std::vector<int> order_samples_;
   int collisions_[kContactKinds] = {0, 0, 0, 0, 0};
 };

@@ -10,11 +10,19 @@
 namespace cmasim {
 namespace {
 
-btVector3 bt(const Vec3& v) { return btVector3(v.x(), v.y(), v.z()); }
-Vec3 eig(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+btVector3 bt(const Vec3& v) {
+  return btVector3(v.x(), v.y(), v.z());
+}
+Vec3 eig(const btVector3& v) {
+  return Vec3(v.x(), v.y(), v.z());
+}
 // Eigen stores (x, y, z, w) but constructs from (w, x, y, z); Bullet constructs from (x, y, z, w).
-btQuaternion bt(const Quat& q) { return btQuaternion(q.x(), q.y(), q.z(), q.w()); }
-Quat eig(const btQuaternion& q) { return Quat(q.w(), q.x(), q.y(), q.z()); }
+btQuaternion bt(const Quat& q) {
+  return btQuaternion(q.x(), q.y(), q.z(), q.w());
+}
+Quat eig(const btQuaternion& q) {
+  return Quat(q.w(), q.x(), q.y(), q.z());
+}
 
 // Collision margin of convex shapes. Bullet's 4 cm default is added outside hulls and would
 // make a drone hover above the floor; 1 mm is below anything the tests resolve.
@@ -35,8 +43,10 @@ void check_bullet_precision() {
   sphere.calculateLocalInertia(2.0, inertia);
   const double expected = 0.4 * 2.0 * 0.25;
   if (std::abs(inertia.x() - expected) > 1e-9 * expected)
-    throw std::runtime_error("Bullet library does not match its headers' precision (sphere "
-                             "inertia " + std::to_string(inertia.x()) + ", expected 0.2)");
+    throw std::runtime_error(
+        "Bullet library does not match its headers' precision (sphere "
+        "inertia " +
+        std::to_string(inertia.x()) + ", expected 0.2)");
 }
 
 BulletWorld::BulletWorld(const WorldSpec& spec) : spec_(spec) {
@@ -100,10 +110,9 @@ BulletWorld::BulletWorld(const WorldSpec& spec) : spec_(spec) {
     btCollisionShape* shape = make_obstacle_shape(o, is_static);
     btVector3 inertia(0, 0, 0);
     if (!is_static) shape->calculateLocalInertia(o.mass, inertia);
-    btRigidBody* body =
-        add_body(shape, o.mass, eig(inertia), o.p_WO, o.q_WO,
-                 BodyId::obstacle(static_cast<int>(i), n_drones), o.gravity, o.restitution,
-                 o.friction);
+    btRigidBody* body = add_body(shape, o.mass, eig(inertia), o.p_WO, o.q_WO,
+                                 BodyId::obstacle(static_cast<int>(i), n_drones), o.gravity,
+                                 o.restitution, o.friction);
     if (!is_static) {
       body->setLinearVelocity(bt(o.v_WO_W));
       body->setAngularVelocity(bt(o.w_WO_W));
@@ -117,8 +126,8 @@ BulletWorld::~BulletWorld() {
 }
 
 btRigidBody* BulletWorld::add_body(btCollisionShape* shape, double mass, const Vec3& inertia,
-                                   const Vec3& p_W, const Quat& q_W, int user_index,
-                                   bool gravity, double restitution, double friction) {
+                                   const Vec3& p_W, const Quat& q_W, int user_index, bool gravity,
+                                   double restitution, double friction) {
   btRigidBody::btRigidBodyConstructionInfo ci(mass, nullptr, shape, bt(inertia));
   ci.m_startWorldTransform = btTransform(bt(q_W), bt(p_W));
   ci.m_restitution = restitution;

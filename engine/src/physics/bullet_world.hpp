@@ -59,9 +59,9 @@ class BulletWorld {
   int obstacle_count() const { return static_cast<int>(obstacles_.size()); }
 
  private:
-  btRigidBody* add_body(btCollisionShape* shape, double mass, const Vec3& inertia,
-                        const Vec3& p_W, const Quat& q_W, int user_index, bool gravity,
-                        double restitution, double friction);
+  btRigidBody* add_body(btCollisionShape* shape, double mass, const Vec3& inertia, const Vec3& p_W,
+                        const Quat& q_W, int user_index, bool gravity, double restitution,
+                        double friction);
   btCollisionShape* make_obstacle_shape(const ObstacleSpec& o, bool is_static);
   btCollisionShape* make_drone_shape(const VehicleModel& m);
 

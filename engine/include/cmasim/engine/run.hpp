@@ -15,10 +15,10 @@
 namespace cmasim {
 
 struct RunOptions {
-  std::string out_dir;                       // created if missing; empty: write no files
-  const std::atomic<bool>* stop = nullptr;   // polled every tick (e.g. set by SIGINT)
-  std::vector<SimObserver*> observers;       // extra observers (renderers), after the recorder
-  bool progress = false;                     // a progress line on stderr for long runs
+  std::string out_dir;                      // created if missing; empty: write no files
+  const std::atomic<bool>* stop = nullptr;  // polled every tick (e.g. set by SIGINT)
+  std::vector<SimObserver*> observers;      // extra observers (renderers), after the recorder
+  bool progress = false;                    // a progress line on stderr for long runs
   // Extra numbers for summary.json (e.g. frames rendered), evaluated when it is written.
   std::vector<std::pair<std::string, std::function<double()>>> summary_numbers;
 };
@@ -29,20 +29,21 @@ struct DroneResult {
   int id = 0;
   int community = 0;
   bool reached = false;
-  double time_to_goal = -1.0;    // [s], -1 if never reached
-  double path_length = 0.0;      // [m], summed over physics steps
-  // Sampled at min(record rate, 30 Hz), within max(0.5 m, 3 drone radii); NaN (null in JSON) if nothing came that close.
-  double min_separation = NAN;   // [m], centre to nearest other drone's centre
-  double min_clearance = NAN;    // [m], bounding sphere to nearest obstacle surface (< 0: overlap)
-  int collisions = 0;            // contacts started with obstacles, drones or the arena
+  double time_to_goal = -1.0;  // [s], -1 if never reached
+  double path_length = 0.0;    // [m], summed over physics steps
+  // Sampled at min(record rate, 30 Hz), within max(0.5 m, 3 drone radii); NaN (null in JSON) if
+  // nothing came that close.
+  double min_separation = NAN;  // [m], centre to nearest other drone's centre
+  double min_clearance = NAN;   // [m], bounding sphere to nearest obstacle surface (< 0: overlap)
+  int collisions = 0;           // contacts started with obstacles, drones or the arena
 };
 
 struct CommunityResult {
   std::string name;
-  bool success = false;          // every member reached its goal
-  double time_to_goal = -1.0;    // the last member's time to goal [s], -1 unless success
-  double mean_path_length = 0.0; // [m]
-  double path_ratio = 0.0;       // mean over members of path length / straight start-goal line
+  bool success = false;           // every member reached its goal
+  double time_to_goal = -1.0;     // the last member's time to goal [s], -1 unless success
+  double mean_path_length = 0.0;  // [m]
+  double path_ratio = 0.0;        // mean over members of path length / straight start-goal line
   int drone_obstacle_contacts = 0;
   int drone_drone_contacts = 0;
   double min_separation = NAN;
@@ -53,13 +54,13 @@ struct CommunityResult {
 
 struct RunResult {
   RunOutcome outcome = RunOutcome::Completed;
-  std::string failure;           // for Diverged
-  double sim_time = 0.0;         // [s]
-  double wall_time = 0.0;        // [s], set-up and output included
-  double loop_wall_time = 0.0;   // [s], the tick loop alone (for benchmarks)
+  std::string failure;          // for Diverged
+  double sim_time = 0.0;        // [s]
+  double wall_time = 0.0;       // [s], set-up and output included
+  double loop_wall_time = 0.0;  // [s], the tick loop alone (for benchmarks)
   long long steps = 0;
   std::string trajectory_sha256;
-  int collisions[5] = {0, 0, 0, 0, 0};  // by ContactKind
+  int collisions[5] = {0, 0, 0, 0, 0};                                // by ContactKind
   double obstacle_energy_initial = 0.0, obstacle_energy_final = 0.0;  // [J]
   std::vector<DroneResult> drones;
   std::vector<CommunityResult> communities;

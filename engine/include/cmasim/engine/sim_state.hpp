@@ -28,18 +28,17 @@ struct ContactEvent {
   int b;
 };
 
-
 struct DroneState {
-  Vec3 p_WB = Vec3::Zero();     // position of the centre of mass [m]
-  Quat q_WB = Quat::Identity(); // orientation of the body in the world
-  Vec3 v_WB_W = Vec3::Zero();   // linear velocity, world axes [m/s]
-  Vec3 w_WB_B = Vec3::Zero();   // angular velocity, body axes [rad/s]
-  Vec3 v_setpoint_W = Vec3::Zero();  // the planner's latest velocity setpoint [m/s]
+  Vec3 p_WB = Vec3::Zero();                        // position of the centre of mass [m]
+  Quat q_WB = Quat::Identity();                    // orientation of the body in the world
+  Vec3 v_WB_W = Vec3::Zero();                      // linear velocity, world axes [m/s]
+  Vec3 w_WB_B = Vec3::Zero();                      // angular velocity, body axes [rad/s]
+  Vec3 v_setpoint_W = Vec3::Zero();                // the planner's latest velocity setpoint [m/s]
   std::array<double, kMaxRotors> rotor_rpm{};      // actual rotor speeds [rpm]
   std::array<double, kMaxRotors> rotor_cmd_rpm{};  // commanded rotor speeds [rpm]
   planner::PlanStatus status = planner::PlanStatus::Moving;
-  bool reached = false;          // has been inside the goal tolerance at least once
-  double time_to_goal = -1.0;    // first time inside the tolerance [s], -1 if never
+  bool reached = false;        // has been inside the goal tolerance at least once
+  double time_to_goal = -1.0;  // first time inside the tolerance [s], -1 if never
 };
 
 struct ObstacleState {
@@ -50,10 +49,10 @@ struct ObstacleState {
 };
 
 struct SimState {
-  double t = 0.0;           // simulated time [s] = tick / physics rate
-  std::int64_t tick = 0;    // physics steps taken
-  std::vector<DroneState> drones;       // indexed like WorldSpec::drones
-  std::vector<ObstacleState> obstacles; // indexed like WorldSpec::obstacles
+  double t = 0.0;                          // simulated time [s] = tick / physics rate
+  std::int64_t tick = 0;                   // physics steps taken
+  std::vector<DroneState> drones;          // indexed like WorldSpec::drones
+  std::vector<ObstacleState> obstacles;    // indexed like WorldSpec::obstacles
   std::vector<ContactEvent> new_contacts;  // contacts that started during the last step
 };
 

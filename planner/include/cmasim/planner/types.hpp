@@ -25,8 +25,8 @@ enum class ObstacleShape : std::uint8_t { Sphere, Box, Cylinder };
 // An obstacle as the planner sees it. Meshes reach the planner as their oriented bounding box.
 struct ObstacleState {
   ObstacleShape shape = ObstacleShape::Sphere;
-  Vec3 p_W = Vec3::Zero();  // centre [m]
-  Vec3 v_W = Vec3::Zero();  // velocity of the centre [m/s]
+  Vec3 p_W = Vec3::Zero();                                   // centre [m]
+  Vec3 v_W = Vec3::Zero();                                   // velocity of the centre [m/s]
   Eigen::Quaterniond q_WO = Eigen::Quaterniond::Identity();  // orientation of O in W
   // Sphere: (r, r, r). Box: half sizes along O's axes. Cylinder: (r, r, h/2), axis along z_O.
   Vec3 half_extents_O = Vec3::Zero();
