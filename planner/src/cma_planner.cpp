@@ -162,10 +162,26 @@ Vec3 CmaPlanner::obstacle_sum(int agent, const Vec3& x, const Vec3& goal, const 
     auto contains = [&](const Vec3& q, double sc) {
       return real ? distance_to_shape(o, q, sc, planar) <= r_a : shape_gauge(o, q, planar) <= sc;
     };
-    if (!contains(x, scale)) return;
-    if (config_.goal_clearance && contains(goal, scale)) {
+    // evasion: an obstacle outside its (possibly goal-shrunk) field that is on a collision
+    // course at the vehicle's current velocity is still a braking threat.
+    auto course_threat = [&]() {
+      if (!eval || !config_.evasion || obs_v_[j].squaredNorm() <= kTiny ||
+          eval->threat_count >= kMaxThreats)
+        return;
+      const Vec3 dc = obs_c_[j] - x;
+      const Vec3 w = obs_v_[j] - v_[agent];
+      const double ww = w.squaredNorm();
+      const double tau =
+          ww > kTiny ? std::clamp(-dc.dot(w) / ww, 0.0, config_.braking_horizon) : 0.0;
+      const double safe = o.bounding_radius + snap_.agents[agent].radius + 0.5 * config_.allowance;
+      if ((dc + tau * w).squaredNorm() < safe * safe) eval->threats[eval->threat_count++] = j;
+    };
+    if (!contains(x, scale)) return course_threat();
+    // evasion: the goal does not shield a vehicle from an obstacle that closes in on it.
+    const bool closing = config_.evasion && obs_v_[j].dot(x - obs_c_[j]) > 0.0;
+    if (config_.goal_clearance && !closing && contains(goal, scale)) {
       scale = std::max(1.0, 0.9 * shape_gauge(o, goal, planar));
-      if (!contains(x, scale)) return;
+      if (!contains(x, scale)) return course_threat();
     }
     Vec3 d = x - obs_c_[j];
     if (real) {
@@ -316,7 +332,9 @@ Vec3 CmaPlanner::escape_velocity(Member& m, int agent, const Vec3& x, const Vec3
   const double shell = r_a + 0.5 * config_.allowance;
   obstacle_hash_.for_each_at(x, [&](int j) {
     const double d = distance_to_shape(snap_.obstacles[j], x, 1.0, planar);
-    if (d < d_near && d < 2.0 * (config_.allowance + r_a)) {
+    // evasion: a moving obstacle makes no lasting trap, so only still ones are followed.
+    const bool followable = !config_.evasion || obs_v_[j].squaredNorm() <= kTiny;
+    if (followable && d < d_near && d < 2.0 * (config_.allowance + r_a)) {
       d_near = d;
       nearest = j;
     }
@@ -405,6 +423,14 @@ void CmaPlanner::plan(const Snapshot& snapshot, const CommunityTask& task, doubl
       v = escape_velocity(m, a, x, goal, t);
       status = m.escaping ? PlanStatus::Escaping : PlanStatus::Moving;
       m.curve_valid = false;
+      if (m.escaping && config_.braking && config_.evasion) {
+        // Boundary following knows only the followed surface: brake for moving threats too.
+        Eval eval;
+        obstacle_sum(a, x, goal, Vec3::Zero(), unit_or_zero(goal - x), &eval);
+        bool braked = false;
+        v = apply_braking(a, x, v, eval, &braked);
+        if (braked) status = PlanStatus::Braking;
+      }
     }
     if (!m.escaping) {
       Eval eval;

@@ -25,7 +25,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
         [](PlannerConfig& c, double v) { c.FIELD = v != 0.0; }                \
   }
 
-const std::array<ParamDesc, 28> kParams = {
+const std::array<ParamDesc, 29> kParams = {
     CMASIM_NUM("rate", rate, "Hz", 0.0, 10000.0, true,
                "planner ticks per second of simulated time"),
     CMASIM_NUM("vmax", vmax, "m/s", 0.0, 100.0, true, "speed limit of every velocity setpoint"),
@@ -85,6 +85,10 @@ const std::array<ParamDesc, 28> kParams = {
     CMASIM_BOOL("goal_clearance", goal_clearance,
                 "cma: an obstacle's region shrinks (not below the obstacle itself) so that it "
                 "never covers the vehicle's goal"),
+    CMASIM_BOOL("evasion", evasion,
+                "cma (braking): a moving obstacle on a collision course within braking_horizon is "
+                "a threat even outside its field or while boundary following, and goal_clearance "
+                "never shrinks the field of an obstacle that closes in"),
     CMASIM_BOOL("planar", planar, "cma, astar-intervals: 2D mode, z is ignored everywhere"),
     CMASIM_NUM("stall_window", stall_window, "s", 0.0, kInf, true,
                "cma: the goal distance is compared over windows of this length to detect a stall"),
@@ -129,6 +133,7 @@ PlannerConfig default_planner_config(PlannerType type) {
     c.surface_guard = false;
     c.goal_priority = false;
     c.goal_clearance = false;
+    c.evasion = false;
   }
   return c;
 }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "cmasim/planner/bezier.hpp"
 #include "cmasim/planner/kinematic.hpp"
@@ -213,6 +214,61 @@ TEST(Cma, AFastCrosserOnACollisionCourseIsAvoided) {
   guard.surface_guard = true;  // fleeing at least as fast as it closes in also clears it
   CmaPlanner p2(guard, 1);
   EXPECT_GE(miss_distance(k.agents[0].p_W, k.run(p2)[0].v_setpoint_W, c, v_o, 2.0), 0.81);
+}
+
+TEST(CmaEvasion, ACollisionCourseOutsideTheFieldIsBrakedFor) {
+  // Vehicle at vmax along +x; a sphere (r 0.3) 0.8 m ahead and 1.6 m to the side crosses at
+  // 2 m/s, so both reach (0.8, 0, 0) at t = 0.8 s (miss 0 if nothing changes). Its closing speed
+  // is 2 * 1.6 / 1.79 = 1.79 m/s, so its field reaches 0.3 * 2 * 2.79 + 0.06 = 1.73 m < 1.79 m:
+  // the field does not react yet. Safe miss: 0.3 + 0.06 + allowance/2 = 0.61 m.
+  Tick k;
+  k.agents = {agent_at({0, 0, 0}, {1, 0, 0}, 0, 0.06)};
+  k.members = {0};
+  k.goals = {Vec3(10, 0, 0)};
+  k.obstacles = {sphere_at({0.8, 1.6, 0}, 0.3, {0, -2, 0})};
+  const Vec3 c = k.obstacles[0].p_W, v_o = k.obstacles[0].v_W;
+  PlannerConfig off = default_planner_config(PlannerType::Cma);
+  off.evasion = false;
+  CmaPlanner p0(off, 1);
+  const auto out0 = k.run(p0);
+  EXPECT_EQ(out0[0].status, PlanStatus::Moving);
+  EXPECT_LT(miss_distance(k.agents[0].p_W, out0[0].v_setpoint_W, c, v_o, 2.0), 0.61);
+
+  CmaPlanner p1(default_planner_config(PlannerType::Cma), 1);
+  const auto out1 = k.run(p1);
+  EXPECT_EQ(out1[0].status, PlanStatus::Braking);
+  EXPECT_GE(miss_distance(k.agents[0].p_W, out1[0].v_setpoint_W, c, v_o, 2.0), 0.61);
+}
+
+// Closest surface distance over a kinematic run (p += v dt) of one vehicle parked at its goal
+// while a sphere (r 0.5) comes straight at it at 1 m/s from 2 m away.
+double parked_clearance(const PlannerConfig& c) {
+  Tick k;
+  k.agents = {agent_at({5, 5, 5}, Vec3::Zero(), 0, 0.06)};
+  k.members = {0};
+  k.goals = {Vec3(5, 5, 5)};
+  k.obstacles = {sphere_at({7, 5, 5}, 0.5, {-1, 0, 0})};
+  CmaPlanner p(c, 1);
+  double worst = std::numeric_limits<double>::infinity();
+  const double dt = 1.0 / 48;
+  for (int n = 0; n < 48 * 4; ++n) {
+    const auto out = k.run(p, dt);
+    k.agents[0].p_W += out[0].v_setpoint_W * dt;
+    k.agents[0].v_W = out[0].v_setpoint_W;
+    k.obstacles[0].p_W += k.obstacles[0].v_W * dt;
+    k.t += dt;
+    worst = std::min(worst, (k.agents[0].p_W - k.obstacles[0].p_W).norm() - 0.56);
+  }
+  return worst;
+}
+
+TEST(CmaEvasion, AVehicleParkedAtItsGoalDodgesAnObstacleThatClosesIn) {
+  // Without evasion, goal_clearance shrinks the region that covers the goal, and so the vehicle
+  // parked on it, to the obstacle itself: it never reacts and is run over.
+  PlannerConfig off = default_planner_config(PlannerType::Cma);
+  off.evasion = false;
+  EXPECT_LT(parked_clearance(off), 0.0);
+  EXPECT_GT(parked_clearance(default_planner_config(PlannerType::Cma)), 0.0);
 }
 
 }  // namespace

@@ -36,17 +36,18 @@ struct PlannerConfig {
   double field_weight = 2.0;  // obstacle region scale (the paper's Weight) [-]
   double motion_gain = 1.0;   // how strongly relative motion amplifies a field [-]
   MotionMode motion_mode = MotionMode::Closing;
-  double interpolation = 0.5;   // r of v*_{n+1} = (1-r) v_{n+1} + r v_n; 0 switches it off [-]
-  int bezier_order = 3;         // k predicted steps per Bezier curve; 0 or 1 switches it off
-  bool real_bodies = true;      // grow regions by the vehicle radius, separate at physical size
-  bool arrival = true;          // slow down and stop at the goal
-  bool braking = true;          // may slow or wait when obstacle avoidance dominates
-  bool stall_escape = true;     // detect a local minimum and escape by boundary following
-  bool surface_guard = true;    // never move toward a surface from inside its field
-  bool tie_break = true;        // deflect to the right of the goal line from what lies ahead
-  bool goal_priority = true;    // alignment and cohesion never pull against the goal
-  bool goal_clearance = true;   // an obstacle's region shrinks so that it never covers a goal
-  bool planar = false;          // 2D: z is ignored (positions, shapes, setpoints)
+  double interpolation = 0.5;  // r of v*_{n+1} = (1-r) v_{n+1} + r v_n; 0 switches it off [-]
+  int bezier_order = 3;        // k predicted steps per Bezier curve; 0 or 1 switches it off
+  bool real_bodies = true;     // grow regions by the vehicle radius, separate at physical size
+  bool arrival = true;         // slow down and stop at the goal
+  bool braking = true;         // may slow or wait when obstacle avoidance dominates
+  bool stall_escape = true;    // detect a local minimum and escape by boundary following
+  bool surface_guard = true;   // never move toward a surface from inside its field
+  bool tie_break = true;       // deflect to the right of the goal line from what lies ahead
+  bool goal_priority = true;   // alignment and cohesion never pull against the goal
+  bool goal_clearance = true;  // an obstacle's region shrinks so that it never covers a goal
+  bool evasion = true;  // braking also for collision courses outside a field, parked and escaping
+  bool planar = false;  // 2D: z is ignored (positions, shapes, setpoints)
   double stall_window = 2.0;    // stall detection window [s]
   double stall_progress = 0.2;  // less progress toward the goal than this per window is a stall [m]
   double braking_horizon = 2.0;  // braking looks this far ahead for a collision course [s]
