@@ -37,10 +37,12 @@ bench: deps
 	cmake --build build-release -j $(JOBS)
 	tools/run-bench.sh build-release
 
-# AddressSanitizer + UndefinedBehaviorSanitizer build of everything, and its tests.
+# AddressSanitizer + UndefinedBehaviorSanitizer build of everything, and its tests. Warnings are
+# enforced by the normal build; GCC 12 emits false -Wrestrict/-Wdangling-pointer warnings under
+# ASan instrumentation, so they do not fail this one.
 asan-test: deps
-	tools/install-deps.sh --sanitizers
-	$(CMAKE_CONFIGURE) -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMASIM_SANITIZE=ON -DCMASIM_BUILD_BENCH=OFF
+	$(CMAKE_CONFIGURE) -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMASIM_SANITIZE=ON \
+	  -DCMASIM_WERROR=OFF -DCMASIM_BUILD_BENCH=OFF
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
