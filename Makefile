@@ -13,7 +13,7 @@ export GALLIUM_DRIVER := llvmpipe
 
 CMAKE_CONFIGURE = cmake -S . -G Ninja -DCMASIM_WERROR=ON
 
-.PHONY: all deps build run test bench asan asan-test fuzz format clean
+.PHONY: all deps build run test bench asan-test format clean
 
 all: build
 
