@@ -134,7 +134,12 @@ Vec3 CmaPlanner::separation_sum(int agent, const Vec3& x, const Vec3& right, con
     const double dist = d.norm();
     const double gap = real ? dist - r_a - snap_.agents[j].radius : dist;
     if (!(gap < allowance)) return;
-    if (eval && dist > 0.0 && gap < 0.5 * allowance) eval->add_guard(-d / dist, Vec3::Zero());
+    // The guard band grows with the closing speed: a real vehicle needs time to stop.
+    const double closing = config_.guard_lag > 0.0 && dist > 0.0
+                               ? std::max(0.0, -(v_[agent] - v_[j]).dot(d) / dist)
+                               : 0.0;
+    if (eval && dist > 0.0 && gap < 0.5 * allowance + config_.guard_lag * closing)
+      eval->add_guard(-d / dist, Vec3::Zero());
     if (config_.tie_break && dist > 0.0) {
       const double c = -d.dot(ahead) / dist;  // > 0: the neighbour is ahead
       if (c > 0.0) d += (0.5 * c * dist) * right;

@@ -25,7 +25,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
         [](PlannerConfig& c, double v) { c.FIELD = v != 0.0; }                \
   }
 
-const std::array<ParamDesc, 29> kParams = {
+const std::array<ParamDesc, 30> kParams = {
     CMASIM_NUM("rate", rate, "Hz", 0.0, 10000.0, true,
                "planner ticks per second of simulated time"),
     CMASIM_NUM("vmax", vmax, "m/s", 0.0, 100.0, true, "speed limit of every velocity setpoint"),
@@ -94,6 +94,9 @@ const std::array<ParamDesc, 29> kParams = {
                "cma: the goal distance is compared over windows of this length to detect a stall"),
     CMASIM_NUM("stall_progress", stall_progress, "m", 0.0, kInf, false,
                "cma: less progress toward the goal than this over one window is a stall"),
+    CMASIM_NUM("guard_lag", guard_lag, "s", 0.0, kInf, false,
+               "cma (surface_guard): the half-allowance band around another vehicle grows by the "
+               "closing speed times this, so a lagging vehicle stops in time; 0 switches it off"),
     CMASIM_NUM("braking_horizon", braking_horizon, "s", 0.0, kInf, true,
                "cma (braking): look-ahead time of the collision-course test for moving obstacles"),
     CMASIM_NUM("replan", replan, "s", 0.0, kInf, true, "astar-intervals: replanning period"),
@@ -134,6 +137,7 @@ PlannerConfig default_planner_config(PlannerType type) {
     c.goal_priority = false;
     c.goal_clearance = false;
     c.evasion = false;
+    c.guard_lag = 0.0;
   }
   return c;
 }

@@ -271,5 +271,25 @@ TEST(CmaEvasion, AVehicleParkedAtItsGoalDodgesAnObstacleThatClosesIn) {
   EXPECT_GT(parked_clearance(default_planner_config(PlannerType::Cma)), 0.0);
 }
 
+TEST(CmaGuard, TheVehicleGuardBandGrowsWithTheClosingSpeed) {
+  // Two vehicles (r 0.06) 0.35 m apart surface to surface, closing at 2 m/s; the goal is beyond
+  // the other one. The rule (separation bent right by tie_break, plus seeking) keeps a part
+  // 0.11 / |s| > 0 toward it. The plain guard band (allowance/2 = 0.25 m) does not cover 0.35 m;
+  // with guard_lag 0.3 s it is 0.25 + 0.3 * 2 = 0.85 m and the part toward it is removed.
+  Tick k;
+  k.agents = {agent_at({0, 0, 0}, {1, 0, 0}, 0, 0.06), agent_at({0.47, 0, 0}, {-1, 0, 0}, 1, 0.06)};
+  k.members = {0};
+  k.goals = {Vec3(10, 0, 0)};
+  PlannerConfig c = default_planner_config(PlannerType::Cma);
+  c.bezier_order = 0;
+  c.interpolation = 0;
+  c.guard_lag = 0.0;
+  CmaPlanner p0(c, 1);
+  EXPECT_GT(k.run(p0)[0].v_setpoint_W.x(), 0.1);
+  c.guard_lag = 0.3;
+  CmaPlanner p1(c, 1);
+  EXPECT_LE(k.run(p1)[0].v_setpoint_W.x(), 1e-12);
+}
+
 }  // namespace
 }  // namespace cmasim::planner

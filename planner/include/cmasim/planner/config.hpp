@@ -50,6 +50,7 @@ struct PlannerConfig {
   bool planar = false;  // 2D: z is ignored (positions, shapes, setpoints)
   double stall_window = 2.0;    // stall detection window [s]
   double stall_progress = 0.2;  // less progress toward the goal than this per window is a stall [m]
+  double guard_lag = 0.3;  // surface_guard: vehicle guard band grows by closing speed x this [s]
   double braking_horizon = 2.0;  // braking looks this far ahead for a collision course [s]
 
   // astar-intervals
