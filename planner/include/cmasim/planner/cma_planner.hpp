@@ -54,6 +54,11 @@
 //     nearest), in the horizontal plane, until it is closer to the goal than where it stalled by
 //     stall_progress and the goal direction points away from the followed surface (a Bug-style
 //     leave condition). After 15 windows without leaving it tries the other way round.
+//   evasion: a moving obstacle outside its field whose closest approach within braking_horizon
+//     (at the vehicle's current velocity) is unsafe is a braking threat too; goal_clearance
+//     never shrinks the field of an obstacle that closes in (a parked vehicle dodges it);
+//     boundary following brakes for moving threats and follows only still obstacles.
+//   guard_lag: the surface_guard band around another vehicle grows by closing speed x guard_lag.
 // planar: z is dropped from every position, velocity, shape query and setpoint.
 #include <array>
 #include <vector>
