@@ -129,6 +129,8 @@ Simulation::Simulation(const WorldSpec& spec) : spec_(spec), impl_(std::make_uni
     const CommunitySpec& cs = spec.communities[c];
     CommunityRuntime& rt = I.communities[c];
     rt.planner = planner::make_planner(cs.planner, static_cast<int>(rt.members.size()));
+    rt.planner->prepare(planner::ArenaBounds{Vec3::Zero(), spec.arena.size}, spec.drones.size(),
+                        spec.obstacles.size());
     rt.outputs.resize(rt.members.size());
     rt.tolerance = cs.tolerance;
     rt.period_s = 1.0 / cs.planner.rate;

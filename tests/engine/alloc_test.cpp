@@ -33,16 +33,17 @@ void operator delete(void* p, std::size_t) noexcept {
 namespace cmasim {
 namespace {
 
-// Switches counting on after a warm-up (planners size their buffers on their first tick) and
-// off before the run ends (the end writes the summary).
+// Switches counting on from the first step and off before the run ends (the end writes the
+// summary). Planners are prepared at construction, so even their first tick allocates nothing.
 struct CountWindow : SimObserver {
   double from_s, to_s;
+  void on_start(const WorldSpec&, const SimState&) override { g_counting.store(from_s <= 0.0); }
   void on_step(const WorldSpec&, const SimState& s) override {
     g_counting.store(s.t >= from_s && s.t < to_s);
   }
 };
 
-TEST(TickLoop, AllocatesNothingInSteadyState) {
+TEST(TickLoop, AllocatesNothingFromTheFirstTick) {
   auto spec = test::load_test_world(R"(
 duration: 4
 seed: 5
@@ -60,7 +61,7 @@ record: {rate: 60}
 )");
   ASSERT_TRUE(spec);
   CountWindow window;
-  window.from_s = 1.0;
+  window.from_s = 0.0;
   window.to_s = 3.5;
   RunOptions options;
   options.out_dir = (std::filesystem::path(::testing::TempDir()) / "cmasim_alloc").string();

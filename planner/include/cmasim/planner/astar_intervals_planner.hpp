@@ -30,6 +30,10 @@ class AStarIntervalsPlanner final : public Planner {
   void plan(const Snapshot& snapshot, const CommunityTask& task, double dt,
             std::span<PlanOutput> out) override;
   std::string_view name() const override { return "astar-intervals"; }
+  void prepare(const ArenaBounds& arena, std::size_t /*agents*/,
+               std::size_t /*obstacles*/) override {
+    reserve(arena);
+  }
 
   // Sizes the grid for this arena now (plan() does it on first use otherwise).
   void reserve(const ArenaBounds& arena);

@@ -77,6 +77,9 @@ class CmaPlanner final : public Planner {
   void plan(const Snapshot& snapshot, const CommunityTask& task, double dt,
             std::span<PlanOutput> out) override;
   std::string_view name() const override;
+  void prepare(const ArenaBounds& /*arena*/, std::size_t agents, std::size_t obstacles) override {
+    reserve(agents, obstacles);
+  }
 
   // Preallocates for a world of this size, so that even the first plan() allocates nothing.
   void reserve(std::size_t agents, std::size_t obstacles);

@@ -19,6 +19,12 @@ class Planner {
                     std::span<PlanOutput> out) = 0;
 
   virtual std::string_view name() const = 0;
+
+  // Sizes every per-tick buffer for snapshots of up to `agents` agents and `obstacles`
+  // obstacles in `arena`, so that plan() allocates nothing from its first call on. Optional:
+  // without it the first plan() sizes the buffers.
+  virtual void prepare(const ArenaBounds& /*arena*/, std::size_t /*agents*/,
+                       std::size_t /*obstacles*/) {}
 };
 
 // Builds the planner `config.type` names, for a community of `member_count` vehicles.
