@@ -81,7 +81,7 @@ void QuadController::update(const QuadMeasurement& m, const Vec3& v_setpoint_W, 
                             std::array<double, kMaxRotors>& rotor_cmd_rpm) {
   const ControllerGains& g = gains_;
   const double mass = model_.mass;
-  const Eigen::Matrix3d R_WB = m.q_WB.toRotationMatrix();
+  const Eigen::Matrix3d& R_WB = m.R_WB;
 
   // Velocity loop (PI): desired acceleration in world axes.
   const Vec3 e_v_W = v_setpoint_W - m.v_WB_W;

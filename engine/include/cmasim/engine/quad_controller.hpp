@@ -22,6 +22,7 @@ struct QuadMeasurement {
   Quat q_WB = Quat::Identity();
   Vec3 v_WB_W = Vec3::Zero();
   Vec3 w_WB_B = Vec3::Zero();
+  Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();  // q_WB as a matrix (the caller has it)
 };
 
 // Maps per-rotor thrusts [N] to the body wrench (collective thrust [N], torques [N m]) and back.
