@@ -12,6 +12,7 @@
 #include "cmasim/render/paths_plot.hpp"
 #include "cmasim/render/render_error.hpp"
 #include "commands.hpp"
+#include "render_still.hpp"
 #include "world_input.hpp"
 
 namespace cmasim::cli {
@@ -52,6 +53,7 @@ struct RenderArgs {
   std::uint64_t seed = 0;
   bool no_paths = false;
   bool no_trails = false;
+  double at = -1.0;  // >= 0: render one still at this simulated time
 };
 
 }  // namespace
@@ -79,13 +81,24 @@ void register_render_command(CLI::App& app, int& exit_code) {
   auto* seed = cmd->add_option("--seed", args->seed, "Random seed (overrides the file)");
   cmd->add_flag("--no-paths", args->no_paths, "Do not write paths.png");
   cmd->add_flag("--no-trails", args->no_trails, "Do not draw trails behind the drones");
-  cmd->callback([args, duration, seed, &exit_code] {
+  auto* at = cmd->add_option("--at", args->at,
+                             "Render one still at this simulated time [s] to --out FILE.png "
+                             "(first --camera; default still.png)")
+                 ->check(CLI::NonNegativeNumber);
+  cmd->callback([args, duration, seed, at, &exit_code] {
     LoadOptions load;
     if (duration->count() > 0) load.duration = args->duration;
     if (seed->count() > 0) load.seed = args->seed;
     const auto spec = load_world_for_cli(args->world, load);
     if (!spec) {
       exit_code = kExitBadInput;
+      return;
+    }
+    if (at->count() > 0) {
+      exit_code = render_still(*spec, args->at, args->cameras.front(),
+                               args->width > 0 ? args->width : spec->render.width,
+                               args->height > 0 ? args->height : spec->render.height,
+                               args->out.empty() ? std::string("still.png") : args->out);
       return;
     }
     const std::string out = args->out.empty() ? "out/" + spec->name + "-render" : args->out;

@@ -1,0 +1,49 @@
+#include "render_still.hpp"
+
+#include <iostream>
+
+#include "cmasim/engine/simulation.hpp"
+#include "cmasim/render/camera.hpp"
+#include "cmasim/render/frame_recorder.hpp"
+#include "cmasim/render/png_io.hpp"
+#include "cmasim/render/renderer.hpp"
+#include "commands.hpp"
+
+namespace cmasim::cli {
+
+int render_still(const WorldSpec& spec, double at_s, const std::string& camera, int width,
+                 int height, const std::string& out_png) {
+  const auto ref = render::find_camera(spec, camera);
+  if (!ref) {
+    std::cerr << "cmasim: error: unknown camera '" << camera << "'; valid:";
+    for (const std::string& n : render::camera_names(spec)) std::cerr << ' ' << n;
+    std::cerr << '\n';
+    return kExitBadInput;
+  }
+  try {
+    // Step to T. Arriving at the goals does not end a still's run early: the picture is at T.
+    Simulation sim(spec);
+    while (sim.state().t < at_s - 0.5 / spec.physics.rate_hz) {
+      if (sim.step() == StepStatus::Diverged) {
+        std::cerr << "cmasim: error: " << sim.failure() << '\n';
+        return kExitFailure;
+      }
+    }
+    // Drones drawn at least 5 px wide, as in frames: true size is a speck at room scale.
+    render::Renderer renderer(spec, render::FrameRecorderOptions::visible_drones());
+    const render::Camera cam =
+        render::make_camera(spec, sim.state(), *ref, static_cast<double>(width) / height);
+    renderer.render(sim.state(), cam, width, height);
+    render::RgbaImage image;
+    renderer.read_color(image);
+    render::write_png(out_png, image);
+  } catch (const std::exception& e) {
+    std::cerr << "cmasim: error: " << e.what() << '\n';
+    return kExitFailure;
+  }
+  std::cout << out_png << ": " << spec.name << " at t = " << at_s << " s, camera " << camera << ", "
+            << width << "x" << height << '\n';
+  return kExitOk;
+}
+
+}  // namespace cmasim::cli

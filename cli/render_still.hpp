@@ -1,0 +1,14 @@
+#pragma once
+// `cmasim render W --at T --camera C --out still.png`: steps the world to simulated time T
+// (no result files) and renders one picture.
+#include <string>
+
+#include "cmasim/engine/world_spec.hpp"
+
+namespace cmasim::cli {
+
+// Returns an exit code (commands.hpp). Prints errors to stderr.
+int render_still(const WorldSpec& spec, double at_s, const std::string& camera, int width,
+                 int height, const std::string& out_png);
+
+}  // namespace cmasim::cli
