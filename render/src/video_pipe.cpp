@@ -69,10 +69,7 @@ bool find_on_path(const std::string& program) {
     if (end == std::string::npos) end = dirs.size();
     std::string dir = dirs.substr(start, end - start);
     if (dir.empty()) dir = ".";
-    // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on dir + "/" + program at -O3.
-    std::string candidate = dir;
-    candidate.push_back('/');
-    candidate.append(program);
+    const std::string candidate = dir + "/" + program;
     struct stat st {};
     if (stat(candidate.c_str(), &st) == 0 && S_ISREG(st.st_mode) &&
         access(candidate.c_str(), X_OK) == 0) {
