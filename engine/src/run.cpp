@@ -36,6 +36,7 @@ std::string summary_json(const WorldSpec& spec, const RunResult& r, const RunOpt
   j["steps"] = r.steps;
   j["real_time_factor"] = r.wall_time > 0.0 ? r.sim_time / r.wall_time : 0.0;
   j["trajectory_sha256"] = r.trajectory_sha256;
+  j["obstacles_sha256"] = r.obstacles_sha256;
   j["collisions"] = {{"drone_obstacle", r.collisions[0]},
                      {"drone_drone", r.collisions[1]},
                      {"drone_arena", r.collisions[2]},
@@ -84,10 +85,11 @@ RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
   RunResult result;
   const auto wall_start = Clock::now();
   Simulation sim(spec);
-  RunRecorder recorder(spec, options.out_dir);
+  RunRecorder recorder(spec, options.out_dir, options.hash_without_files);
   sim.add_observer(&recorder);
   for (SimObserver* o : options.observers) sim.add_observer(o);
   result.obstacle_energy_initial = sim.obstacle_kinetic_energy();
+  for (SimInspector* i : options.inspectors) i->on_start(sim);
 
   const bool show_progress = options.progress && ::isatty(STDERR_FILENO);
   const auto loop_start = Clock::now();
@@ -99,6 +101,7 @@ RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
       break;
     }
     status = sim.step();
+    for (SimInspector* i : options.inspectors) i->on_step(sim);
     // Progress line for long runs, on a terminal only; checked every 256 ticks.
     if (show_progress && (sim.state().tick & 255) == 0 && Clock::now() >= next_progress) {
       const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();

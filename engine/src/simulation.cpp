@@ -175,6 +175,12 @@ Vec3 Simulation::obstacle_momentum() const {
 bool Simulation::any_body_asleep() const {
   return impl_->physics.any_body_asleep();
 }
+void Simulation::penetrations(std::span<BodyPenetration> out) const {
+  impl_->physics.deepest_penetrations(out);
+}
+Vec3 Simulation::static_impulse_on_obstacles() const {
+  return impl_->physics.static_impulse_on_obstacles();
+}
 
 StepStatus Simulation::step() {
   Impl& I = *impl_;

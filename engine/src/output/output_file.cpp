@@ -60,8 +60,10 @@ std::string Sha256::hex_digest() {
 
 OutputFile::OutputFile(std::string path, bool hash)
     : path_(std::move(path)), partial_path_(path_ + ".partial") {
-  fd_ = ::open(partial_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) fail("cannot create", partial_path_);
+  if (!path_.empty()) {
+    fd_ = ::open(partial_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd_ < 0) fail("cannot create", partial_path_);
+  }
   buffer_ = std::make_unique<char[]>(kCapacity + 1);
   if (hash) sha_ = std::make_unique<Sha256>();
 }
@@ -78,20 +80,21 @@ OutputFile::~OutputFile() {
 void OutputFile::flush() {
   if (size_ == 0) return;
   if (sha_) sha_->update(buffer_.get(), size_);
-  write_all(fd_, buffer_.get(), size_, partial_path_);
+  if (fd_ >= 0) write_all(fd_, buffer_.get(), size_, partial_path_);
   size_ = 0;
 }
 
 void OutputFile::write_through(std::string_view text) {
   if (sha_) sha_->update(text.data(), text.size());
-  write_all(fd_, text.data(), text.size(), partial_path_);
+  if (fd_ >= 0) write_all(fd_, text.data(), text.size(), partial_path_);
 }
 
 void OutputFile::commit() {
   flush();
+  committed_ = true;
+  if (fd_ < 0) return;
   if (::fsync(fd_) != 0 && errno != EINVAL) fail("cannot sync", partial_path_);
   if (std::rename(partial_path_.c_str(), path_.c_str()) != 0) fail("cannot rename", partial_path_);
-  committed_ = true;
 }
 
 std::string OutputFile::sha256_hex() {

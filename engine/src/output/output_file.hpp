@@ -28,6 +28,7 @@ class Sha256 {
 class OutputFile {
  public:
   // Opens `<path>.partial` for writing (truncating). Throws std::runtime_error on failure.
+  // An empty path writes nothing: the bytes are only hashed (stress trials need the hash only).
   OutputFile(std::string path, bool hash);
   ~OutputFile();  // flushes; leaves the .partial file if commit() was not called
   OutputFile(const OutputFile&) = delete;

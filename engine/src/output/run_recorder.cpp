@@ -25,7 +25,7 @@ double proximity_range(const WorldSpec& spec) {
 // Proximity metrics are sampled at most this often (contacts themselves are exact, per step).
 constexpr double kMaxMetricsRateHz = 30.0;
 
-RunRecorder::RunRecorder(const WorldSpec& spec, const std::string& out_dir)
+RunRecorder::RunRecorder(const WorldSpec& spec, const std::string& out_dir, bool hash)
     : spec_(spec),
       proximity_(spec, proximity_range(spec)),
       metrics_rate_hz_(std::min(kMaxMetricsRateHz, spec.record.rate_hz)) {
@@ -44,7 +44,7 @@ RunRecorder::RunRecorder(const WorldSpec& spec, const std::string& out_dir)
     drones_[i].id = static_cast<int>(i);
     drones_[i].community = spec.drones[i].community;
   }
-  if (!out_dir.empty()) writer_ = std::make_unique<TrajectoryWriter>(spec, out_dir);
+  if (!out_dir.empty() || hash) writer_ = std::make_unique<TrajectoryWriter>(spec, out_dir);
 }
 
 void RunRecorder::on_start(const WorldSpec& /*spec*/, const SimState& state) {
@@ -133,7 +133,10 @@ void RunRecorder::finish() {
 
 void RunRecorder::fill(RunResult& result, const SimState& state) {
   for (int k = 0; k < kContactKinds; ++k) result.collisions[k] = collisions_[k];
-  if (writer_) result.trajectory_sha256 = writer_->trajectory_sha256();
+  if (writer_) {
+    result.trajectory_sha256 = writer_->trajectory_sha256();
+    result.obstacles_sha256 = writer_->obstacles_sha256();
+  }
   result.drones = drones_;
   for (std::size_t i = 0; i < state.drones.size(); ++i) {
     result.drones[i].reached = state.drones[i].reached;

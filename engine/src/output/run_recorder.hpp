@@ -14,8 +14,9 @@ namespace cmasim {
 
 class RunRecorder final : public SimObserver {
  public:
-  // out_dir empty: keep metrics only, write no files.
-  RunRecorder(const WorldSpec& spec, const std::string& out_dir);
+  // out_dir empty: keep metrics only and write no files; with `hash` the rows are still
+  // formatted and hashed (RunResult's sha256 fields).
+  RunRecorder(const WorldSpec& spec, const std::string& out_dir, bool hash = false);
 
   void on_start(const WorldSpec& spec, const SimState& state) override;
   void on_step(const WorldSpec& spec, const SimState& state) override;

@@ -81,10 +81,12 @@ TrajectoryWriter::TrajectoryWriter(const WorldSpec& spec, const std::string& out
     f.events.reserve(64 + 4 * (spec.drones.size() + spec.obstacles.size()));
   }
 
-  std::filesystem::create_directories(out_dir);
-  trajectory_ = std::make_unique<OutputFile>(out_dir + "/trajectory.csv", /*hash=*/true);
-  obstacles_ = std::make_unique<OutputFile>(out_dir + "/obstacles.csv", false);
-  events_ = std::make_unique<OutputFile>(out_dir + "/events.csv", false);
+  const bool files = !out_dir.empty();
+  if (files) std::filesystem::create_directories(out_dir);
+  const auto path = [&](const char* name) { return files ? out_dir + "/" + name : std::string(); };
+  trajectory_ = std::make_unique<OutputFile>(path("trajectory.csv"), /*hash=*/true);
+  obstacles_ = std::make_unique<OutputFile>(path("obstacles.csv"), /*hash=*/true);
+  events_ = std::make_unique<OutputFile>(path("events.csv"), /*hash=*/false);
   trajectory_->append("t,drone,community,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,vsx,vsy,vsz,status");
   for (int r = 0; r < rotor_columns_; ++r) trajectory_->append(",rpm" + std::to_string(r));
   trajectory_->end_row();

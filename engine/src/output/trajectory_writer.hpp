@@ -20,6 +20,7 @@ namespace cmasim {
 
 class TrajectoryWriter {
  public:
+  // An empty out_dir formats and hashes the rows without writing any file.
   TrajectoryWriter(const WorldSpec& spec, const std::string& out_dir);
   ~TrajectoryWriter();
   TrajectoryWriter(const TrajectoryWriter&) = delete;
@@ -32,7 +33,9 @@ class TrajectoryWriter {
   // Writes what is left, stops the thread and renames the files to their final names.
   // Rethrows an I/O error the writer met.
   void finish();
+  // SHA-256 of trajectory.csv's and obstacles.csv's bytes; after finish().
   std::string trajectory_sha256() { return trajectory_->sha256_hex(); }
+  std::string obstacles_sha256() { return obstacles_->sha256_hex(); }
 
  private:
   struct Event {

@@ -52,8 +52,9 @@ void check_bullet_precision() {
 BulletWorld::BulletWorld(const WorldSpec& spec) : spec_(spec) {
   check_bullet_precision();
   // Speculative contacts shave restitution off every impact; this is a process-wide global,
-  // set before any contact exists.
-  gContactBreakingThreshold = 0.0;
+  // set before any contact exists (written only once, so worlds built on several threads
+  // merely read it).
+  if (gContactBreakingThreshold != 0.0) gContactBreakingThreshold = 0.0;
 
   config_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
@@ -269,6 +270,50 @@ void BulletWorld::touching_pairs(std::vector<std::uint64_t>& keys) const {
   }
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+}
+
+void BulletWorld::deepest_penetrations(std::span<BodyPenetration> out) const {
+  for (BodyPenetration& p : out) p = BodyPenetration{};
+  const int n = dispatcher_->getNumManifolds();
+  for (int m = 0; m < n; ++m) {
+    const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
+    double depth = 0.0;
+    for (int c = 0; c < manifold->getNumContacts(); ++c)
+      depth = std::max(depth, -manifold->getContactPoint(c).getDistance());
+    if (depth <= 0.0) continue;
+    // User index 0 is the arena; bodies are numbered from 1 (drones, then obstacles).
+    const int a = manifold->getBody0()->getUserIndex() - 1;
+    const int b = manifold->getBody1()->getUserIndex() - 1;
+    if (a >= 0 && depth > out[a].depth) out[a] = BodyPenetration{depth, b};
+    if (b >= 0 && depth > out[b].depth) out[b] = BodyPenetration{depth, a};
+  }
+}
+
+Vec3 BulletWorld::static_impulse_on_obstacles() const {
+  // The solver pushes body 0 along +normalWorldOnB (and body 1 along -n) by each point's
+  // applied impulse, and likewise along the two friction directions. Predictive (CCD) contacts
+  // live in the dispatcher's manifolds too until the next step.
+  const int first_obstacle = 1 + drone_count();
+  Vec3 sum = Vec3::Zero();
+  const int n = dispatcher_->getNumManifolds();
+  for (int m = 0; m < n; ++m) {
+    const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
+    const auto* b0 = static_cast<const btRigidBody*>(manifold->getBody0());
+    const auto* b1 = static_cast<const btRigidBody*>(manifold->getBody1());
+    const bool s0 = b0->getInvMass() == 0.0, s1 = b1->getInvMass() == 0.0;
+    if (s0 == s1) continue;  // both moving (momentum stays inside) or both static
+    const btRigidBody* moving = s0 ? b1 : b0;
+    if (moving->getUserIndex() < first_obstacle) continue;  // a drone
+    const double sign = s0 ? -1.0 : 1.0;                    // the moving body is body 1 or 0
+    for (int c = 0; c < manifold->getNumContacts(); ++c) {
+      const btManifoldPoint& pt = manifold->getContactPoint(c);
+      const btVector3 j = pt.m_normalWorldOnB * pt.m_appliedImpulse +
+                          pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
+                          pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
+      sum += sign * eig(j);
+    }
+  }
+  return sum;
 }
 
 double BulletWorld::obstacle_kinetic_energy() const {

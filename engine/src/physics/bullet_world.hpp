@@ -4,6 +4,7 @@
 // exposes plain Eigen data. Private to the engine: nothing outside engine/src includes it.
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "cmasim/engine/sim_state.hpp"
@@ -47,6 +48,13 @@ class BulletWorld {
 
   // Sorted keys (lo << 32 | hi, by BodyId) of every body pair touching now. Reuses `keys`.
   void touching_pairs(std::vector<std::uint64_t>& keys) const;
+
+  // The deepest interpenetration of every moving body now; out[k] is body k in the numbering
+  // drones first, then obstacles (BodyId - 1). Bodies touching nothing get depth 0.
+  void deepest_penetrations(std::span<BodyPenetration> out) const;
+  // Impulse [N s] that static bodies (arena walls, static obstacles) applied to the moving
+  // obstacles during the last step, summed over every contact point, world axes.
+  Vec3 static_impulse_on_obstacles() const;
 
   // Kinetic energy of the obstacles (translation + rotation) [J] and their linear momentum.
   double obstacle_kinetic_energy() const;

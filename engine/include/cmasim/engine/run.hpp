@@ -14,10 +14,23 @@
 
 namespace cmasim {
 
+class Simulation;
+
+// Sees the Simulation itself (not just its state) after every step: invariant checkers need
+// contact depths, impulses and energies. Read-only, like an observer.
+class SimInspector {
+ public:
+  virtual ~SimInspector() = default;
+  virtual void on_start(const Simulation& /*sim*/) {}
+  virtual void on_step(const Simulation& sim) = 0;
+};
+
 struct RunOptions {
   std::string out_dir;                      // created if missing; empty: write no files
+  bool hash_without_files = false;          // out_dir empty: still compute the sha256 fields
   const std::atomic<bool>* stop = nullptr;  // polled every tick (e.g. set by SIGINT)
   std::vector<SimObserver*> observers;      // extra observers (renderers), after the recorder
+  std::vector<SimInspector*> inspectors;    // called after the observers, every step
   bool progress = false;                    // a progress line on stderr for long runs
   // Extra numbers for summary.json (e.g. frames rendered), evaluated when it is written.
   std::vector<std::pair<std::string, std::function<double()>>> summary_numbers;
@@ -59,7 +72,8 @@ struct RunResult {
   double wall_time = 0.0;       // [s], set-up and output included
   double loop_wall_time = 0.0;  // [s], the tick loop alone (for benchmarks)
   long long steps = 0;
-  std::string trajectory_sha256;
+  std::string trajectory_sha256;                                      // of trajectory.csv's bytes
+  std::string obstacles_sha256;                                       // of obstacles.csv's bytes
   int collisions[5] = {0, 0, 0, 0, 0};                                // by ContactKind
   double obstacle_energy_initial = 0.0, obstacle_energy_final = 0.0;  // [J]
   std::vector<DroneResult> drones;

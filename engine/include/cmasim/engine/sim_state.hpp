@@ -28,6 +28,12 @@ struct ContactEvent {
   int b;
 };
 
+// How deeply a body overlaps another right now (Bullet's contact distance, negated).
+struct BodyPenetration {
+  double depth = 0.0;  // [m], 0 when the body touches nothing
+  int other = -1;  // the other body, numbered like the first (drones, then obstacles); -1: arena
+};
+
 struct DroneState {
   Vec3 p_WB = Vec3::Zero();                        // position of the centre of mass [m]
   Quat q_WB = Quat::Identity();                    // orientation of the body in the world

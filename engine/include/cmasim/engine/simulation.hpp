@@ -52,6 +52,13 @@ class Simulation {
   Vec3 obstacle_momentum() const;
   // True if Bullet has put any body to sleep (it never should).
   bool any_body_asleep() const;
+  // For invariant checkers. The deepest overlap of each body now: out[k] is drone k for
+  // k < drones, then obstacle k - drones. out.size() must be drones + obstacles.
+  void penetrations(std::span<BodyPenetration> out) const;
+  // The impulse [N s] that static bodies (arena walls and static obstacles) gave the moving
+  // obstacles during the last step. In a world without drones or gravity on the obstacles,
+  // obstacle momentum changes by exactly this much per step.
+  Vec3 static_impulse_on_obstacles() const;
   // Human-readable reason of a Diverged status, naming the body and the tick.
   const std::string& failure() const { return failure_; }
 
