@@ -13,6 +13,8 @@
 #include "cmasim/planner/grid2d/movingai.hpp"
 #include "cmasim/planner/verify/movingai_run.hpp"
 #include "cmasim/planner/verify/statistics.hpp"
+#include "cmasim/render/png_io.hpp"
+#include "cmasim/render/render_error.hpp"
 #include "commands.hpp"
 #include "verify_plot.hpp"
 
@@ -53,6 +55,17 @@ bool write_text(const std::string& path, const std::string& text, std::string& e
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     error = "cannot rename " + tmp + " to " + path + ": " + ec.message();
+    return false;
+  }
+  return true;
+}
+
+// render::write_png throws; the figures fail like the text files, with a message.
+bool write_png_file(const std::string& path, const render::RgbaImage& image, std::string& error) {
+  try {
+    render::write_png(path, image, 6);
+  } catch (const render::RenderError& e) {
+    error = e.what();
     return false;
   }
   return true;
@@ -293,16 +306,16 @@ int run_study(const VerifyArgs& a, const v::ProtocolOptions& o) {
   std::filesystem::create_directories(a.out);
   bool ok = write_text(a.out + "/verify.csv", csv_rows(results), error) &&
             write_text(a.out + "/verify.md", md.str(), error) &&
-            write_png(a.out + "/verify.png",
-                      verify_figure(summaries, "cmasim verify: " + study_title(a, o)), error);
+            write_png_file(a.out + "/verify.png",
+                           verify_figure(summaries, "cmasim verify: " + study_title(a, o)), error);
   if (ok && !results.empty()) {
     const v::InstanceResult ex = v::run_instance(results[best].instance, o, true);
     char title[128];
     std::snprintf(title, sizeof title, "%d obstacles, placement %d, trial %d",
                   ex.instance.obstacles, ex.instance.placement, ex.instance.trial);
-    ok = write_png(a.out + "/example.png",
-                   field_figure(ex, o, {v::kAllMethods.begin(), v::kAllMethods.end()}, title),
-                   error);
+    ok = write_png_file(
+        a.out + "/example.png",
+        field_figure({{&ex, title}}, o, {v::kAllMethods.begin(), v::kAllMethods.end()}), error);
   }
   if (!ok) {
     std::cerr << "cmasim verify: " << error << "\n";
@@ -359,26 +372,17 @@ int run_figure4(const VerifyArgs& a, const v::ProtocolOptions& o) {
                                         v::Method::CmaRaw, v::Method::Cma, v::Method::Optimum};
   const v::Vec2 mid = 0.5 * (inst.start_F + inst.goal_F);
   const v::Vec2 zlo = mid - v::Vec2(50, 20), zhi = mid + v::Vec2(50, 20);
-  std::vector<Canvas> panels;
-  panels.push_back(field_figure(r, o, drawn, "Fig. 4: optimizations off (dashed) and on"));
+  std::vector<FieldPanel> panels = {{&r, "Fig. 4: optimizations off (dashed) and on"}};
   for (std::size_t i = 0; i < runs.size(); ++i)
-    panels.push_back(field_figure(
-        runs[i], o, drawn,
-        "zoom, CMA at " + fmt("%g", rates[i]) + " Hz (" +
-            fmt("%.2f", v::cma_config(v::Method::Cma, o).vmax / rates[i] * 10.0) + " cm per tick)",
-        zlo, zhi));
-  int w = 0, h = 0;
-  for (const Canvas& p : panels) w = std::max(w, p.width()), h += p.height();
-  Canvas all(w, h, {255, 255, 255});
-  int y = 0;
-  for (const Canvas& p : panels) {
-    all.blit(p, 0, y);
-    y += p.height();
-  }
+    panels.push_back({&runs[i],
+                      "zoom, CMA at " + fmt("%g", rates[i]) + " Hz (" +
+                          fmt("%.2f", v::cma_config(v::Method::Cma, o).vmax / rates[i] * 10.0) +
+                          " cm per tick)",
+                      zlo, zhi});
   std::string error;
   std::filesystem::create_directories(a.out);
   const bool ok = write_text(a.out + "/figure4.md", md.str(), error) &&
-                  write_png(a.out + "/figure4.png", all, error);
+                  write_png_file(a.out + "/figure4.png", field_figure(panels, o, drawn), error);
   if (!ok) {
     std::cerr << "cmasim verify: " << error << "\n";
     return kExitFailure;

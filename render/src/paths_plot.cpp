@@ -3,10 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 
-#include "cmasim/render/bitmap_font.hpp"
+#include "cmasim/render/chart.hpp"
 #include "cmasim/render/png_io.hpp"
 #include "cmasim/render/render_error.hpp"
 #include "cmasim/render/renderer.hpp"
@@ -17,34 +16,11 @@ namespace {
 
 constexpr std::size_t kMaxPointsTotal = 4'000'000;  // ~96 MB of Vec3 at most
 
-raster::Color to_color(const Eigen::Vector3f& c) {
+Rgba to_color(const Eigen::Vector3f& c) {
   auto b = [](float v) {
     return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
   };
   return {b(c.x()), b(c.y()), b(c.z()), 255};
-}
-
-// A "nice" tick step (1, 2 or 5 times a power of ten) giving at most ~8 intervals over `span`.
-double tick_step(double span) {
-  if (!(span > 0.0)) return 1.0;
-  const double raw = span / 8.0;
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (m * p >= raw) return m * p;
-  }
-  return 10.0 * p;
-}
-
-std::string tick_label(double v, double step) {
-  if (std::abs(v) < 0.5 * step) v = 0.0;  // never "-0"
-  char buf[32];
-  if (step >= 1.0) {
-    std::snprintf(buf, sizeof buf, "%.0f", v);
-  } else {
-    const int digits = std::clamp(static_cast<int>(std::ceil(-std::log10(step) - 1e-9)), 1, 6);
-    std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  }
-  return std::string(buf);
 }
 
 // Points whose convex hull is the obstacle's footprint in the xy plane, at its start pose.
@@ -151,76 +127,42 @@ RgbaImage draw_paths_plot(const WorldSpec& spec, const PathRecorder& paths, int 
   height = std::clamp(height, 64, 8192);
   RgbaImage img;
   img.resize(width, height);
-  const raster::Color white{255, 255, 255, 255}, black{30, 30, 30, 255}, grid{228, 228, 228, 255},
-      obstacle_fill{200, 203, 210, 255}, obstacle_edge{120, 124, 132, 255},
-      arena_fill{250, 250, 248, 255};
+  const Rgba white{255, 255, 255, 255}, obstacle_fill{200, 203, 210, 255},
+      obstacle_edge{120, 124, 132, 255};
   raster::fill(img, white);
   const int scale_text = std::max(1, std::min(width, height) / 400);
-  const int ml = 12 + text_width("-0000", scale_text) + 8, mr = 20, mt = 20 + 10 * scale_text,
-            mb = 24 + 20 * scale_text;
-  const double sx = std::max(spec.arena.size.x(), 1e-3), sy = std::max(spec.arena.size.y(), 1e-3);
-  const double ppm = std::max(1e-6, std::min((width - ml - mr) / sx, (height - mt - mb) / sy));
-  const double ox = ml, oy = height - mb;  // pixel of the world origin
-  auto px = [&](double x) { return ox + x * ppm; };
-  auto py = [&](double y) { return oy - y * ppm; };
+  ChartSpec cs;
+  cs.x_label = "x [m]";
+  cs.y_label = "y [m]";
+  cs.x_hi = std::max(spec.arena.size.x(), 1e-3);
+  cs.y_hi = std::max(spec.arena.size.y(), 1e-3);
+  cs.equal_aspect = true;
+  cs.text_scale = scale_text;
+  cs.background = {250, 250, 248, 255};  // the arena
+  Chart chart(img, {0, 0, width, height}, cs);
 
-  // Arena, grid and ticks.
-  raster::fill_rect(img, static_cast<int>(px(0)), static_cast<int>(py(sy)),
-                    static_cast<int>(px(sx)), static_cast<int>(py(0)), arena_fill);
-  const double step = tick_step(std::max(sx, sy));
-  const int tick_len = 5 * scale_text;
-  for (int i = 0; i * step <= sx + 1e-9; ++i) {
-    const double x = i * step;
-    raster::line(img, px(x), py(0), px(x), py(sy), grid);
-    raster::line(img, px(x), py(0), px(x), py(0) + tick_len, black);
-    const std::string label = tick_label(x, step);
-    draw_text(img, static_cast<int>(px(x)) - text_width(label, scale_text) / 2,
-              static_cast<int>(py(0)) + tick_len + 3, label, black, scale_text);
-  }
-  for (int j = 0; j * step <= sy + 1e-9; ++j) {
-    const double y = j * step;
-    raster::line(img, px(0), py(y), px(sx), py(y), grid);
-    raster::line(img, px(0) - tick_len, py(y), px(0), py(y), black);
-    const std::string label = tick_label(y, step);
-    draw_text(img, static_cast<int>(px(0)) - tick_len - 4 - text_width(label, scale_text),
-              static_cast<int>(py(y)) - kGlyphHeight * scale_text / 2, label, black, scale_text);
-  }
-  draw_text(img, static_cast<int>(px(0.5 * sx)) - text_width("x [m]", scale_text) / 2,
-            height - 6 - kGlyphHeight * scale_text, "x [m]", black, scale_text);
-  draw_text(img, 6, static_cast<int>(py(sy)) - 8 - kGlyphHeight * scale_text, "y [m]", black,
-            scale_text);
-
-  // Obstacles at their start positions.
+  // Obstacles at their start positions, then the arena outline over them.
   for (const ObstacleSpec& o : spec.obstacles) {
-    std::vector<Eigen::Vector2d> poly = footprint(spec, o);
-    for (auto& p : poly) p = Eigen::Vector2d(px(p.x()), py(p.y()));
-    raster::fill_polygon(img, poly, obstacle_fill);
-    raster::polygon_outline(img, poly, obstacle_edge);
+    const std::vector<Eigen::Vector2d> poly = footprint(spec, o);
+    chart.polygon(poly, obstacle_fill);
+    chart.polyline(poly, {obstacle_edge, 1}, true);
   }
-  raster::polygon_outline(img, {{px(0), py(0)}, {px(sx), py(0)}, {px(sx), py(sy)}, {px(0), py(sy)}},
-                          black);
+  chart.frame();
 
-  // Paths, then start and goal markers on top.
+  // Paths, then start (circle) and goal (cross) markers on top.
   const int thick = std::max(2, scale_text + 1);
   const int nd = std::min(paths.drones(), static_cast<int>(spec.drones.size()));
+  std::vector<Eigen::Vector2d> xy;
   for (int d = 0; d < nd; ++d) {
-    const auto& path = paths.path(d);
-    const raster::Color c =
-        to_color(community_color(spec.drones[static_cast<std::size_t>(d)].community));
-    for (std::size_t i = 1; i < path.size(); ++i) {
-      raster::line(img, px(path[i - 1].x()), py(path[i - 1].y()), px(path[i].x()), py(path[i].y()),
-                   c, thick);
-    }
+    xy.clear();
+    for (const Vec3& p : paths.path(d)) xy.emplace_back(p.x(), p.y());
+    chart.polyline(
+        xy, {to_color(community_color(spec.drones[static_cast<std::size_t>(d)].community)), thick});
   }
-  for (std::size_t d = 0; d < spec.drones.size(); ++d) {
-    const DroneSpec& ds = spec.drones[d];
-    const raster::Color c = to_color(0.75f * community_color(ds.community));
-    raster::circle(img, px(ds.start_W.x()), py(ds.start_W.y()), 3.0 * scale_text + 1, c, 1);
-    const double g = 4.0 * scale_text + 1;
-    raster::line(img, px(ds.goal_W.x()) - g, py(ds.goal_W.y()) - g, px(ds.goal_W.x()) + g,
-                 py(ds.goal_W.y()) + g, c, 1);
-    raster::line(img, px(ds.goal_W.x()) - g, py(ds.goal_W.y()) + g, px(ds.goal_W.x()) + g,
-                 py(ds.goal_W.y()) - g, c, 1);
+  for (const DroneSpec& ds : spec.drones) {
+    const Rgba c = to_color(0.75f * community_color(ds.community));
+    chart.marker({ds.start_W.x(), ds.start_W.y()}, {c, 1, 0.0, Marker::Circle, 3 * scale_text + 1});
+    chart.marker({ds.goal_W.x(), ds.goal_W.y()}, {c, 1, 0.0, Marker::Cross, 4 * scale_text + 1});
   }
   return img;
 }

@@ -1,73 +1,93 @@
-// The raster primitives and PNG writer behind verify.png / example.png.
-#include <gtest/gtest.h>
-#include <png.h>
-
-#include <cstdio>
-#include <filesystem>
-
+// The figures of `cmasim verify` (cli/verify_plot.cpp), drawn with the renderer's chart.
 #include "verify_plot.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "cmasim/planner/verify/protocol.hpp"
 
 namespace cmasim::cli {
 namespace {
 
-constexpr Rgb kW{255, 255, 255}, kR{255, 0, 0};
+namespace v = planner::verify;
 
-TEST(Canvas, PrimitivesCoverTheExpectedPixels) {
-  Canvas c(40, 30, kW);
-  c.fill_rect(2, 3, 4, 5, kR);
-  EXPECT_EQ(c.get(2, 3), kR);
-  EXPECT_EQ(c.get(4, 5), kR);
-  EXPECT_EQ(c.get(5, 5), kW);
-  c.line(10, 10.5, 30, 10.5, kR);  // horizontal, one pixel wide
-  EXPECT_EQ(c.get(10, 10), kR);
-  EXPECT_EQ(c.get(30, 10), kR);
-  EXPECT_EQ(c.get(20, 11), kW);
-  c.disc(20, 20, 3, kR);
-  EXPECT_EQ(c.get(20, 20), kR);
-  EXPECT_EQ(c.get(24, 20), kW);
-  c.fill_polygon({{30, 20}, {38, 20}, {38, 28}}, kR);  // triangle below the diagonal
-  EXPECT_EQ(c.get(37, 21), kR);
-  EXPECT_EQ(c.get(31, 27), kW);
-  c.set(-1, 100, kR);  // outside: ignored
+int count(const render::RgbaImage& img, const render::Rgba& c, int x0 = 0, int x1 = -1) {
+  if (x1 < 0) x1 = img.width;
+  int n = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const std::uint8_t* p = img.at(x, y);
+      n += p[0] == c[0] && p[1] == c[1] && p[2] == c[2];
+    }
+  return n;
 }
 
-TEST(Canvas, TextDrawsTheGlyphBitmaps) {
-  Canvas c(20, 10, kW);
-  c.text(0, 0, "1", kR);
-  // '1' is 0x04,0x0C,0x04,...,0x0E: column 2 is set in every row, column 0 only in the last.
-  for (int row = 0; row < 7; ++row) EXPECT_EQ(c.get(2, row), kR) << row;
-  EXPECT_EQ(c.get(0, 0), kW);
-  EXPECT_EQ(c.get(1, 6), kR);
-  EXPECT_EQ(Canvas::text_width("abc", 2), 36);
+TEST(MethodStyle, EveryPlannerIsDistinguishable) {
+  std::set<std::array<std::uint8_t, 4>> colors;
+  for (const v::Method m : v::kAllMethods) {
+    const render::LineStyle s = method_style(m);
+    colors.insert(s.color);
+    const bool raw = m == v::Method::CmaRaw || m == v::Method::CmaPaperRaw;
+    EXPECT_EQ(s.dash_px > 0.0, raw) << v::to_string(m);  // optimizations off: dashed
+    EXPECT_NE(s.marker, render::Marker::None) << v::to_string(m);
+    EXPECT_GT(s.thickness_px, 0);
+  }
+  EXPECT_EQ(colors.size(), v::kAllMethods.size());
 }
 
-TEST(WritePng, WritesAReadablePngAtomically) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "cmasim_verify_plot_test.png").string();
-  Canvas c(7, 5, kW);
-  c.set(3, 2, kR);
-  std::string error;
-  ASSERT_TRUE(write_png(path, c, error)) << error;
-  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
-  FILE* f = std::fopen(path.c_str(), "rb");
-  ASSERT_NE(f, nullptr);
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png_create_info_struct(png);
-  ASSERT_EQ(setjmp(png_jmpbuf(png)), 0);
-  png_init_io(png, f);
-  png_read_info(png, info);
-  EXPECT_EQ(png_get_image_width(png, info), 7u);
-  EXPECT_EQ(png_get_image_height(png, info), 5u);
-  std::vector<png_byte> row(png_get_rowbytes(png, info));
-  for (int y = 0; y < 3; ++y) png_read_row(png, row.data(), nullptr);
-  EXPECT_EQ(row[9], 255);  // pixel (3, 2) red
-  EXPECT_EQ(row[10], 0);
-  EXPECT_EQ(row[0], 255);
-  png_destroy_read_struct(&png, &info, nullptr);
-  std::fclose(f);
-  std::filesystem::remove(path);
-  EXPECT_FALSE(write_png("/nonexistent-dir/x.png", c, error));
-  EXPECT_NE(error.find("cannot open"), std::string::npos);
+TEST(VerifyFigure, DrawsEveryPlannerInBothCharts) {
+  std::vector<v::Summary> summaries;
+  for (int n = 1; n <= 3; ++n) {
+    for (const v::Method m : v::kAllMethods) {
+      v::Summary s;
+      s.obstacles = n;
+      s.method = m;
+      s.runs = s.reached = 4;
+      const double k = static_cast<double>(m);
+      s.length = {4, 220.0 + k + n, 219.0 + k + n, 222.0 + k + n};  // count, mean, min, max
+      s.vs_astar = {4, 0.5 * k - 1.0, 0.5 * k - 1.5, 0.5 * k - 0.5};
+      summaries.push_back(s);
+    }
+  }
+  const render::RgbaImage img = verify_figure(summaries, "test");
+  EXPECT_EQ(img.width, 1400);
+  EXPECT_EQ(img.height, 600);
+  for (const v::Method m : v::kAllMethods) {
+    const render::Rgba c = method_style(m).color;
+    EXPECT_GT(count(img, c, 0, 590), 100) << v::to_string(m);  // lengths
+    if (m != v::Method::AStar) {
+      EXPECT_GT(count(img, c, 590, 1180), 100) << v::to_string(m);  // deviation from A*
+    }
+    EXPECT_GT(count(img, c, 1180, 1400), 10) << v::to_string(m);  // legend
+  }
+}
+
+TEST(FieldFigure, DrawsObstaclesAndPathsAndStacksPanels) {
+  v::ProtocolOptions o;
+  const v::InstanceResult r = v::run_instance(v::figure4_instance(o, 5.0), o, true);
+  const std::vector<v::Method> methods(v::kAllMethods.begin(), v::kAllMethods.end());
+  const render::RgbaImage one = field_figure({{&r, "one"}}, o, methods);
+  EXPECT_EQ(one.width, 1000);
+  // 240 x 180 cm at ~3.9 px/cm, plus axes, title and legend.
+  EXPECT_GT(one.height, 700);
+  EXPECT_LT(one.height, 1100);
+  EXPECT_GT(count(one, {90, 90, 90, 255}), 300);     // the 5 cm square: ~19 x 19 px
+  EXPECT_GT(count(one, {200, 200, 200, 255}), 300);  // grown by the clearance around it
+  EXPECT_GT(count(one, method_style(v::Method::Optimum).color), 600);  // ~850 px of path
+  std::set<std::array<std::uint8_t, 3>> colors;
+  for (int y = 0; y < one.height; ++y)
+    for (int x = 0; x < one.width; ++x) {
+      const std::uint8_t* p = one.at(x, y);
+      colors.insert({p[0], p[1], p[2]});
+    }
+  EXPECT_GE(colors.size(), 12u);  // 7 planners, start, goal, obstacles, ink, grid, white
+  const render::RgbaImage two =
+      field_figure({{&r, "one"}, {&r, "zoom", {100, 80}, {140, 100}}}, o, methods);
+  EXPECT_EQ(two.width, 1000);
+  // The zoom is 2:1, so its plot is about half as high as the 4:3 field's.
+  EXPECT_GT(two.height, one.height + 300);
+  EXPECT_LT(two.height, 2 * one.height);
 }
 
 }  // namespace

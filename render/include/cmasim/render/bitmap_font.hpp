@@ -1,6 +1,6 @@
 #pragma once
-// A tiny built-in 5x7 bitmap font for tick labels: digits, '-', '.', '[', ']', ' ' and the
-// letters of "x y z m s t". Unknown characters draw as a box.
+// A tiny built-in 5x7 bitmap font for labels: printable ASCII (' ' .. '~'), monospaced. Other
+// characters draw as a box.
 #include <array>
 #include <cstdint>
 #include <string_view>

@@ -1,0 +1,238 @@
+// `cmasim verify` end to end: runs the built executable (CMASIM_EXE, set by CMake) with an argv
+// through posix_spawn, on tiny configurations, and checks its exit codes and output files.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cmasim/render/png_io.hpp"
+
+extern char** environ;
+
+namespace cmasim {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// A fresh, empty directory for one test.
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::path(testing::TempDir()) / ("cmasim_verify_cli_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Runs `cmasim verify ARGS...`; stdout and stderr go to files in `dir`.
+Result run_verify(const fs::path& dir, std::vector<std::string> args) {
+  args.insert(args.begin(), {CMASIM_EXE, "verify"});
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
+  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
+  pid_t pid = 0;
+  Result r;
+  const int rc = posix_spawn(&pid, CMASIM_EXE, &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) {
+    r.err = "posix_spawn failed: " + std::to_string(rc);
+    return r;
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) == pid && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> v;
+  std::istringstream s(text);
+  for (std::string l; std::getline(s, l);) v.push_back(l);
+  return v;
+}
+
+std::vector<std::string> split(const std::string& line, char sep) {
+  std::vector<std::string> v;
+  std::string cell;
+  std::istringstream s(line);
+  while (std::getline(s, cell, sep)) v.push_back(cell);
+  if (!line.empty() && line.back() == sep) v.emplace_back();
+  return v;
+}
+
+// A readable PNG of the expected width, not blank: at least `min_colors` distinct colours.
+void expect_picture(const fs::path& p, int width, int min_height, std::size_t min_colors) {
+  SCOPED_TRACE(p.string());
+  ASSERT_TRUE(fs::exists(p));
+  const render::RgbaImage img = render::read_png(p.string());
+  EXPECT_EQ(img.width, width);
+  EXPECT_GE(img.height, min_height);
+  std::set<std::uint32_t> colors;
+  for (std::size_t i = 0; i + 3 < img.rgba.size(); i += 4)
+    colors.insert(img.rgba[i] << 16 | img.rgba[i + 1] << 8 | img.rgba[i + 2]);
+  EXPECT_GE(colors.size(), min_colors);
+}
+
+const std::vector<std::string> kPlanners = {"cma",   "cma-raw",   "cma-paper", "cma-paper-raw",
+                                            "astar", "thetastar", "optimum"};
+
+TEST(VerifyCli, StudyWritesCsvTableAndPictures) {
+  const fs::path d = scratch("study");
+  // 2 obstacle counts x 2 placements x 2 trials = 8 instances, 7 planners each.
+  const Result r = run_verify(d, {"--out", (d / "out").string(), "--obstacles", "1..2",
+                                  "--placements", "2", "--trials", "2", "--seed", "3"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("verify: 2 obstacle(s) done, 8/8 instances"), std::string::npos) << r.err;
+
+  const std::vector<std::string> csv = lines(slurp(d / "out/verify.csv"));
+  ASSERT_FALSE(csv.empty());
+  // The header docs/verify.md documents.
+  EXPECT_EQ(csv[0],
+            "obstacles,placement,trial,planner,length,reached,ticks,stall_ticks,contact_ticks,"
+            "start_x_cm,start_y_cm,goal_x_cm,goal_y_cm");
+  EXPECT_EQ(csv.size(), 1u + 8u * 7u);
+  std::map<std::string, int> per_planner;
+  std::set<std::string> keys;
+  for (std::size_t i = 1; i < csv.size(); ++i) {
+    const std::vector<std::string> c = split(csv[i], ',');
+    ASSERT_EQ(c.size(), 13u) << csv[i];
+    EXPECT_TRUE(c[0] == "1" || c[0] == "2") << csv[i];
+    EXPECT_TRUE(c[1] == "0" || c[1] == "1") << csv[i];
+    EXPECT_TRUE(c[2] == "0" || c[2] == "1") << csv[i];
+    ++per_planner[c[3]];
+    keys.insert(c[0] + "," + c[1] + "," + c[2] + "," + c[3]);
+    // A path that arrived has a length no shorter than the straight line; else none.
+    if (c[5] == "1") {
+      const double dx = std::stod(c[11]) - std::stod(c[9]),
+                   dy = std::stod(c[12]) - std::stod(c[10]);
+      EXPECT_GE(std::stod(c[4]), std::hypot(dx, dy) - 1e-6) << csv[i];
+    } else {
+      EXPECT_EQ(c[4], "") << csv[i];
+    }
+  }
+  EXPECT_EQ(keys.size(), 8u * 7u);  // each (instance, planner) once
+  for (const std::string& p : kPlanners) EXPECT_EQ(per_planner[p], 8) << p;
+
+  const std::string md = slurp(d / "out/verify.md");
+  EXPECT_NE(md.find("| obstacles | planner | reached |"), std::string::npos);
+  int table_rows = 0;
+  for (const std::string& l : lines(md))
+    table_rows += l.rfind("| 1 | ", 0) == 0 || l.rfind("| 2 | ", 0) == 0;
+  EXPECT_EQ(table_rows, 2 * 7);  // one row per obstacle count and planner
+  EXPECT_NE(md.find("## Acceptance"), std::string::npos);
+
+  // 7 planners, ink, grid, white and the antialiasing-free markers: many distinct colours.
+  expect_picture(d / "out/verify.png", 1400, 600, 10);
+  expect_picture(d / "out/example.png", 1000, 700, 12);
+  EXPECT_FALSE(fs::exists(d / "out/verify.png.tmp"));
+}
+
+TEST(VerifyCli, SameSeedSameBytes) {
+  const fs::path d = scratch("determinism");
+  for (const char* sub : {"a", "b"}) {
+    const Result r = run_verify(d, {"--out", (d / sub).string(), "--obstacles", "2", "--placements",
+                                    "1", "--trials", "1", "--pairs", "random"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  for (const char* f : {"verify.csv", "verify.md", "verify.png", "example.png"})
+    EXPECT_EQ(slurp(d / "a" / f), slurp(d / "b" / f)) << f;
+}
+
+TEST(VerifyCli, Figure4WritesTableAndPicture) {
+  const fs::path d = scratch("figure4");
+  const Result r = run_verify(d, {"--out", (d / "out").string(), "--figure4"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string md = slurp(d / "out/figure4.md");
+  EXPECT_NE(md.find("| CMA rate [Hz] | step [cm] |"), std::string::npos);
+  int rows = 0;
+  for (const std::string& l : lines(md))
+    rows += l.rfind("| 48 |", 0) == 0 || l.rfind("| 12 |", 0) == 0 || l.rfind("| 4.8 |", 0) == 0;
+  EXPECT_EQ(rows, 3);  // the default rate and two coarser steps
+  // The whole field and three zooms, stacked.
+  expect_picture(d / "out/figure4.png", 1000, 2000, 10);
+}
+
+TEST(VerifyCli, MovingAiScenariosMatchAStar) {
+  const fs::path d = scratch("movingai");
+  for (const char* name : {"rooms", "random20", "random35"}) {
+    SCOPED_TRACE(name);
+    const std::string map =
+        std::string(CMASIM_SOURCE_DIR) + "/tests/data/movingai/" + name + ".map";
+    const int scenarios = static_cast<int>(lines(slurp(map + ".scen")).size()) - 1;  // "version 1"
+    ASSERT_GT(scenarios, 0);
+    std::vector<std::string> args = {"--out",  (d / name).string(), "--map", map,
+                                     "--scen", map + ".scen"};
+    if (std::string(name) != "rooms") args.push_back("--no-cma");  // CMA once is enough
+    const Result r = run_verify(d, args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string n = std::to_string(scenarios);
+    EXPECT_NE(r.out.find("within 1e-6: " + n + "/" + n), std::string::npos) << r.out;
+    const std::vector<std::string> csv = lines(slurp(d / name / "movingai.csv"));
+    ASSERT_EQ(static_cast<int>(csv.size()), scenarios + 1);
+    EXPECT_EQ(csv[0], "line,optimal,astar,astar_matches,thetastar,cma_reached,cma_length");
+    for (std::size_t i = 1; i < csv.size(); ++i) EXPECT_EQ(split(csv[i], ',')[3], "1") << csv[i];
+    if (std::string(name) == "rooms") {
+      EXPECT_NE(r.out.find("cma (blocked cells as unit boxes):"), std::string::npos) << r.out;
+    }
+  }
+}
+
+TEST(VerifyCli, BadArgumentsExitTwoWithAMessage) {
+  const fs::path d = scratch("bad");
+  const std::string out = (d / "out").string();
+  const std::string map = std::string(CMASIM_SOURCE_DIR) + "/tests/data/movingai/rooms.map";
+  struct Case {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {{"--obstacles", "5..2"}, "--obstacles expects N or A..B"},
+      {{"--obstacles", "1.5"}, "--obstacles expects N or A..B"},
+      {{"--size", "abc"}, "--size expects"},
+      {{"--pairs", "diagonal"}, "--pairs must be crossing or random"},
+      {{"--preset", "easy"}, "--preset must be paper or hard"},
+      {{"--map", (d / "missing.map").string(), "--scen", map + ".scen"}, "cannot read file"},
+      {{"--map", map}, "--map and --scen go together"},
+      {{"--map", map, "--scen", map + ".scen", "--cma", "fast"}, "--cma must be cma or cma-paper"},
+      {{"--no-such-option"}, "no-such-option"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args = {"--out", out};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const Result r = run_verify(d, args);
+    EXPECT_EQ(r.exit_code, 2) << c.args[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args[0] << ": " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(out));  // nothing written for bad input
+}
+
+}  // namespace
+}  // namespace cmasim
