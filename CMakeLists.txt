@@ -13,21 +13,36 @@ option(CMASIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(CMASIM_BUILD_TESTS "Build the tests" ON)
 option(CMASIM_BUILD_BENCH "Build the benchmarks" ON)
 option(CMASIM_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(CMASIM_BUILD_RENDER "Build the renderer and the cmasim executable (needs OSMesa)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CompilerSettings)
 include(Dependencies)
 
+# The fuzz build instruments our own code for libFuzzer, ASan and UBSan; the system libraries
+# (Bullet, assimp, yaml-cpp) stay as Debian built them. See docs/fuzzing.md.
+if(CMASIM_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -Wno-unknown-warning-option)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Each top-level folder is its own target, so the build enforces the boundaries:
-# planner (Eigen only) <- engine (the only Bullet user) <- render <- cli.
+# planner (Eigen only) <- engine (the only Bullet user) <- stress, render <- cli.
 add_subdirectory(planner)
 add_subdirectory(engine)
-add_subdirectory(render)
-add_subdirectory(cli)
+add_subdirectory(stress)
+if(CMASIM_BUILD_RENDER)
+  add_subdirectory(render)
+  add_subdirectory(cli)
+endif()
 if(CMASIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
 if(CMASIM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(CMASIM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

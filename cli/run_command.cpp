@@ -1,7 +1,6 @@
 // cmasim run [WORLD]: runs a world (default: the embedded default world) and writes its results.
 #include <CLI/CLI.hpp>
 #include <atomic>
-#include <csignal>
 #include <filesystem>
 #include <iostream>
 
@@ -10,19 +9,11 @@
 #include "cmasim/render/paths_plot.hpp"
 #include "cmasim/render/render_error.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "world_input.hpp"
 
 namespace cmasim::cli {
 namespace {
-
-std::atomic<bool> g_stop{false};
-
-extern "C" void on_signal(int) {
-  // The first signal asks the run to stop cleanly; a second one ends the process at once.
-  g_stop.store(true);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-}
 
 struct RunArgs {
   std::string world;
@@ -34,12 +25,6 @@ struct RunArgs {
   bool video = false;
   std::vector<std::string> cameras;
 };
-
-bool holds_results(const std::filesystem::path& dir) {
-  for (const char* f : {"summary.json", "trajectory.csv", "trajectory.csv.partial"})
-    if (std::filesystem::exists(dir / f)) return true;
-  return false;
-}
 
 }  // namespace
 
@@ -71,7 +56,8 @@ void register_run_command(CLI::App& app, int& exit_code) {
       return;
     }
     const std::string out = args->out.empty() ? "out/" + spec->name : args->out;
-    if (holds_results(out) && !args->force) {
+    if (holds_results(out, {"summary.json", "trajectory.csv", "trajectory.csv.partial"}) &&
+        !args->force) {
       std::cerr << "cmasim: error: '" << out
                 << "' already holds results; pass --force to overwrite them\n";
       exit_code = kExitBadInput;
@@ -80,7 +66,6 @@ void register_run_command(CLI::App& app, int& exit_code) {
 
     RunOptions options;
     options.out_dir = out;
-    options.stop = &g_stop;
     options.progress = true;
 
     // Rendering observes the run; it never changes what is simulated.
@@ -107,8 +92,8 @@ void register_run_command(CLI::App& app, int& exit_code) {
       exit_code = kExitBadInput;
       return;
     }
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    const std::atomic<bool>& stop = install_stop_handlers();
+    options.stop = &stop;
     RunResult r;
     try {
       r = run_world(*spec, options);

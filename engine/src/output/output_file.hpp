@@ -9,6 +9,8 @@
 #include <string>
 #include <string_view>
 
+#include "cmasim/engine/atomic_file.hpp"
+
 namespace cmasim {
 
 class Sha256 {
@@ -74,8 +76,5 @@ class OutputFile {
   std::unique_ptr<Sha256> sha_;
   bool committed_ = false;
 };
-
-// Writes `text` to `path` atomically: a temporary file in the same directory, fsync, rename.
-void write_file_atomically(const std::string& path, std::string_view text);
 
 }  // namespace cmasim

@@ -117,6 +117,14 @@ BulletWorld::BulletWorld(const WorldSpec& spec) : spec_(spec) {
     if (!is_static) {
       body->setLinearVelocity(bt(o.v_WO_W));
       body->setAngularVelocity(bt(o.w_WO_W));
+      const Vec3 I = eig(inertia);
+      if (I.maxCoeff() - I.minCoeff() > 1e-12 * I.maxCoeff()) {
+        // No gyroscopic term in Bullet's step: step() integrates the rotation itself.
+        body->setFlags(body->getFlags() & ~(BT_ENABLE_GYROSCOPIC_FORCE_EXPLICIT |
+                                            BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_WORLD |
+                                            BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY));
+        tumblers_.push_back({body, I, o.q_WO});
+      }
     }
     obstacles_.push_back(body);
   }
@@ -249,9 +257,50 @@ void BulletWorld::apply_drone_wrench(int i, const Vec3& f_W, const Vec3& tau_W) 
   drones_[i]->applyTorque(bt(tau_W));
 }
 
+namespace {
+
+// Rotation of the body frame about its principal axis k by angle a: R <- R Rot_k(a), while the
+// body-frame angular momentum turns the other way (the world-frame momentum is unchanged).
+void rotate_about_body_axis(int k, double a, Quat& q_WB, Vec3& pi_B) {
+  const Eigen::AngleAxisd rot(a, Vec3::Unit(k));
+  q_WB = q_WB * Quat(rot);
+  pi_B = rot.inverse() * pi_B;
+}
+
+// Torque-free rotation over h by the symplectic splitting of Dullweber, Leimkuhler and
+// McLachlan (J. Chem. Phys. 107, 1997): exact rotations about the principal axes in the order
+// 1, 2, 3, 2, 1 with half, half, full, half, half steps. It keeps the angular momentum exactly
+// and the energy within a bounded O(h^2) error, without drift (Bullet's implicit gyroscopic
+// step damps a tumbling box's energy by ~30% in 20 s).
+void free_rotation(const Vec3& I, double h, Quat& q_WB, Vec3& pi_B) {
+  rotate_about_body_axis(0, 0.5 * h * pi_B.x() / I.x(), q_WB, pi_B);
+  rotate_about_body_axis(1, 0.5 * h * pi_B.y() / I.y(), q_WB, pi_B);
+  rotate_about_body_axis(2, h * pi_B.z() / I.z(), q_WB, pi_B);
+  rotate_about_body_axis(1, 0.5 * h * pi_B.y() / I.y(), q_WB, pi_B);
+  rotate_about_body_axis(0, 0.5 * h * pi_B.x() / I.x(), q_WB, pi_B);
+  q_WB.normalize();
+}
+
+}  // namespace
+
 void BulletWorld::step(double h) {
+  for (Tumbler& t : tumblers_) t.q_before = eig(t.body->getCenterOfMassTransform().getRotation());
   // Exactly one internal step of h: the defaults would step at 60 Hz and interpolate.
   world_->stepSimulation(h, 1, h);
+  // Bullet moved each tumbler's orientation with its post-contact angular velocity held fixed
+  // in the world; redo that rotation from the pre-step orientation with the exact torque-free
+  // flow. Contact impulses were applied at the pre-step orientation, as Bullet does.
+  for (Tumbler& t : tumblers_) {
+    btRigidBody* b = t.body;
+    Quat q = t.q_before;
+    Vec3 pi_B = t.inertia_B.cwiseProduct(q.conjugate() * eig(b->getAngularVelocity()));
+    free_rotation(t.inertia_B, h, q, pi_B);
+    btTransform T = b->getCenterOfMassTransform();
+    T.setRotation(bt(q));
+    b->setCenterOfMassTransform(T);
+    b->setAngularVelocity(bt(q * pi_B.cwiseQuotient(t.inertia_B)));
+    b->updateInertiaTensor();
+  }
 }
 
 void BulletWorld::touching_pairs(std::vector<std::uint64_t>& keys) const {

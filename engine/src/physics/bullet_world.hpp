@@ -84,6 +84,14 @@ class BulletWorld {
   std::vector<std::unique_ptr<btRigidBody>> bodies_;  // owns every body (walls included)
   std::vector<btRigidBody*> drones_;
   std::vector<btRigidBody*> obstacles_;
+  // Moving obstacles whose inertia is not isotropic: their free rotation is integrated by
+  // free_rotation_step() instead of Bullet's (dissipative) implicit gyroscopic step.
+  struct Tumbler {
+    btRigidBody* body;
+    Vec3 inertia_B;  // principal moments [kg m^2]
+    Quat q_before;   // orientation before the current step
+  };
+  std::vector<Tumbler> tumblers_;
 };
 
 // Checks at start-up that the Bullet library matches the headers' precision: a sphere's
