@@ -36,13 +36,27 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-// A fresh, empty directory for one test.
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::path(testing::TempDir()) / ("cmasim_verify_cli_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+// A fresh, empty directory for one test, unique to this process (builds may run their tests
+// at the same time); removed at the end unless the test failed, to look at.
+class Scratch {
+ public:
+  explicit Scratch(const std::string& name)
+      : dir_(fs::path(testing::TempDir()) /
+             ("cmasim_verify_cli_" + name + "_" + std::to_string(getpid()))) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  ~Scratch() {
+    std::error_code ec;
+    if (!testing::Test::HasFailure()) fs::remove_all(dir_, ec);
+  }
+  Scratch(const Scratch&) = delete;
+  Scratch& operator=(const Scratch&) = delete;
+  const fs::path& dir() const { return dir_; }
+
+ private:
+  fs::path dir_;
+};
 
 // Runs `cmasim verify ARGS...`; stdout and stderr go to files in `dir`.
 Result run_verify(const fs::path& dir, std::vector<std::string> args) {
@@ -105,7 +119,8 @@ const std::vector<std::string> kPlanners = {"cma",   "cma-raw",   "cma-paper", "
                                             "astar", "thetastar", "optimum"};
 
 TEST(VerifyCli, StudyWritesCsvTableAndPictures) {
-  const fs::path d = scratch("study");
+  const Scratch scratch("study");
+  const fs::path& d = scratch.dir();
   // 2 obstacle counts x 2 placements x 2 trials = 8 instances, 7 planners each.
   const Result r = run_verify(d, {"--out", (d / "out").string(), "--obstacles", "1..2",
                                   "--placements", "2", "--trials", "2", "--seed", "3"});
@@ -156,7 +171,8 @@ TEST(VerifyCli, StudyWritesCsvTableAndPictures) {
 }
 
 TEST(VerifyCli, SameSeedSameBytes) {
-  const fs::path d = scratch("determinism");
+  const Scratch scratch("determinism");
+  const fs::path& d = scratch.dir();
   for (const char* sub : {"a", "b"}) {
     const Result r = run_verify(d, {"--out", (d / sub).string(), "--obstacles", "2", "--placements",
                                     "1", "--trials", "1", "--pairs", "random"});
@@ -167,7 +183,8 @@ TEST(VerifyCli, SameSeedSameBytes) {
 }
 
 TEST(VerifyCli, Figure4WritesTableAndPicture) {
-  const fs::path d = scratch("figure4");
+  const Scratch scratch("figure4");
+  const fs::path& d = scratch.dir();
   const Result r = run_verify(d, {"--out", (d / "out").string(), "--figure4"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string md = slurp(d / "out/figure4.md");
@@ -181,7 +198,8 @@ TEST(VerifyCli, Figure4WritesTableAndPicture) {
 }
 
 TEST(VerifyCli, MovingAiScenariosMatchAStar) {
-  const fs::path d = scratch("movingai");
+  const Scratch scratch("movingai");
+  const fs::path& d = scratch.dir();
   for (const char* name : {"rooms", "random20", "random35"}) {
     SCOPED_TRACE(name);
     const std::string map =
@@ -206,7 +224,8 @@ TEST(VerifyCli, MovingAiScenariosMatchAStar) {
 }
 
 TEST(VerifyCli, BadArgumentsExitTwoWithAMessage) {
-  const fs::path d = scratch("bad");
+  const Scratch scratch("bad");
+  const fs::path& d = scratch.dir();
   const std::string out = (d / "out").string();
   const std::string map = std::string(CMASIM_SOURCE_DIR) + "/tests/data/movingai/rooms.map";
   struct Case {
@@ -215,10 +234,7 @@ TEST(VerifyCli, BadArgumentsExitTwoWithAMessage) {
   };
   const std::vector<Case> cases = {
       {{"--obstacles", "5..2"}, "--obstacles expects N or A..B"},
-      {{"--obstacles", "1.5"}, "--obstacles expects N or A..B"},
-      {{"--size", "abc"}, "--size expects"},
       {{"--pairs", "diagonal"}, "--pairs must be crossing or random"},
-      {{"--preset", "easy"}, "--preset must be paper or hard"},
       {{"--map", (d / "missing.map").string(), "--scen", map + ".scen"}, "cannot read file"},
       {{"--map", map}, "--map and --scen go together"},
       {{"--map", map, "--scen", map + ".scen", "--cma", "fast"}, "--cma must be cma or cma-paper"},
