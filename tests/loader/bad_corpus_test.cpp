@@ -1,7 +1,9 @@
 // Every file in tests/data/bad/ must fail to load with the error its first line announces:
 //   # expect: [FILE:]LINE:COL: substring
 // FILE (the base name of the file the error is in) defaults to the world file itself; COL may
-// be `*` for parser errors whose column is yaml-cpp's business.
+// be `*` for parser errors whose column is yaml-cpp's business. Binary files (random bytes,
+// UTF-16) keep that line in a sidecar, `<stem>.expect`. Whatever the file, every error located
+// in it must point at a line and column inside it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -61,11 +63,25 @@ std::vector<std::string> bad_files() {
   return files;
 }
 
+// Length in bytes of every line of a file (the last one may lack its newline).
+std::vector<std::size_t> line_lengths(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<std::size_t> lengths(1, 0);
+  for (char c; in.get(c);) {
+    if (c == '\n')
+      lengths.push_back(0);
+    else
+      ++lengths.back();
+  }
+  return lengths;
+}
+
 class BadCorpus : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BadCorpus, FailsWithTheAnnouncedError) {
   const std::string path = GetParam();
-  std::ifstream in(path, std::ios::binary);
+  const std::filesystem::path sidecar = std::filesystem::path(path).replace_extension(".expect");
+  std::ifstream in(std::filesystem::exists(sidecar) ? sidecar.string() : path, std::ios::binary);
   std::string first;
   std::getline(in, first);
   const auto expect = parse_expectation(first);
@@ -88,6 +104,20 @@ TEST_P(BadCorpus, FailsWithTheAnnouncedError) {
       found = true;
   }
   EXPECT_TRUE(found) << path << "\nexpected " << first << "\ngot:\n" << test::dump(diag);
+
+  // Errors point inside the file: a line that exists, a column at most one past its end.
+  const std::vector<std::size_t> lines = line_lengths(path);
+  bool located = false;
+  for (const Diagnostic& d : diag.all()) {
+    if (d.severity != Severity::Error) continue;
+    located = located || (d.loc.line >= 1 && d.loc.column >= 1);
+    if (d.loc.file != path || d.loc.line < 1) continue;
+    ASSERT_LE(static_cast<std::size_t>(d.loc.line), lines.size()) << format_diagnostic(d);
+    EXPECT_GE(d.loc.column, 1) << format_diagnostic(d);
+    EXPECT_LE(static_cast<std::size_t>(d.loc.column), lines[d.loc.line - 1] + 1)
+        << format_diagnostic(d);
+  }
+  EXPECT_TRUE(located) << path << ": no error names a line and column\n" << test::dump(diag);
 }
 
 std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
@@ -100,7 +130,7 @@ std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
 INSTANTIATE_TEST_SUITE_P(Files, BadCorpus, ::testing::ValuesIn(bad_files()), test_name);
 
 TEST(BadCorpus, HasManyFiles) {
-  EXPECT_GE(bad_files().size(), 60u);
+  EXPECT_GE(bad_files().size(), 80u);
 }
 
 }  // namespace

@@ -118,7 +118,7 @@ void check_spawns(Reader& r, const std::vector<YAML::Node>& nodes,
                   const std::vector<ObstacleSpec>& fixed, WorldSpec& world) {
   const double g = world.physics.gravity_W.norm();
   // Fixed obstacles by bounding sphere, so each start is tested exactly against few of them.
-  SphereGrid obstacles(2.0);
+  SphereGrid obstacles(0.5);
   for (std::size_t k = 0; k < fixed.size(); ++k)
     obstacles.add(fixed[k].p_WO, obstacle_bounding_radius(fixed[k], world.meshes),
                   static_cast<int>(k));
@@ -149,6 +149,13 @@ void check_spawns(Reader& r, const std::vector<YAML::Node>& nodes,
     int bad_start = -1, bad_goal = -1, n_bad_start = 0, n_bad_goal = 0;
     int hit_member = -1, hit_obstacle = -1, hit_other = -1, hit_self = -1;
     for (int i = 0; i < c.count; ++i) {
+      if (obstacles.work() + drones.work() > kMaxSpawnCheckWork) {
+        r.error(at(n, "start"), "checking the starts of community '" + c.name +
+                                    "' needs more than " + std::to_string(kMaxSpawnCheckWork) +
+                                    " overlap tests (too many drones among too many crowded "
+                                    "obstacles); lower the counts");
+        return;
+      }
       const Vec3 offset = grid_offset(i, c.count, c.spacing);
       const Vec3 start = c.start_W + offset;
       const Vec3 goal = c.goal_W + (c.formation == Formation::Grid ? offset : Vec3::Zero());

@@ -3,6 +3,7 @@
 // expand its members into WorldSpec::drones.
 #include "loader/yaml.hpp"
 
+#include <cstdint>
 #include <vector>
 
 #include "cmasim/engine/world_spec.hpp"
@@ -13,6 +14,8 @@ namespace cmasim::loader {
 
 // Room kept between a random obstacle and a drone's start, beyond the drone's radius [m].
 inline constexpr double kSpawnClearance = 0.25;
+// Bound on the overlap tests of all spawn checks of a world (see kMaxPlacementWork).
+inline constexpr std::uint64_t kMaxSpawnCheckWork = 100'000'000;
 
 // Reads the sequence into world.communities and world.drones (world.planner, world.arena and
 // world.obstacles without random blocks must already be filled in).

@@ -89,6 +89,12 @@ std::string place_random_block(const RandomBlock& b, int block_ordinal, std::uin
     }
     bool placed = false;
     for (int attempt = 0; attempt < kPlacementAttempts && !placed; ++attempt) {
+      if (occupied.work() > kMaxPlacementWork) {
+        return "placing obstacle " + std::to_string(k + 1) + " of " + std::to_string(b.count) +
+               " needs more than " + std::to_string(kMaxPlacementWork) +
+               " overlap tests (the region is too crowded); lower the count or the sizes, or "
+               "enlarge the region";
+      }
       const Vec3 p(rng.uniform(pmin.x(), pmax.x()), rng.uniform(pmin.y(), pmax.y()),
                    rng.uniform(pmin.z(), pmax.z()));
       if (occupied.find_overlap(p, radius) >= 0) continue;

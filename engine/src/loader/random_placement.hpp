@@ -12,6 +12,10 @@ namespace cmasim::loader {
 
 // Tries per obstacle before a block is declared unplaceable.
 inline constexpr int kPlacementAttempts = 1000;
+// Bound on the overlap tests (SphereGrid::work) of all random blocks of a world together, so an
+// adversarial world fails in about a second instead of running for hours. Legitimate worlds of
+// 1e5 obstacles need a few million.
+inline constexpr std::uint64_t kMaxPlacementWork = 100'000'000;
 
 // Largest bounding radius an obstacle of the block can have [m].
 double max_bounding_radius(const RandomBlock& block);

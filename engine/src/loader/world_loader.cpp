@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "cmasim/engine/embedded_files.hpp"
@@ -12,6 +13,7 @@
 #include "loader/planner_reader.hpp"
 #include "loader/random_placement.hpp"
 #include "loader/render_reader.hpp"
+#include "loader/run_size.hpp"
 #include "loader/spawn_checks.hpp"
 #include "loader/yaml_parse.hpp"
 #include "loader/yaml_reader.hpp"
@@ -113,18 +115,20 @@ void check_fixed_obstacles(Diagnostics& diag, const std::vector<ObstacleSpec>& f
   }
 }
 
+long long expanded_obstacle_count(const std::vector<ObstacleEntry>& entries) {
+  long long total = 0;
+  for (const ObstacleEntry& e : entries) total += e.random ? e.random->count : 1;
+  return total;
+}
+
 // Expands random blocks in place, avoiding fixed obstacles and drone starts.
 void expand_obstacles(Reader& r, std::vector<ObstacleEntry>& entries, WorldSpec& w) {
-  long long total = 0;
+  const long long total = expanded_obstacle_count(entries);
+  // The grid's finest cells fit the smallest random obstacles; larger ones go to coarser levels.
   double cell_radius = 0.25;
-  for (const ObstacleEntry& e : entries) {
-    if (e.random) {
-      total += e.random->count;
-      cell_radius = std::max(cell_radius, max_bounding_radius(*e.random));
-    } else {
-      ++total;
-    }
-  }
+  for (const ObstacleEntry& e : entries)
+    if (e.random) cell_radius = std::min(cell_radius, max_bounding_radius(*e.random));
+  cell_radius = std::max(cell_radius, 1e-3);
   if (total > kMaxObstacles) {
     r.error(r.loc(YAML::Mark()), "the obstacles expand to " + std::to_string(total) +
                                      ", more than the " + std::to_string(kMaxObstacles) +
@@ -147,6 +151,41 @@ void expand_obstacles(Reader& r, std::vector<ObstacleEntry>& entries, WorldSpec&
         place_random_block(*e.random, ordinal++, w.seed, w.arena, occupied, w.obstacles);
     if (!err.empty()) r.error(e.random->loc, "random block: " + err);
   }
+}
+
+// Refuses runs of more than kMaxPhysicsSteps steps; returns whether the run is within it.
+bool check_steps(Diagnostics& diag, const WorldSpec& w, const SourceLoc& at) {
+  const RunSize size = estimate_run_size(w, 0);
+  if (size.steps <= kMaxPhysicsSteps) return true;
+  diag.error(at, "the run would take " + format_number(size.steps) + " physics steps (" +
+                     format_number(w.duration) + " s at " + format_number(w.physics.rate_hz) +
+                     " Hz), more than the " + format_number(kMaxPhysicsSteps) +
+                     " allowed; shorten the duration or lower physics.rate");
+  return false;
+}
+
+// "931 GB", "19.8 PB": decimal units, as disks are sold.
+std::string format_bytes(double bytes) {
+  static constexpr const char* kUnits[] = {"GB", "TB", "PB", "EB"};
+  double v = bytes / 1e9;
+  int unit = 0;
+  while (v >= 1000.0 && unit + 1 < 4) v /= 1000.0, ++unit;
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.3g %s", v, kUnits[unit]);
+  return buf;
+}
+
+// Refuses runs whose trajectory.csv and obstacles.csv would exceed kMaxOutputBytes.
+bool check_output(Diagnostics& diag, const WorldSpec& w, long long obstacles, const SourceLoc& at) {
+  const RunSize size = estimate_run_size(w, obstacles);
+  if (size.output_bytes() <= kMaxOutputBytes) return true;
+  diag.error(at, "the run would write at least " + format_bytes(size.output_bytes()) + " (" +
+                     format_number(size.frames) + " frames at " + format_number(w.record.rate_hz) +
+                     " Hz over " + format_number(w.duration) + " s, of " +
+                     format_number(size.drones) + " drones and " + format_number(size.obstacles) +
+                     " obstacles), more than the " + format_bytes(kMaxOutputBytes) +
+                     " allowed; lower record.rate, shorten the duration or use fewer bodies");
+  return false;
 }
 
 std::string stem_of(const std::string& path) {
@@ -190,6 +229,13 @@ std::unique_ptr<const WorldSpec> load_world_text(std::string_view yaml,
     }
     w->physics.loc = w->loc;
     if (const YAML::Node n = root["physics"]; n.IsDefined()) read_physics(r, n, w->physics);
+    if (const YAML::Node n = root["record"]; n.IsDefined()) read_record(r, n, w->record);
+    if (w->record.rate_hz > w->physics.rate_hz)
+      diag.error(w->record.loc.line ? w->record.loc : w->loc,
+                 "the record rate " + format_number(w->record.rate_hz) +
+                     " Hz exceeds the physics rate " + format_number(w->physics.rate_hz) + " Hz");
+    const SourceLoc duration_loc = root["duration"].IsDefined() ? r.loc(root["duration"]) : w->loc;
+    bool fits = check_steps(diag, *w, duration_loc);
     if (r.require(root, "arena", "the world")) read_arena(r, root["arena"], w->arena);
 
     w->planner = planner::default_planner_config(planner::PlannerType::Straight);
@@ -213,21 +259,22 @@ std::unique_ptr<const WorldSpec> load_world_text(std::string_view yaml,
     check_fixed_obstacles(diag, fixed, *w);
 
     ModelRegistry models(w->models, meshes, base_dir);
+    std::vector<YAML::Node> nodes;
     if (const YAML::Node n = root["communities"]; n.IsDefined()) {
-      const std::vector<YAML::Node> nodes = read_communities(r, n, planner_loc, models, *w);
+      nodes = read_communities(r, n, planner_loc, models, *w);
       for (const CommunitySpec& c : w->communities)
         if (c.planner.rate > w->physics.rate_hz)
           diag.error(c.planner_loc,
                      "the planner rate of community '" + c.name + "' exceeds the physics rate");
-      check_spawns(r, nodes, fixed, *w);
     }
-    expand_obstacles(r, entries, *w);
-
-    if (const YAML::Node n = root["record"]; n.IsDefined()) read_record(r, n, w->record);
-    if (w->record.rate_hz > w->physics.rate_hz)
-      diag.error(w->record.loc.line ? w->record.loc : w->loc,
-                 "the record rate " + format_number(w->record.rate_hz) +
-                     " Hz exceeds the physics rate " + format_number(w->physics.rate_hz) + " Hz");
+    // Counts are known now; nothing proportional to them has been allocated yet.
+    fits = check_output(diag, *w, expanded_obstacle_count(entries),
+                        w->record.loc.line ? w->record.loc : duration_loc) &&
+           fits;
+    if (fits) {
+      check_spawns(r, nodes, fixed, *w);
+      expand_obstacles(r, entries, *w);
+    }
     if (const YAML::Node n = root["render"]; n.IsDefined()) read_render(r, n, w->render);
   } catch (const YAML::Exception& e) {
     // The readers check types before every access; this is a last line of defence.

@@ -11,8 +11,10 @@
 
 namespace cmasim::loader {
 
-// World and model files larger than this are refused before they are parsed.
-inline constexpr std::size_t kMaxFileBytes = 64u << 20;
+// World and model files larger than this are refused before they are parsed. yaml-cpp holds
+// about 100 bytes of memory per byte of a list of obstacle maps, so this bounds the parse to
+// ~1.6 GB; 1e5 obstacles written out one per line take ~8 MB.
+inline constexpr std::size_t kMaxFileBytes = 16u << 20;
 
 // Reads a whole file; nullopt with `error` set if it cannot be read or is too large.
 std::optional<std::string> read_text_file(const std::string& path, std::string& error);

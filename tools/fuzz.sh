@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Builds the world-loader fuzz target (clang, libFuzzer + ASan + UBSan) in build-fuzz and runs it
+# for a bounded time, seeded with every shipped world and the bad corpus.
+# Usage: tools/fuzz.sh [SECONDS]   (default 60)
+# Exit code: 0 if nothing was found; non-zero on a crash, leak, hang (> 5 s on one input) or
+# memory blow-up (> 2 GB). The offending input is written to $FUZZ_OUT/artifacts/.
+# Environment: FUZZ_OUT (scratch directory for the new corpus entries and artifacts; default a
+# fresh directory under /tmp), JOBS (build parallelism, default 2).
+set -euo pipefail
+seconds="${1:-60}"
+root="$(cd "$(dirname "$0")/.." && pwd)"
+build="$root/build-fuzz"
+jobs="${JOBS:-2}"
+out="${FUZZ_OUT:-$(mktemp -d /tmp/cmasim-fuzz.XXXXXX)}"
+
+"$root/tools/install-deps.sh" --sanitizers
+
+export CCACHE_NOHASHDIR=1 CCACHE_BASEDIR="$root"
+if [[ ! -f "$build/build.ninja" ]]; then
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMASIM_FUZZ=ON \
+    -DCMASIM_BUILD_TESTS=OFF -DCMASIM_BUILD_BENCH=OFF -DCMASIM_BUILD_RENDER=OFF >/dev/null
+fi
+cmake --build "$build" --target world_loader_fuzz -j "$jobs"
+
+# Seeds: read-only inputs. New entries go to $out/corpus, never into the repository.
+seeds="$out/seeds"
+mkdir -p "$seeds" "$out/corpus" "$out/artifacts"
+i=0
+while IFS= read -r -d '' f; do
+  cp "$f" "$seeds/$(printf '%03d' "$i")_$(basename "$f")"
+  i=$((i + 1))
+done < <(find "$root/worlds" "$root/tests/data/bad" "$root/tests/data/good" \
+  "$root/tests/data/fuzz-regressions" -name '*.yaml' -type f -print0 2>/dev/null | sort -z)
+echo "fuzz: $i seeds, running for ${seconds} s; corpus and artifacts in $out" >&2
+
+# detect_leaks: a leak fails the run. -timeout: one input taking > 5 s counts as a hang.
+# -max_len: inputs (and seeds) are cut at 64 KiB, which keeps each run fast.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+"$build/tests/fuzz/world_loader_fuzz" \
+  -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 -max_len=65536 \
+  -dict="$root/tests/fuzz/world.dict" -artifact_prefix="$out/artifacts/" \
+  -print_final_stats=1 \
+  "$out/corpus" "$seeds"
