@@ -13,7 +13,7 @@ export GALLIUM_DRIVER := llvmpipe
 
 CMAKE_CONFIGURE = cmake -S . -G Ninja -DCMASIM_WERROR=ON
 
-.PHONY: all deps build run test bench asan-test format clean
+.PHONY: all deps build run test bench asan-test fuzz format clean
 
 all: build
 
@@ -47,6 +47,12 @@ asan-test: deps
 	cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
+
+# libFuzzer run of the world loader for FUZZ_SECONDS (clang, ASan, UBSan; build-fuzz). New corpus
+# entries and crash inputs go to a scratch directory, never into the repository. docs/fuzzing.md.
+FUZZ_SECONDS ?= 60
+fuzz:
+	tools/fuzz.sh $(FUZZ_SECONDS)
 
 format:
 	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
