@@ -260,7 +260,7 @@ StepStatus Simulation::step() {
                                  R_WB * (hub_torque_B + Vec3(0.0, 0.0, yaw_torque_B)));
   }
 
-  // 4b. physics: exactly one Bullet step of h.
+  // 4b. physics: one Bullet step of h (substeps only for fast bodies, see BulletWorld::step).
   I.physics.step(h);
   ++state_.tick;
   state_.t = static_cast<double>(state_.tick) / spec.physics.rate_hz;

@@ -120,6 +120,7 @@ void InvariantChecker::on_start(const Simulation& sim) {
   const int n_bodies = n_drones + static_cast<int>(spec.obstacles.size());
   depth_.assign(n_bodies, BodyPenetration{});
   overlap_ticks_.assign(n_bodies, 0);
+  outside_ticks_.assign(n_bodies, 0);
   half_extent_.resize(n_bodies);
   for (int b = 0; b < n_bodies; ++b) half_extent_[b] = smallest_half_extent(spec, b);
   vmax_.resize(n_drones);
@@ -129,6 +130,7 @@ void InvariantChecker::on_start(const Simulation& sim) {
   conservative_ = conserves_obstacle_energy(spec);
   energy0_ = sim.obstacle_kinetic_energy();
   momentum_expected_ = sim.obstacle_momentum();
+  (void)sim.static_impulse_on_obstacles();  // starts the engine's impulse tracking
   momentum_scale_ = 0.0;
   for (std::size_t i = 0; i < spec.obstacles.size(); ++i)
     momentum_scale_ += spec.obstacles[i].mass * sim.state().obstacles[i].v_WO_W.norm();
@@ -163,6 +165,21 @@ void InvariantChecker::record(Invariant kind, const Simulation& sim, std::string
   first_.push_back(std::move(v));
 }
 
+void InvariantChecker::check_outside(const Simulation& sim, int body, double inside,
+                                     std::int64_t max_ticks) {
+  // A centre beyond a wall's inner face is a deep overlap with the wall; it is tunnelling once
+  // the body stays out longer than any overlap may last (an escaped body never comes back).
+  margins_.max_outside = std::max(margins_.max_outside, -inside);
+  if (inside >= 0.0) {
+    outside_ticks_[body] = 0;
+    return;
+  }
+  if (++outside_ticks_[body] == max_ticks + 1)
+    record(Invariant::OutsideArena, sim, describe_body(sim.spec(), body), -inside, 0.0,
+           "has been outside the arena for more than " + format(limits_.max_overlap_time) +
+               " s, by [m]");
+}
+
 void InvariantChecker::on_step(const Simulation& sim) {
   const WorldSpec& spec = sim.spec();
   const SimState& s = sim.state();
@@ -170,9 +187,7 @@ void InvariantChecker::on_step(const Simulation& sim) {
   const int n_obstacles = static_cast<int>(s.obstacles.size());
   const double h = 1.0 / spec.physics.rate_hz;
   const Vec3& size = spec.arena.size;
-  const auto outside = [&](const Vec3& p) {
-    return (p.array() < 0.0).any() || (p.array() > size.array()).any();
-  };
+  const auto max_ticks = static_cast<std::int64_t>(std::ceil(limits_.max_overlap_time / h));
 
   // Finite state, and every centre inside the arena.
   for (int i = 0; i < n_drones; ++i) {
@@ -180,10 +195,8 @@ void InvariantChecker::on_step(const Simulation& sim) {
     if (!d.p_WB.allFinite() || !d.v_WB_W.allFinite() || !d.w_WB_B.allFinite() ||
         !d.q_WB.coeffs().allFinite()) {
       record(Invariant::NonFinite, sim, describe_body(spec, i), NAN, 0.0, "has a non-finite state");
-    } else if (outside(d.p_WB)) {
-      record(Invariant::OutsideArena, sim, describe_body(spec, i),
-             std::min(d.p_WB.minCoeff(), (size - d.p_WB).minCoeff()), 0.0,
-             "left the arena (distance inside the nearest wall shown)");
+    } else {
+      check_outside(sim, i, std::min(d.p_WB.minCoeff(), (size - d.p_WB).minCoeff()), max_ticks);
     }
   }
   for (int i = 0; i < n_obstacles; ++i) {
@@ -192,16 +205,14 @@ void InvariantChecker::on_step(const Simulation& sim) {
         !o.q_WO.coeffs().allFinite()) {
       record(Invariant::NonFinite, sim, describe_body(spec, n_drones + i), NAN, 0.0,
              "has a non-finite state");
-    } else if (outside(o.p_WO)) {
-      record(Invariant::OutsideArena, sim, describe_body(spec, n_drones + i),
-             std::min(o.p_WO.minCoeff(), (size - o.p_WO).minCoeff()), 0.0,
-             "left the arena (distance inside the nearest wall shown)");
+    } else {
+      check_outside(sim, n_drones + i, std::min(o.p_WO.minCoeff(), (size - o.p_WO).minCoeff()),
+                    max_ticks);
     }
   }
 
   // Sustained interpenetration: the limit scales with the smaller of the two bodies.
   sim.penetrations(depth_);
-  const auto max_ticks = static_cast<std::int64_t>(std::ceil(limits_.max_overlap_time / h));
   for (std::size_t b = 0; b < depth_.size(); ++b) {
     const BodyPenetration& p = depth_[b];
     margins_.max_depth = std::max(margins_.max_depth, p.depth);

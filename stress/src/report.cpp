@@ -85,6 +85,7 @@ json report_json(const Report& report) {
       }
     }
     worst.max_depth = std::max(worst.max_depth, r.margins.max_depth);
+    worst.max_outside = std::max(worst.max_outside, r.margins.max_outside);
     worst.max_energy_drift = std::max(worst.max_energy_drift, r.margins.max_energy_drift);
     worst.max_momentum_residual =
         std::max(worst.max_momentum_residual, r.margins.max_momentum_residual);
@@ -120,6 +121,7 @@ json report_json(const Report& report) {
   j["totals"] = {
       {"steps", steps}, {"body_steps", body_steps}, {"sim_time", sim_time}, {"reruns", reruns}};
   j["margins"] = {{"max_depth", worst.max_depth},
+                  {"max_outside", worst.max_outside},
                   {"max_energy_drift", worst.max_energy_drift},
                   {"max_momentum_residual", worst.max_momentum_residual},
                   {"max_setpoint_ratio", worst.max_setpoint_ratio}};
@@ -171,6 +173,8 @@ std::string report_markdown(const Report& report) {
   md += "- deepest overlap: " + fmt("%.4g", m["max_depth"].get<double>()) + " m (limit: max(" +
         fmt("%.3g", c.limits.min_depth) + " m, " + fmt("%.3g", c.limits.depth_fraction) +
         " x smaller half-extent) for " + fmt("%.3g", c.limits.max_overlap_time) + " s)\n";
+  md += "- farthest beyond a wall: " + fmt("%.4g", m["max_outside"].get<double>()) +
+        " m (allowed for at most " + fmt("%.3g", c.limits.max_overlap_time) + " s)\n";
   md += "- obstacle energy drift: " + fmt("%.3g", m["max_energy_drift"].get<double>()) +
         " (limit " + fmt("%.3g", c.limits.energy_tolerance) + ")\n";
   md += "- momentum residual: " + fmt("%.3g", m["max_momentum_residual"].get<double>()) +

@@ -132,6 +132,7 @@ json to_json(const TrialResult& r) {
           {"first_violations", first},
           {"margins",
            {{"max_depth", r.margins.max_depth},
+            {"max_outside", r.margins.max_outside},
             {"max_energy_drift", r.margins.max_energy_drift},
             {"max_momentum_residual", r.margins.max_momentum_residual},
             {"max_setpoint_ratio", r.margins.max_setpoint_ratio}}},
@@ -177,6 +178,7 @@ TrialResult trial_from_json(const json& j) {
   }
   const json& m = j.at("margins");
   r.margins.max_depth = m.at("max_depth").get<double>();
+  r.margins.max_outside = m.at("max_outside").get<double>();
   r.margins.max_energy_drift = m.at("max_energy_drift").get<double>();
   r.margins.max_momentum_residual = m.at("max_momentum_residual").get<double>();
   r.margins.max_setpoint_ratio = m.at("max_setpoint_ratio").get<double>();

@@ -132,7 +132,9 @@ void add_explicit_obstacles(Draw& d, World& w, bool zero_g, double max_half) {
   for (int i = 0; i < n; ++i) {
     const std::string shape = d.pick(kShapes);
     const double a = d.log_u(0.1, max_half);
-    const double half[3] = {a, a, a};  // conservative: every shape below fits in this cube
+    // A cube that holds the shape in any orientation: its bounding sphere's radius.
+    const double r = shape == "box" ? 1.5 * a : a;
+    const double half[3] = {r, r, r};
     double p[3];
     if (!place(d, w, half, p)) return;
     std::string line = "  - {shape: " + shape;
@@ -254,8 +256,10 @@ TrialWorld generate_trial(std::uint64_t campaign_seed, int index, const Generato
   for (int attempt = 0; attempt < kMaxAttempts; ++attempt) {
     Draw d{Xoshiro256(t.seed, 0x73747265737300ull + static_cast<std::uint64_t>(attempt))};
     t.yaml = draw_world(d, ranges, t.seed);
+    // Warnings too (e.g. a body reaching into a wall): a generated world must be clean.
     Diagnostics diag;
-    if (load_world_text(t.yaml, "stress", default_world_base_dir(), {}, diag)) return t;
+    if (load_world_text(t.yaml, "stress", default_world_base_dir(), {}, diag) && diag.all().empty())
+      return t;
   }
   // Unreachable with the ranges above (tested); a world file that does not load would be
   // reported by the trial runner as a generator failure, not silently skipped.

@@ -1,6 +1,7 @@
 // Bullet set-up checked against closed forms: free fall, elastic impacts, energy of a gas.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -15,8 +16,9 @@ TEST(BulletPrecision, LibraryMatchesHeaders) {
 }
 
 // A drone with its rotors off falls freely. Bullet integrates semi-implicitly (v first, then
-// p), so after n steps of h the drop is g h^2 n (n + 1) / 2: exactly that to 1e-9, and within
-// 0.1% of the continuous 1/2 g t^2 once n > 1000 (the relative gap is 1/n).
+// p), so each step of h drops g h^2 more than the last: the drop stays within 0.1% of the
+// continuous 1/2 g t^2 after 5 s (the relative gap is 1/n for n steps, and smaller once the
+// engine substeps the fast-falling drone), and v = -g t to rounding either way.
 TEST(Physics, FreeFallMatchesClosedForm) {
   auto spec = test::load_test_world(
       test::single_drone_world("crazyflie2", "[10, 10, 200]", "[5, 5, 190]", "[5, 5, 190]", 10.0));
@@ -28,7 +30,6 @@ TEST(Physics, FreeFallMatchesClosedForm) {
   DroneState s;
   world.read_drone(0, s);
   const double drop = 190.0 - s.p_WB.z();
-  EXPECT_NEAR(drop, g * h * h * n * (n + 1) / 2.0, 1e-9 * drop);
   const double t = n * h;
   EXPECT_NEAR(drop, 0.5 * g * t * t, 1e-3 * 0.5 * g * t * t);
   EXPECT_NEAR(s.v_WB_W.z(), -g * t, 1e-9 * g * t);
@@ -108,6 +109,69 @@ obstacles:
   const double h = 1.0 / spec->physics.rate_hz;
   for (int i = 0; i < 1200; ++i) world.step(h);
   EXPECT_LT((world.obstacle_momentum() - p0).norm(), 1e-9);
+}
+
+// Torque-free rotation of an asymmetric box (spinning near its unstable middle axis): the
+// angular momentum in the world frame and the kinetic energy are constants of the motion.
+// The engine's DLM splitting keeps L to rounding (1e-9 relative) and E without drift (1e-4
+// over 20 s; Bullet's own implicit gyroscopic step loses ~30% here).
+TEST(Physics, TumblingBoxKeepsMomentumAndEnergy) {
+  auto spec = test::load_test_world(R"(
+duration: 20
+arena: {size: [20, 20, 20]}
+obstacles:
+  - {shape: box, size: [0.4, 0.2, 0.1], position: [10, 10, 10], mass: 1.6,
+     angular_velocity: [0.1, 6.0, 0.2]}
+)");
+  ASSERT_TRUE(spec);
+  BulletWorld world(*spec);
+  const double m = 1.6, a = 0.4, b = 0.2, c = 0.1;
+  const Vec3 I_B(m * (b * b + c * c) / 12, m * (a * a + c * c) / 12, m * (a * a + b * b) / 12);
+  const auto momentum = [&] {
+    ObstacleState s;
+    world.read_obstacle(0, s);
+    const Vec3 w_B = s.q_WO.conjugate() * s.w_WO_W;
+    return Vec3(s.q_WO * I_B.cwiseProduct(w_B));
+  };
+  const Vec3 L0 = momentum();
+  const double e0 = world.obstacle_kinetic_energy();
+  const double h = 1.0 / spec->physics.rate_hz;
+  double max_drift = 0.0;
+  for (int i = 0; i < 4800; ++i) {
+    world.step(h);
+    max_drift = std::max(max_drift, std::abs(world.obstacle_kinetic_energy() / e0 - 1.0));
+  }
+  EXPECT_LT((momentum() - L0).norm(), 1e-9 * L0.norm());
+  EXPECT_LT(max_drift, 1e-4);
+  // It really tumbles (the intermediate-axis flip), so the test is not a steady spin.
+  ObstacleState s;
+  world.read_obstacle(0, s);
+  EXPECT_GT((s.w_WO_W - spec->obstacles[0].w_WO_W).norm(), 1.0);
+}
+
+// A 10 cm sphere at 30 m/s crosses more than its radius per 240 Hz step: the engine substeps,
+// so its impact is an ordinary elastic contact (Bullet's continuous collision response would
+// stop it, keeping little of its energy). Closed form: equal masses head on swap velocities.
+TEST(Physics, FastSmallSpheresSubstepAndStayElastic) {
+  auto spec = test::load_test_world(R"(
+duration: 1
+arena: {size: [10, 4, 4]}
+obstacles:
+  - {shape: sphere, radius: 0.1, position: [2, 2, 2], velocity: [30, 0, 0]}
+  - {shape: sphere, radius: 0.1, position: [8, 2, 2], velocity: [-30, 0, 0]}
+)");
+  ASSERT_TRUE(spec);
+  BulletWorld world(*spec);
+  const double h = 1.0 / spec->physics.rate_hz;
+  for (int i = 0; i < 24; ++i) world.step(h);  // they meet after 0.097 s; walls after 0.2 s
+  // 30 m/s x h = 0.125 m, a quarter of the 0.1 m half-extent is 0.025 m: 5 substeps.
+  EXPECT_GE(world.last_substeps(), 5);
+  EXPECT_LE(world.last_substeps(), 6);
+  ObstacleState a, b;
+  world.read_obstacle(0, a);
+  world.read_obstacle(1, b);
+  EXPECT_NEAR(a.v_WO_W.x(), -30.0, 1e-3 * 30.0);
+  EXPECT_NEAR(b.v_WO_W.x(), 30.0, 1e-3 * 30.0);
 }
 
 // Nothing ever sleeps, even a body at rest in mid-air for longer than Bullet's 2 s.

@@ -89,6 +89,8 @@ BulletWorld::BulletWorld(const WorldSpec& spec) : spec_(spec) {
     }
   }
 
+  drone_force_W_.assign(spec.drones.size(), Vec3::Zero());
+  drone_torque_W_.assign(spec.drones.size(), Vec3::Zero());
   // Drones, in spec order. Each model's shape is shared by its drones.
   std::vector<btCollisionShape*> model_shapes(spec.models.size(), nullptr);
   drones_.reserve(spec.drones.size());
@@ -162,6 +164,12 @@ btRigidBody* BulletWorld::add_body(btCollisionShape* shape, double mass, const V
   }
   world_->addRigidBody(body.get());
   if (mass > 0.0 && !gravity) body->setGravity(btVector3(0, 0, 0));
+  if (mass > 0.0) {
+    btVector3 lo, hi;
+    shape->getAabb(btTransform::getIdentity(), lo, hi);
+    const btVector3 extent = hi - lo;
+    moving_.emplace_back(body.get(), 0.5 * extent[extent.minAxis()]);
+  }
   btRigidBody* raw = body.get();
   bodies_.push_back(std::move(body));
   return raw;
@@ -253,8 +261,8 @@ void BulletWorld::read_obstacle(int i, ObstacleState& s) const {
 }
 
 void BulletWorld::apply_drone_wrench(int i, const Vec3& f_W, const Vec3& tau_W) {
-  drones_[i]->applyCentralForce(bt(f_W));
-  drones_[i]->applyTorque(bt(tau_W));
+  drone_force_W_[i] += f_W;
+  drone_torque_W_[i] += tau_W;
 }
 
 namespace {
@@ -284,9 +292,31 @@ void free_rotation(const Vec3& I, double h, Quat& q_WB, Vec3& pi_B) {
 }  // namespace
 
 void BulletWorld::step(double h) {
+  // Substeps: enough that no moving body travels more than a quarter of its smallest
+  // half-extent per substep.
+  double ratio = 0.0;
+  for (const auto& [body, half_extent] : moving_)
+    ratio = std::max(ratio, body->getLinearVelocity().length() * h / (0.25 * half_extent));
+  const int n = std::clamp(static_cast<int>(std::ceil(ratio)), 1, kMaxSubsteps);
+  last_substeps_ = n;
+  const double dt = h / n;
+  static_impulse_W_ = Vec3::Zero();
+  for (int k = 0; k < n; ++k) {
+    for (std::size_t i = 0; i < drones_.size(); ++i) {
+      drones_[i]->applyCentralForce(bt(drone_force_W_[i]));
+      drones_[i]->applyTorque(bt(drone_torque_W_[i]));
+    }
+    substep(dt);
+  }
+  std::fill(drone_force_W_.begin(), drone_force_W_.end(), Vec3::Zero());
+  std::fill(drone_torque_W_.begin(), drone_torque_W_.end(), Vec3::Zero());
+}
+
+void BulletWorld::substep(double h) {
   for (Tumbler& t : tumblers_) t.q_before = eig(t.body->getCenterOfMassTransform().getRotation());
   // Exactly one internal step of h: the defaults would step at 60 Hz and interpolate.
   world_->stepSimulation(h, 1, h);
+  if (tracking_impulse_) static_impulse_W_ += static_impulse_of_last_substep();
   // Bullet moved each tumbler's orientation with its post-contact angular velocity held fixed
   // in the world; redo that rotation from the pre-step orientation with the exact torque-free
   // flow. Contact impulses were applied at the pre-step orientation, as Bullet does.
@@ -339,6 +369,12 @@ void BulletWorld::deepest_penetrations(std::span<BodyPenetration> out) const {
 }
 
 Vec3 BulletWorld::static_impulse_on_obstacles() const {
+  // Summed over the substeps of the last step, once someone has asked (see the header).
+  tracking_impulse_ = true;
+  return static_impulse_W_;
+}
+
+Vec3 BulletWorld::static_impulse_of_last_substep() const {
   // The solver pushes body 0 along +normalWorldOnB (and body 1 along -n) by each point's
   // applied impulse, and likewise along the two friction directions. Predictive (CCD) contacts
   // live in the dispatcher's manifolds too until the next step.

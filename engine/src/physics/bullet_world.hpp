@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "cmasim/engine/sim_state.hpp"
@@ -43,8 +44,15 @@ class BulletWorld {
   // world axes. Accumulated until the next step.
   void apply_drone_wrench(int i, const Vec3& f_W, const Vec3& tau_W);
 
-  // Advances exactly one internal step of h seconds.
+  // Advances the world by h seconds: one Bullet step of h, or n equal substeps (each exactly
+  // one internal step) when a moving body would otherwise travel more than a quarter of its
+  // smallest half-extent in one step (n <= kMaxSubsteps). Fast small bodies then collide by
+  // ordinary, elastic contacts instead of Bullet's continuous collision response, which stops
+  // them but drops most of their energy. Drone wrenches are held over the substeps.
   void step(double h);
+  static constexpr int kMaxSubsteps = 16;
+  // Substeps taken by the last step().
+  int last_substeps() const { return last_substeps_; }
 
   // Sorted keys (lo << 32 | hi, by BodyId) of every body pair touching now. Reuses `keys`.
   void touching_pairs(std::vector<std::uint64_t>& keys) const;
@@ -53,7 +61,9 @@ class BulletWorld {
   // drones first, then obstacles (BodyId - 1). Bodies touching nothing get depth 0.
   void deepest_penetrations(std::span<BodyPenetration> out) const;
   // Impulse [N s] that static bodies (arena walls, static obstacles) applied to the moving
-  // obstacles during the last step, summed over every contact point, world axes.
+  // obstacles during the last step (all its substeps), summed over every contact point, world
+  // axes. Summing costs a pass over the contacts per substep, so it starts with the first call
+  // (invariant checkers call it before the first step); until then it returns zero.
   Vec3 static_impulse_on_obstacles() const;
 
   // Kinetic energy of the obstacles (translation + rotation) [J] and their linear momentum.
@@ -72,6 +82,9 @@ class BulletWorld {
                         double friction);
   btCollisionShape* make_obstacle_shape(const ObstacleSpec& o, bool is_static);
   btCollisionShape* make_drone_shape(const VehicleModel& m);
+  void substep(double h);
+  Vec3 static_impulse_of_last_substep()
+      const;  // one Bullet step of h, then the exact free rotation of tumblers
 
   const WorldSpec& spec_;
   std::unique_ptr<btDefaultCollisionConfiguration> config_;
@@ -92,6 +105,12 @@ class BulletWorld {
     Quat q_before;   // orientation before the current step
   };
   std::vector<Tumbler> tumblers_;
+  // Per moving body: its smallest half-extent [m], for choosing substeps.
+  std::vector<std::pair<btRigidBody*, double>> moving_;
+  std::vector<Vec3> drone_force_W_, drone_torque_W_;  // held over the substeps of a step
+  int last_substeps_ = 1;
+  mutable bool tracking_impulse_ = false;
+  Vec3 static_impulse_W_ = Vec3::Zero();
 };
 
 // Checks at start-up that the Bullet library matches the headers' precision: a sphere's

@@ -9,7 +9,9 @@
 //   3. control - the cascaded controller turns each setpoint into rotor speed commands;
 //                motors follow with a first-order lag, clamped to [0, max_rpm];
 //   4. physics - apply each rotor's thrust at its hub, the yaw reaction torques and drag, then
-//                advance Bullet by exactly one internal step of h;
+//                advance Bullet by exactly one internal step of h (or by n equal substeps,
+//                each one internal step, while a fast body would otherwise cross more than a
+//                quarter of its smallest half-extent per step; see docs/world-format.md);
 //   5. record  - sense the new state, check it for NaN/Inf, detect contacts that started, and
 //                hand the state to the observers (recorders, renderers).
 // After construction the tick allocates nothing.
@@ -57,7 +59,8 @@ class Simulation {
   void penetrations(std::span<BodyPenetration> out) const;
   // The impulse [N s] that static bodies (arena walls and static obstacles) gave the moving
   // obstacles during the last step. In a world without drones or gravity on the obstacles,
-  // obstacle momentum changes by exactly this much per step.
+  // obstacle momentum changes by exactly this much per step. Tracking starts with the first
+  // call: call it once before the first step.
   Vec3 static_impulse_on_obstacles() const;
   // Human-readable reason of a Diverged status, naming the body and the tick.
   const std::string& failure() const { return failure_; }

@@ -17,7 +17,7 @@ namespace cmasim::stress {
 
 enum class Invariant : std::uint8_t {
   NonFinite,         // a NaN or Inf in any body's state
-  OutsideArena,      // a body's centre left the arena box (tunnelling)
+  OutsideArena,      // a body's centre stayed outside the arena box (tunnelling)
   Interpenetration,  // two bodies overlap deeper than the limit for longer than allowed
   Energy,            // obstacle kinetic energy drifted (obstacle-only worlds without gravity)
   Momentum,          // obstacle momentum changed by more than the walls' impulse (same worlds)
@@ -33,7 +33,8 @@ std::string_view to_string(Invariant kind);  // "non_finite", "outside_arena", .
 
 struct InvariantLimits {
   // Interpenetration: deeper than max(min_depth, depth_fraction x the smaller body's smallest
-  // half-extent), for longer than max_overlap_time.
+  // half-extent), for longer than max_overlap_time. Outside the arena: a centre beyond a wall
+  // for longer than max_overlap_time.
   double min_depth = 0.002;          // [m]
   double depth_fraction = 0.2;       // [-]
   double max_overlap_time = 0.1;     // [s]
@@ -56,6 +57,7 @@ struct Violation {
 // Largest values seen, violations or not: how close a passing run came to each limit.
 struct InvariantMargins {
   double max_depth = 0.0;              // deepest overlap seen [m]
+  double max_outside = 0.0;            // farthest a centre went beyond a wall [m]
   double max_energy_drift = 0.0;       // |E - E0| / E0
   double max_momentum_residual = 0.0;  // |P - P0 - sum J_static| / sum |m v|
   double max_setpoint_ratio = 0.0;     // |v_setpoint| / vmax
@@ -84,6 +86,7 @@ class InvariantChecker final : public SimInspector {
  private:
   void record(Invariant kind, const Simulation& sim, std::string body, double value, double limit,
               const std::string& what);
+  void check_outside(const Simulation& sim, int body, double inside, std::int64_t max_ticks);
   std::string describe_body(const WorldSpec& spec, int body) const;
   double smallest_half_extent(const WorldSpec& spec, int body) const;
 
@@ -100,6 +103,7 @@ class InvariantChecker final : public SimInspector {
   std::vector<BodyPenetration> depth_;
   std::vector<double> half_extent_;          // per body (drones, then obstacles) [m]
   std::vector<std::int64_t> overlap_ticks_;  // consecutive ticks over the depth limit
+  std::vector<std::int64_t> outside_ticks_;  // consecutive ticks with the centre outside
   std::vector<double> vmax_;                 // per drone [m/s]
 };
 
