@@ -43,8 +43,15 @@ std::vector<YAML::Node> read_communities(Reader& r, const YAML::Node& seq,
   std::vector<YAML::Node> nodes;
   std::map<std::string, SourceLoc> names;
   long long total = 0;
+  RepeatIndex repeats;
   for (std::size_t ci = 0; ci < seq.size(); ++ci) {
     const YAML::Node n = seq[ci];
+    // An alias (`- *a`) of an earlier community repeats its name: an error, read only once.
+    if (repeats.find_or_add(n, static_cast<int>(ci)) >= 0) {
+      r.error(n, "this community is given twice (a YAML alias repeats it): element " +
+                     std::to_string(ci + 1) + " of 'communities'");
+      continue;
+    }
     if (!r.expect_map(n, "a community")) continue;
     const int errors_before = r.diag().error_count();
     r.check_keys(n, kCommunityKeys, "a community");

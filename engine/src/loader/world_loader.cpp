@@ -66,8 +66,23 @@ std::vector<ObstacleEntry> read_obstacles(Reader& r, const YAML::Node& seq,
     return entries;
   }
   entries.reserve(seq.size());
+  RepeatIndex repeats;
+  std::vector<int> entry_of(seq.size(), -1);  // element -> its entry, if it has one
   for (std::size_t i = 0; i < seq.size(); ++i) {
-    if (auto e = read_obstacle_entry(r, seq[i], base_dir, meshes)) entries.push_back(std::move(*e));
+    const YAML::Node node = seq[i];
+    // An alias (`- *a`) of an earlier element is that obstacle again: copy it, read it once.
+    if (const int earlier = repeats.find_or_add(node, static_cast<int>(i)); earlier >= 0) {
+      if (entry_of[earlier] >= 0) {
+        const ObstacleEntry copy = entries[entry_of[earlier]];
+        entries.push_back(copy);
+        entry_of[i] = static_cast<int>(entries.size()) - 1;
+      }
+      continue;
+    }
+    if (auto e = read_obstacle_entry(r, node, base_dir, meshes)) {
+      entries.push_back(std::move(*e));
+      entry_of[i] = static_cast<int>(entries.size()) - 1;
+    }
   }
   return entries;
 }

@@ -93,6 +93,16 @@ std::string describe_node(const YAML::Node& node) {
   }
 }
 
+int RepeatIndex::find_or_add(const YAML::Node& node, int index) {
+  if (!node.IsDefined() || node.Mark().is_null()) return -1;
+  // Elements of one list start at different bytes, unless they are the same node.
+  auto& same_pos = by_pos_[static_cast<std::size_t>(node.Mark().pos)];
+  for (const auto& [earlier, earlier_index] : same_pos)
+    if (earlier.is(node)) return earlier_index;
+  same_pos.emplace_back(node, index);
+  return -1;
+}
+
 SourceLoc Reader::loc(const YAML::Mark& mark) const {
   SourceLoc l;
   l.file = file_;

@@ -10,6 +10,9 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "cmasim/engine/diagnostics.hpp"
 #include "cmasim/engine/world_spec.hpp"
@@ -49,6 +52,19 @@ std::string join(std::span<const std::string_view> words);
 
 // What a node is, for "expected X, got Y" messages: "a sequence", "a map", "null", "'abc'".
 std::string describe_node(const YAML::Node& node);
+
+// Recognises list elements that are YAML aliases of an earlier element of the same list
+// (`- *a`), which yaml-cpp hands out as the very same node. Reading each such node once keeps the
+// loader's cost proportional to the file's size rather than to what its aliases expand to.
+class RepeatIndex {
+ public:
+  // The index given with an earlier element that is this same node, or -1 (then this one is
+  // remembered under `index`).
+  int find_or_add(const YAML::Node& node, int index);
+
+ private:
+  std::unordered_map<std::size_t, std::vector<std::pair<YAML::Node, int>>> by_pos_;
+};
 
 class Reader {
  public:
