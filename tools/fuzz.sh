@@ -25,6 +25,7 @@ cmake --build "$build" --target world_loader_fuzz -j "$jobs"
 
 # Seeds: read-only inputs. New entries go to $out/corpus, never into the repository.
 seeds="$out/seeds"
+rm -rf "$seeds"
 mkdir -p "$seeds" "$out/corpus" "$out/artifacts"
 i=0
 while IFS= read -r -d '' f; do
