@@ -43,7 +43,14 @@ void SphereGrid::add(const Vec3& c, double r, int id) {
 
 namespace {
 std::size_t slot_of(std::uint64_t key, std::size_t mask) {
-  return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & mask;
+  // SplitMix64's finaliser: every key bit reaches the low bits (a plain multiply left the x
+  // index out of them, so a row of cells along x probed one long cluster).
+  key ^= key >> 30;
+  key *= 0xBF58476D1CE4E5B9ull;
+  key ^= key >> 27;
+  key *= 0x94D049BB133111EBull;
+  key ^= key >> 31;
+  return static_cast<std::size_t>(key) & mask;
 }
 }  // namespace
 
