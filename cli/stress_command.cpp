@@ -3,6 +3,7 @@
 //   cmasim stress --replay WORLD... [--out DIR]
 //   cmasim stress --merge DIR... --out DIR
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -27,6 +28,7 @@ struct StressArgs {
   std::vector<std::string> replay;
   int rerun_every = 10;
   double trial_timeout = 600.0;
+  std::vector<std::string> tolerate;  // invariant kinds that do not set exit code 1
 };
 
 // "K/N" with 1 <= K <= N.
@@ -37,15 +39,21 @@ bool parse_shard(const std::string& s, int& k, int& n) {
   return n >= 1 && k >= 1 && k <= n;
 }
 
-int print_outcome(const stress::Report& r, const std::string& out) {
+int print_outcome(const stress::Report& r, const std::string& out,
+                  const std::vector<std::string>& tolerate) {
   const nlohmann::json j = stress::report_json(r);
   std::cout << "stress: " << j["trials_run"].get<int>() << " trials, "
             << j["trials_failed"].get<int>() << " failed";
-  for (const auto& [kind, n] : j["violations"]["trials"].items())
-    if (n.get<int>() > 0) std::cout << ", " << kind << " in " << n.get<int>();
+  bool failing = false;
+  for (const auto& [kind, n] : j["violations"]["trials"].items()) {
+    if (n.get<int>() == 0) continue;
+    const bool tolerated = std::find(tolerate.begin(), tolerate.end(), kind) != tolerate.end();
+    std::cout << ", " << kind << " in " << n.get<int>() << (tolerated ? " (tolerated)" : "");
+    failing = failing || !tolerated;
+  }
   std::cout << "; report in " << out << "/report.md\n";
   if (!r.complete) return kExitInterrupted;
-  return j["passed"].get<bool>() ? kExitOk : kExitFailure;
+  return failing ? kExitFailure : kExitOk;
 }
 
 int run_merge(const StressArgs& a, const std::string& out) {
@@ -90,7 +98,7 @@ int run_merge(const StressArgs& a, const std::string& out) {
   if (!merged.complete)
     std::cerr << "cmasim: warning: the merged campaign is incomplete (a shard is missing or was "
                  "interrupted)\n";
-  return print_outcome(merged, out);
+  return print_outcome(merged, out, a.tolerate);
 }
 
 }  // namespace
@@ -116,6 +124,13 @@ void register_stress_command(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(0, 1000000));
   cmd->add_option("--trial-timeout", a->trial_timeout, "Wall seconds before a trial counts as hung")
       ->check(CLI::PositiveNumber);
+  std::vector<std::string> kinds;
+  for (int k = 0; k < stress::kInvariantCount; ++k)
+    kinds.emplace_back(stress::to_string(static_cast<stress::Invariant>(k)));
+  cmd->add_option("--tolerate", a->tolerate,
+                  "Invariant kinds reported but not failing the exit code (for tracking a known "
+                  "finding in CI; the report is unchanged)")
+      ->check(CLI::IsMember(kinds));
 
   cmd->callback([a, &exit_code] {
     const std::string out = a->out.empty() ? "out/stress" : a->out;
@@ -159,7 +174,7 @@ void register_stress_command(CLI::App& app, int& exit_code) {
     o.progress = true;
     try {
       const stress::Report r = stress::run_campaign(o);
-      exit_code = print_outcome(r, out);
+      exit_code = print_outcome(r, out, a->tolerate);
     } catch (const std::exception& e) {
       std::cerr << "cmasim: error: " << e.what() << '\n';
       exit_code = kExitFailure;

@@ -66,10 +66,13 @@ QuadController::QuadController(const VehicleModel& model, const Vec3& gravity_W)
       gains_(model.gains),
       gravity_W_(gravity_W),
       mixer_(model),
-      tan_max_tilt_(std::tan(model.gains.max_tilt_deg * kPi / 180.0)) {}
+      tan_max_tilt_(std::tan(model.gains.max_tilt_deg * kPi / 180.0)),
+      cos_tumble_tilt_(std::cos(kTumbleTiltDeg * kPi / 180.0)) {}
 
 void QuadController::reset() {
   v_error_integral_W_.setZero();
+  tumbled_for_s_ = 0.0;
+  disarmed_ = false;
 }
 
 void QuadController::set_yaw_setpoint(double yaw_rad) {
@@ -82,6 +85,14 @@ void QuadController::update(const QuadMeasurement& m, const Vec3& v_setpoint_W, 
   const ControllerGains& g = gains_;
   const double mass = model_.mass;
   const Eigen::Matrix3d& R_WB = m.R_WB;
+
+  // Tumble supervisor: R_WB(2, 2) is the cosine of the tilt of body z from world z.
+  tumbled_for_s_ = R_WB(2, 2) < cos_tumble_tilt_ ? tumbled_for_s_ + dt : 0.0;
+  if (tumbled_for_s_ >= kTumbleTime_s) disarmed_ = true;
+  if (disarmed_) {
+    rotor_cmd_rpm.fill(0.0);
+    return;
+  }
 
   // Velocity loop (PI): desired acceleration in world axes.
   const Vec3 e_v_W = v_setpoint_W - m.v_WB_W;

@@ -53,7 +53,8 @@ std::string summary_json(const WorldSpec& spec, const RunResult& r, const RunOpt
                       {"path_length", d.path_length},
                       {"min_separation", number_or_null(d.min_separation)},
                       {"min_clearance", number_or_null(d.min_clearance)},
-                      {"collisions", d.collisions}});
+                      {"collisions", d.collisions},
+                      {"disarmed", d.disarmed}});
   }
   j["drones"] = drones;
   json communities = json::array();

@@ -239,6 +239,7 @@ StepStatus Simulation::step() {
     const Eigen::Matrix3d R_WB = d.q_WB.toRotationMatrix();
     const QuadMeasurement meas{d.p_WB, d.q_WB, d.v_WB_W, d.w_WB_B, R_WB};
     I.controllers[i].update(meas, d.v_setpoint_W, h, d.rotor_cmd_rpm);
+    d.disarmed = I.controllers[i].disarmed();
     const Vec3 z_B_W = R_WB.col(2);
     const double alpha = I.motor_alpha[spec.drones[i].model];
     // Each rotor's thrust acts at its hub: summed here into the equivalent force and torque

@@ -141,6 +141,7 @@ void RunRecorder::fill(RunResult& result, const SimState& state) {
   for (std::size_t i = 0; i < state.drones.size(); ++i) {
     result.drones[i].reached = state.drones[i].reached;
     result.drones[i].time_to_goal = state.drones[i].time_to_goal;
+    result.drones[i].disarmed = state.drones[i].disarmed;
   }
   result.communities.clear();
   for (std::size_t c = 0; c < spec_.communities.size(); ++c) {

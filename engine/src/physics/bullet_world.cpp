@@ -102,6 +102,8 @@ BulletWorld::BulletWorld(const WorldSpec& spec) : spec_(spec) {
                                  Quat::Identity(), BodyId::drone(static_cast<int>(i)), true,
                                  /*restitution=*/0.5, /*friction=*/0.5);
     drones_.push_back(body);
+    // A drone is a thin disc: its reach, not its thickness, bounds what one step may skip.
+    moving_.emplace_back(body, m.bounding_radius());
   }
 
   // Obstacles, in spec order (creation order is part of determinism).
@@ -119,6 +121,10 @@ BulletWorld::BulletWorld(const WorldSpec& spec) : spec_(spec) {
     if (!is_static) {
       body->setLinearVelocity(bt(o.v_WO_W));
       body->setAngularVelocity(bt(o.w_WO_W));
+      btVector3 lo, hi;
+      shape->getAabb(btTransform::getIdentity(), lo, hi);
+      const btVector3 extent = hi - lo;
+      moving_.emplace_back(body, 0.5 * extent[extent.minAxis()]);
       const Vec3 I = eig(inertia);
       if (I.maxCoeff() - I.minCoeff() > 1e-12 * I.maxCoeff()) {
         // No gyroscopic term in Bullet's step: step() integrates the rotation itself.
@@ -164,12 +170,6 @@ btRigidBody* BulletWorld::add_body(btCollisionShape* shape, double mass, const V
   }
   world_->addRigidBody(body.get());
   if (mass > 0.0 && !gravity) body->setGravity(btVector3(0, 0, 0));
-  if (mass > 0.0) {
-    btVector3 lo, hi;
-    shape->getAabb(btTransform::getIdentity(), lo, hi);
-    const btVector3 extent = hi - lo;
-    moving_.emplace_back(body.get(), 0.5 * extent[extent.minAxis()]);
-  }
   btRigidBody* raw = body.get();
   bodies_.push_back(std::move(body));
   return raw;
@@ -292,11 +292,11 @@ void free_rotation(const Vec3& I, double h, Quat& q_WB, Vec3& pi_B) {
 }  // namespace
 
 void BulletWorld::step(double h) {
-  // Substeps: enough that no moving body travels more than a quarter of its smallest
-  // half-extent per substep.
+  // Substeps: enough that no moving body travels more than a quarter of its size per substep
+  // (an obstacle's smallest half-extent, a drone's bounding radius).
   double ratio = 0.0;
-  for (const auto& [body, half_extent] : moving_)
-    ratio = std::max(ratio, body->getLinearVelocity().length() * h / (0.25 * half_extent));
+  for (const auto& [body, size] : moving_)
+    ratio = std::max(ratio, body->getLinearVelocity().length() * h / (0.25 * size));
   const int n = std::clamp(static_cast<int>(std::ceil(ratio)), 1, kMaxSubsteps);
   last_substeps_ = n;
   const double dt = h / n;

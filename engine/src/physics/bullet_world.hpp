@@ -46,7 +46,8 @@ class BulletWorld {
 
   // Advances the world by h seconds: one Bullet step of h, or n equal substeps (each exactly
   // one internal step) when a moving body would otherwise travel more than a quarter of its
-  // smallest half-extent in one step (n <= kMaxSubsteps). Fast small bodies then collide by
+  // size in one step (an obstacle's smallest half-extent, a drone's bounding radius;
+  // n <= kMaxSubsteps). Fast small bodies then collide by
   // ordinary, elastic contacts instead of Bullet's continuous collision response, which stops
   // them but drops most of their energy. Drone wrenches are held over the substeps.
   void step(double h);
@@ -105,7 +106,8 @@ class BulletWorld {
     Quat q_before;   // orientation before the current step
   };
   std::vector<Tumbler> tumblers_;
-  // Per moving body: its smallest half-extent [m], for choosing substeps.
+  // Per moving body, its size for choosing substeps [m]: an obstacle's smallest half-extent,
+  // a drone's bounding radius.
   std::vector<std::pair<btRigidBody*, double>> moving_;
   std::vector<Vec3> drone_force_W_, drone_torque_W_;  // held over the substeps of a step
   int last_substeps_ = 1;

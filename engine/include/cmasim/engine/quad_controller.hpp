@@ -46,13 +46,22 @@ class RotorMixer {
   Eigen::Matrix<double, kMaxRotors, 4> Apinv_;  // minimum-norm right inverse of A
 };
 
+// Tumble supervisor, as flight firmware has (the Crazyflie's locks its motors when tumbled):
+// a drone tilted more than kTumbleTiltDeg for kTumbleTime_s without a break has crashed; its
+// motors stop for good. Otherwise a drone knocked onto its side keeps pushing itself into the
+// floor or a wall with its rotors.
+inline constexpr double kTumbleTiltDeg = 60.0;
+inline constexpr double kTumbleTime_s = 0.5;
+
 class QuadController {
  public:
   QuadController(const VehicleModel& model, const Vec3& gravity_W);
 
-  // Rotor speed commands [rpm] for one control period dt [s].
+  // Rotor speed commands [rpm] for one control period dt [s]; all zero once disarmed.
   void update(const QuadMeasurement& m, const Vec3& v_setpoint_W, double dt,
               std::array<double, kMaxRotors>& rotor_cmd_rpm);
+  // True once the tumble supervisor has stopped the motors.
+  bool disarmed() const { return disarmed_; }
 
   void reset();
   double yaw_setpoint() const { return yaw_sp_; }
@@ -67,6 +76,9 @@ class QuadController {
   Vec3 v_error_integral_W_ = Vec3::Zero();
   double yaw_sp_ = 0.0;
   Vec3 heading_W_ = Vec3::UnitX();  // (cos yaw_sp, sin yaw_sp, 0)
+  double cos_tumble_tilt_;
+  double tumbled_for_s_ = 0.0;  // time continuously tilted beyond kTumbleTiltDeg
+  bool disarmed_ = false;
 };
 
 }  // namespace cmasim

@@ -49,6 +49,7 @@ struct DroneResult {
   double min_separation = NAN;  // [m], centre to nearest other drone's centre
   double min_clearance = NAN;   // [m], bounding sphere to nearest obstacle surface (< 0: overlap)
   int collisions = 0;           // contacts started with obstacles, drones or the arena
+  bool disarmed = false;        // crashed: the tumble supervisor stopped its motors
 };
 
 struct CommunityResult {
