@@ -95,10 +95,12 @@ int run_merge(const StressArgs& a, const std::string& out) {
                                 std::filesystem::copy_options::overwrite_existing);
   }
   stress::write_report(out, merged);
-  if (!merged.complete)
-    std::cerr << "cmasim: warning: the merged campaign is incomplete (a shard is missing or was "
-                 "interrupted)\n";
-  return print_outcome(merged, out, a.tolerate);
+  const int code = print_outcome(merged, out, a.tolerate);
+  if (merged.complete) return code;
+  // Not an interruption of this command: the campaign it describes is unfinished.
+  std::cerr << "cmasim: error: the merged campaign is incomplete (a shard is missing or was "
+               "interrupted)\n";
+  return kExitFailure;
 }
 
 }  // namespace
