@@ -3,7 +3,8 @@
 # for a bounded time, seeded with every shipped world and the bad corpus.
 # Usage: tools/fuzz.sh [SECONDS]   (default 60)
 # Exit code: 0 if nothing was found; non-zero on a crash, leak, hang (> 5 s on one input) or
-# memory blow-up (> 2 GB). The offending input is written to $FUZZ_OUT/artifacts/.
+# memory blow-up (> 2 GB). The offending input is written to $FUZZ_OUT/artifacts/ (kept);
+# a clean run without FUZZ_OUT removes its scratch directory.
 # Environment: FUZZ_OUT (scratch directory for the new corpus entries and artifacts; default a
 # fresh directory under /tmp), JOBS (build parallelism, default 2).
 set -euo pipefail
@@ -39,8 +40,15 @@ echo "fuzz: $i seeds, running for ${seconds} s; corpus and artifacts in $out" >&
 # -max_len: inputs (and seeds) are cut at 64 KiB, which keeps each run fast.
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+status=0
 "$build/tests/fuzz/world_loader_fuzz" \
   -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 -max_len=65536 \
   -dict="$root/tests/fuzz/world.dict" -artifact_prefix="$out/artifacts/" \
   -print_final_stats=1 \
-  "$out/corpus" "$seeds"
+  "$out/corpus" "$seeds" || status=$?
+if [[ $status -ne 0 ]]; then
+  echo "fuzz: FAILED (exit $status); the input is in $out/artifacts/" >&2
+elif [[ -z "${FUZZ_OUT:-}" ]]; then
+  rm -rf "$out"  # a clean run of a throw-away directory leaves nothing behind
+fi
+exit $status
