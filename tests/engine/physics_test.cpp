@@ -16,9 +16,9 @@ TEST(BulletPrecision, LibraryMatchesHeaders) {
 }
 
 // A drone with its rotors off falls freely. Bullet integrates semi-implicitly (v first, then
-// p), so each step of h drops g h^2 more than the last: the drop stays within 0.1% of the
-// continuous 1/2 g t^2 after 5 s (the relative gap is 1/n for n steps, and smaller once the
-// engine substeps the fast-falling drone), and v = -g t to rounding either way.
+// p), so after n steps of h the drop is g h^2 n (n + 1) / 2: exactly that to 1e-9, and within
+// 0.1% of the continuous 1/2 g t^2 once n > 1000 (the relative gap is 1/n). (Drones never
+// substep: only fast obstacles do.)
 TEST(Physics, FreeFallMatchesClosedForm) {
   auto spec = test::load_test_world(
       test::single_drone_world("crazyflie2", "[10, 10, 200]", "[5, 5, 190]", "[5, 5, 190]", 10.0));
@@ -30,6 +30,7 @@ TEST(Physics, FreeFallMatchesClosedForm) {
   DroneState s;
   world.read_drone(0, s);
   const double drop = 190.0 - s.p_WB.z();
+  EXPECT_NEAR(drop, g * h * h * n * (n + 1) / 2.0, 1e-9 * drop);
   const double t = n * h;
   EXPECT_NEAR(drop, 0.5 * g * t * t, 1e-3 * 0.5 * g * t * t);
   EXPECT_NEAR(s.v_WB_W.z(), -g * t, 1e-9 * g * t);

@@ -45,11 +45,10 @@ class BulletWorld {
   void apply_drone_wrench(int i, const Vec3& f_W, const Vec3& tau_W);
 
   // Advances the world by h seconds: one Bullet step of h, or n equal substeps (each exactly
-  // one internal step) when a moving body would otherwise travel more than a quarter of its
-  // size in one step (an obstacle's smallest half-extent, a drone's bounding radius;
-  // n <= kMaxSubsteps). Fast small bodies then collide by
-  // ordinary, elastic contacts instead of Bullet's continuous collision response, which stops
-  // them but drops most of their energy. Drone wrenches are held over the substeps.
+  // one internal step) when a moving obstacle would otherwise travel more than a quarter of
+  // its smallest half-extent in one step (n <= kMaxSubsteps; drones rely on CCD). Fast small bodies
+  // then collide by ordinary, elastic contacts instead of Bullet's continuous collision response,
+  // which stops them but drops most of their energy. Drone wrenches are held over the substeps.
   void step(double h);
   static constexpr int kMaxSubsteps = 16;
   // Substeps taken by the last step().
@@ -106,8 +105,7 @@ class BulletWorld {
     Quat q_before;   // orientation before the current step
   };
   std::vector<Tumbler> tumblers_;
-  // Per moving body, its size for choosing substeps [m]: an obstacle's smallest half-extent,
-  // a drone's bounding radius.
+  // Per moving obstacle, its smallest half-extent [m], for choosing substeps.
   std::vector<std::pair<btRigidBody*, double>> moving_;
   std::vector<Vec3> drone_force_W_, drone_torque_W_;  // held over the substeps of a step
   int last_substeps_ = 1;

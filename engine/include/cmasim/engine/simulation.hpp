@@ -10,8 +10,8 @@
 //                motors follow with a first-order lag, clamped to [0, max_rpm];
 //   4. physics - apply each rotor's thrust at its hub, the yaw reaction torques and drag, then
 //                advance Bullet by exactly one internal step of h (or by n equal substeps,
-//                each one internal step, while a fast body would otherwise cross more than a
-//                quarter of its size per step; see BulletWorld::step);
+//                each one internal step, while a fast obstacle would otherwise cross more
+//                than a quarter of its smallest half-extent per step);
 //   5. record  - sense the new state, check it for NaN/Inf, detect contacts that started, and
 //                hand the state to the observers (recorders, renderers).
 // After construction the tick allocates nothing.
