@@ -22,7 +22,7 @@ km: 7.94e-12                # N m/rpm^2
 max_rpm: 21714              # rpm
 motor_tau: 0.015            # s, first-order lag of rotor speed
 drag: [0.002, 0.002, 0.003] # N s/m, linear, body axes
-collision: {shape: cylinder, radius: 0.06, height: 0.025}   # m; includes the propellers
+collision: {shape: box, size: [0.0848, 0.0848, 0.025]}   # m; the square inscribed in the 6 cm propeller circle (the rotors sit at its corners)
 mesh: {file: meshes/quadrotor.obj, scale: 0.06}              # render only
 controller:
   kp_velocity_xy: 4.0       # 1/s

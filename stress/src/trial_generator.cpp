@@ -60,7 +60,7 @@ struct Box {
 
 struct Model {
   const char* name;
-  double bounding_radius;  // [m], from the shipped model's collision cylinder
+  double bounding_radius;  // [m], an upper bound of the shipped model's (collision box)
 };
 constexpr std::array<Model, 2> kModels = {Model{"crazyflie2", 0.0613}, Model{"quad1kg", 0.3734}};
 
