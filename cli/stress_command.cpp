@@ -170,7 +170,7 @@ void register_stress_command(CLI::App& app, int& exit_code) {
     }
     o.jobs = a->jobs;
     o.out_dir = out;
-    o.rerun_every = a->rerun_every;
+    o.info.rerun_every = a->rerun_every;
     o.trial_timeout_s = a->trial_timeout;
     o.stop = &install_stop_handlers();
     o.progress = true;

@@ -76,7 +76,8 @@ std::unique_ptr<const WorldSpec> load_trial(const CampaignOptions& o, int index,
       r.failure = error;
       message = {{"result", to_json(r)}};
     } else {
-      const bool rerun = o.rerun_every > 0 && index % o.rerun_every == 0;
+      const int every = o.info.rerun_every;
+      const bool rerun = every > 0 && index % every == 0;
       message = {{"result", to_json(run_trial(*spec, index, o.info.limits, rerun))}};
     }
   } catch (const std::exception& e) {

@@ -52,11 +52,9 @@ std::string fail_file_name(std::uint64_t seed) {
 json report_json(const Report& report) {
   const CampaignInfo& c = report.info;
   json j;
-  j["campaign"] = {{"mode", c.mode},
-                   {"generator", kGeneratorVersion},
-                   {"seed", c.seed},
-                   {"trials", c.trials},
-                   {"limits", limits_json(c.limits)}};
+  j["campaign"] = {
+      {"mode", c.mode},     {"generator", kGeneratorVersion}, {"seed", c.seed},
+      {"trials", c.trials}, {"rerun_every", c.rerun_every},   {"limits", limits_json(c.limits)}};
   j["shard"] = {{"index", c.shard_index}, {"count", c.shard_count}};
   j["complete"] = report.complete;
 
@@ -226,6 +224,7 @@ Report report_from_json(const json& j) {
                                ", this cmasim has " + kGeneratorVersion);
     r.info.seed = c.at("seed").get<std::uint64_t>();
     r.info.trials = c.at("trials").get<int>();
+    r.info.rerun_every = c.at("rerun_every").get<int>();
     r.info.limits = limits_from_json(c.at("limits"));
     r.info.shard_index = j.at("shard").at("index").get<int>();
     r.info.shard_count = j.at("shard").at("count").get<int>();
@@ -266,10 +265,11 @@ Report merge_reports(const std::vector<Report>& shards) {
   for (const Report& s : shards) {
     const CampaignInfo& c = s.info;
     if (c.mode != first.mode || c.seed != first.seed || c.trials != first.trials ||
-        c.shard_count != first.shard_count || limits_json(c.limits) != limits_json(first.limits))
+        c.shard_count != first.shard_count || c.rerun_every != first.rerun_every ||
+        limits_json(c.limits) != limits_json(first.limits))
       throw std::runtime_error(
           "the reports are not shards of one campaign (seed, trials, shard "
-          "count and limits must agree)");
+          "count, rerun-every and limits must agree)");
     if (!shard_seen.insert(c.shard_index).second)
       throw std::runtime_error("shard " + std::to_string(c.shard_index) + "/" +
                                std::to_string(c.shard_count) + " is given twice");

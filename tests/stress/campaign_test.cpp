@@ -24,7 +24,7 @@ CampaignOptions small_campaign(const std::string& name, int trials, std::uint64_
   o.ranges.max_duration = 1.0;
   o.ranges.max_obstacles = 200;
   o.ranges.max_drones = 20;
-  o.rerun_every = 3;
+  o.info.rerun_every = 3;
   o.out_dir = ::testing::TempDir() + "cmasim_campaign_" + name;
   fs::remove_all(o.out_dir);
   return o;
@@ -76,6 +76,11 @@ TEST(Campaign, MergeRefusesForeignOrDuplicateShards) {
   const Report rb = run_campaign(b);
   EXPECT_THROW(merge_reports({ra, rb}), std::runtime_error);
   EXPECT_THROW(merge_reports({ra, ra}), std::runtime_error);
+  CampaignOptions c = small_campaign("mergeC", 2, 3);  // same seed, another rerun sample
+  c.info.shard_index = 2;
+  c.info.shard_count = 2;
+  c.info.rerun_every = 1;
+  EXPECT_THROW(merge_reports({ra, run_campaign(c)}), std::runtime_error);
   EXPECT_FALSE(merge_reports({ra}).complete);  // shard 2 of 2 is missing
 }
 

@@ -17,7 +17,6 @@ struct CampaignOptions {
   GeneratorRanges ranges;
   int jobs = 0;                             // trials at once; 0: every core
   std::string out_dir;                      // report.json, report.md, fail_<seed>.yaml
-  int rerun_every = 10;                     // trials whose index is a multiple of this run twice
   double trial_timeout_s = 600.0;           // wall time after which a trial is killed (a hang)
   const std::atomic<bool>* stop = nullptr;  // SIGINT/SIGTERM: stop, keep finished trials
   bool progress = false;                    // progress bar with ETA on stderr (TTY only)

@@ -18,9 +18,10 @@ inline constexpr const char* kGeneratorVersion = "stress-v1";
 struct CampaignInfo {
   std::string mode = "generated";  // or "replay" (world files given by the user)
   std::uint64_t seed = 1;
-  int trials = 0;       // in the whole campaign, all shards
-  int shard_index = 1;  // K of --shard K/N, 1-based
-  int shard_count = 1;  // N
+  int trials = 0;        // in the whole campaign, all shards
+  int shard_index = 1;   // K of --shard K/N, 1-based
+  int shard_count = 1;   // N
+  int rerun_every = 10;  // trials whose index is a multiple of this run twice (0: none)
   InvariantLimits limits;
 };
 
