@@ -2,9 +2,13 @@
 include(GoogleTest)
 
 # cmasim_add_test(name SOURCES... LIBS...): a GoogleTest executable whose tests CTest runs one by one.
+# The replaced operator new that allocation-watching tests share (tests/common).
+set(CMASIM_ALLOCATION_HOOK ${CMAKE_CURRENT_SOURCE_DIR}/common/allocation_hook.cpp)
+
 function(cmasim_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE CMASIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   cmasim_defaults(${name})

@@ -5,4 +5,5 @@ cmasim_add_test(engine_tests
 # The physics tests reach the engine's private BulletWorld (no Bullet types in its header).
 target_include_directories(engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 # Replaces the global operator new to count allocations: its own executable.
-cmasim_add_test(engine_alloc_tests SOURCES alloc_test.cpp test_worlds.cpp LIBS cmasim_engine)
+cmasim_add_test(engine_alloc_tests SOURCES alloc_test.cpp test_worlds.cpp ${CMASIM_ALLOCATION_HOOK}
+                LIBS cmasim_engine)

@@ -4,31 +4,21 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <cstdlib>
 #include <filesystem>
-#include <new>
+#include <vector>
 
+#include "allocation_hook.hpp"
 #include "cmasim/engine/run.hpp"
 #include "test_worlds.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
 std::atomic<bool> g_counting{false};
+const bool g_hooked = (cmasim::test::set_allocation_hook([](std::size_t) {
+                         if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+                       }),
+                       true);
 }  // namespace
-
-// GCC sees malloc/free inside the replaced operators as a new/free mismatch: it is not one.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace cmasim {
 namespace {
@@ -42,6 +32,16 @@ struct CountWindow : SimObserver {
     g_counting.store(s.t >= from_s && s.t < to_s);
   }
 };
+
+// The counter is live: an allocation inside the window is seen (else the test below is void).
+TEST(TickLoop, CounterSeesAnAllocation) {
+  g_allocations = 0;
+  g_counting = true;
+  auto* p = new std::vector<int>(8);
+  g_counting = false;
+  delete p;
+  EXPECT_GE(g_allocations.load(), 2);  // the vector object and its buffer
+}
 
 TEST(TickLoop, AllocatesNothingFromTheFirstTick) {
   auto spec = test::load_test_world(R"(

@@ -3,37 +3,23 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <cstdlib>
-#include <new>
 
+#include "allocation_hook.hpp"
 #include "test_util.hpp"
-
-// The replacement operator new/delete below pair malloc with free, which GCC cannot see
-// through the inlining of gtest's factories.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 
 // Largest single allocation made while `g_track` is set: refusing a huge count must not try
 // to allocate for it first.
 namespace {
 std::atomic<bool> g_track{false};
 std::atomic<std::size_t> g_largest{0};
+const bool g_hooked = (cmasim::test::set_allocation_hook([](std::size_t n) {
+                         if (!g_track.load(std::memory_order_relaxed)) return;
+                         std::size_t prev = g_largest.load(std::memory_order_relaxed);
+                         while (n > prev && !g_largest.compare_exchange_weak(prev, n)) {
+                         }
+                       }),
+                       true);
 }  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_track.load(std::memory_order_relaxed)) {
-    std::size_t prev = g_largest.load(std::memory_order_relaxed);
-    while (n > prev && !g_largest.compare_exchange_weak(prev, n)) {
-    }
-  }
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace cmasim {
 namespace {

@@ -3,4 +3,5 @@ cmasim_add_test(planner_tests
           spatial_hash_test.cpp kinematic_test.cpp astar_intervals_test.cpp
   LIBS cmasim_planner)
 # Replaces the global operator new to count allocations: its own executable.
-cmasim_add_test(planner_alloc_tests SOURCES alloc_test.cpp LIBS cmasim_planner)
+cmasim_add_test(planner_alloc_tests SOURCES alloc_test.cpp ${CMASIM_ALLOCATION_HOOK}
+                LIBS cmasim_planner)

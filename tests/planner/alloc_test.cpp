@@ -3,9 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <cstdlib>
-#include <new>
 
+#include "allocation_hook.hpp"
 #include "cmasim/planner/astar_intervals_planner.hpp"
 #include "cmasim/planner/cma_planner.hpp"
 #include "cmasim/planner/kinematic.hpp"
@@ -13,21 +12,11 @@
 
 namespace {
 std::atomic<long> g_allocations{0};
-}
-
-// GCC sees malloc/free inside the replaced operators as a new/free mismatch: it is not one.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
+const bool g_hooked = (cmasim::test::set_allocation_hook([](std::size_t) {
+                         g_allocations.fetch_add(1, std::memory_order_relaxed);
+                       }),
+                       true);
+}  // namespace
 
 namespace cmasim::planner {
 namespace {
