@@ -137,21 +137,19 @@ void InvariantChecker::on_start(const Simulation& sim) {
 }
 
 void InvariantChecker::add(Violation v) {
-  ++counts_[static_cast<int>(v.kind)];
+  // Only the first of each kind keeps its details.
+  if (counts_[static_cast<int>(v.kind)]++ == 0) first_.push_back(std::move(v));
   ++total_;
-  const bool seen = std::any_of(first_.begin(), first_.end(),
-                                [&](const Violation& f) { return f.kind == v.kind; });
-  if (!seen) first_.push_back(std::move(v));
 }
 
 void InvariantChecker::record(Invariant kind, const Simulation& sim, std::string body, double value,
                               double limit, const std::string& what) {
+  if (counts_[static_cast<int>(kind)] > 0) {  // details known: count only, no allocation
+    ++counts_[static_cast<int>(kind)];
+    ++total_;
+    return;
+  }
   const SimState& s = sim.state();
-  ++counts_[static_cast<int>(kind)];
-  ++total_;
-  const bool seen =
-      std::any_of(first_.begin(), first_.end(), [&](const Violation& f) { return f.kind == kind; });
-  if (seen) return;  // only the first of each kind keeps its details (no allocation after)
   Violation v;
   v.kind = kind;
   v.tick = s.tick;
@@ -162,7 +160,7 @@ void InvariantChecker::record(Invariant kind, const Simulation& sim, std::string
   v.message = std::string(to_string(kind)) + ": " + v.body + " " + what + " at tick " +
               std::to_string(s.tick) + " (t = " + format(s.t) + " s): " + format(value) +
               " against a limit of " + format(limit);
-  first_.push_back(std::move(v));
+  add(std::move(v));
 }
 
 void InvariantChecker::check_outside(const Simulation& sim, int body, double inside,

@@ -10,9 +10,6 @@ namespace {
 
 using nlohmann::json;
 
-constexpr const char* kContactNames[5] = {"drone_obstacle", "drone_drone", "drone_arena",
-                                          "obstacle_obstacle", "obstacle_arena"};
-
 json limits_json(const InvariantLimits& l) {
   return {{"min_depth", l.min_depth},
           {"depth_fraction", l.depth_fraction},
@@ -62,7 +59,7 @@ json report_json(const Report& report) {
   int failed = 0, reruns = 0;
   std::int64_t steps = 0, body_steps = 0;
   double sim_time = 0.0;
-  int contacts[5] = {0, 0, 0, 0, 0};
+  int contacts[kContactKinds] = {};
   std::int64_t ticks_by_kind[kInvariantCount] = {};
   int trials_by_kind[kInvariantCount] = {};
   InvariantMargins worst;
@@ -73,7 +70,7 @@ json report_json(const Report& report) {
     body_steps += r.steps * (r.obstacles + r.drones);
     sim_time += r.sim_time;
     reruns += r.rerun ? 1 : 0;
-    for (int k = 0; k < 5; ++k) contacts[k] += r.contacts[k];
+    for (int k = 0; k < kContactKinds; ++k) contacts[k] += r.contacts[k];
     json kinds = json::array();
     for (int k = 0; k < kInvariantCount; ++k) {
       ticks_by_kind[k] += r.violations[k];
@@ -114,7 +111,7 @@ json report_json(const Report& report) {
   j["violations"] = {{"trials", by_kind}, {"ticks", ticks}};
   j["failing"] = failing;
   json cj;
-  for (int k = 0; k < 5; ++k) cj[kContactNames[k]] = contacts[k];
+  for (int k = 0; k < kContactKinds; ++k) cj[kContactKeys[k]] = contacts[k];
   j["contacts"] = cj;
   j["totals"] = {
       {"steps", steps}, {"body_steps", body_steps}, {"sim_time", sim_time}, {"reruns", reruns}};
@@ -163,7 +160,7 @@ std::string report_markdown(const Report& report) {
           std::to_string(j["violations"]["ticks"][name].get<std::int64_t>()) + " |\n";
   }
   md += "\n## Contacts started\n\n| kind | count |\n|---|---:|\n";
-  for (const char* k : kContactNames)
+  for (const char* k : kContactKeys)
     md += "| " + std::string(k) + " | " + std::to_string(j["contacts"][k].get<int>()) + " |\n";
 
   const json& m = j["margins"];

@@ -17,9 +17,6 @@ double number_from(const json& j) {
   return j.is_null() ? NAN : j.get<double>();
 }
 
-constexpr const char* kContactNames[5] = {"drone_obstacle", "drone_drone", "drone_arena",
-                                          "obstacle_obstacle", "obstacle_arena"};
-
 }  // namespace
 
 bool TrialResult::passed() const {
@@ -51,7 +48,7 @@ TrialResult run_trial(const WorldSpec& spec, int index, const InvariantLimits& l
   const RunResult run = run_world(spec, options);
   r.steps = run.steps;
   r.sim_time = run.sim_time;
-  for (int k = 0; k < 5; ++k) r.contacts[k] = run.collisions[k];
+  for (int k = 0; k < kContactKinds; ++k) r.contacts[k] = run.collisions[k];
   r.trajectory_sha256 = run.trajectory_sha256;
   r.obstacles_sha256 = run.obstacles_sha256;
   switch (run.outcome) {
@@ -98,7 +95,7 @@ TrialResult run_trial(const WorldSpec& spec, int index, const InvariantLimits& l
 
 json to_json(const TrialResult& r) {
   json contacts;
-  for (int k = 0; k < 5; ++k) contacts[kContactNames[k]] = r.contacts[k];
+  for (int k = 0; k < kContactKinds; ++k) contacts[kContactKeys[k]] = r.contacts[k];
   json violations = json::object();
   for (int k = 0; k < kInvariantCount; ++k)
     if (r.violations[k] > 0)
@@ -157,7 +154,8 @@ TrialResult trial_from_json(const json& j) {
   r.failure = j.at("failure").get<std::string>();
   r.steps = j.at("steps").get<std::int64_t>();
   r.sim_time = j.at("sim_time").get<double>();
-  for (int k = 0; k < 5; ++k) r.contacts[k] = j.at("contacts").at(kContactNames[k]).get<int>();
+  for (int k = 0; k < kContactKinds; ++k)
+    r.contacts[k] = j.at("contacts").at(kContactKeys[k]).get<int>();
   for (int k = 0; k < kInvariantCount; ++k) {
     const std::string name(to_string(static_cast<Invariant>(k)));
     const json& v = j.at("violations");

@@ -10,10 +10,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cmasim/engine/sim_state.hpp"
 #include "cmasim/engine/world_spec.hpp"
 #include "cmasim/stress/invariants.hpp"
 
 namespace cmasim::stress {
+
+// JSON keys of the contact kinds, indexed by ContactKind (as in summary.json).
+inline constexpr const char* kContactKeys[kContactKinds] = {
+    "drone_obstacle", "drone_drone", "drone_arena", "obstacle_obstacle", "obstacle_arena"};
 
 struct TrialResult {
   int index = 0;           // position in the campaign (or in the --replay list)
@@ -30,8 +35,8 @@ struct TrialResult {
   std::string outcome;  // "completed", "diverged", "crashed", "timeout", "load_error"
   std::string failure;  // why, for anything but "completed"
   std::int64_t steps = 0;
-  double sim_time = 0.0;          // [s]
-  std::array<int, 5> contacts{};  // by ContactKind
+  double sim_time = 0.0;                      // [s]
+  std::array<int, kContactKinds> contacts{};  // by ContactKind
   std::array<std::int64_t, kInvariantCount> violations{};
   std::vector<Violation> first_violations;
   InvariantMargins margins;
