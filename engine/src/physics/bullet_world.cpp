@@ -7,6 +7,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "physics/elastic_impacts.hpp"
+
 namespace cmasim {
 namespace {
 
@@ -60,8 +62,11 @@ BulletWorld::BulletWorld(const WorldSpec& spec) : spec_(spec) {
   dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
-  world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
-                                                     solver_.get(), config_.get());
+  // A moving obstacle touches a handful of others at most; walls and static bodies count too.
+  const int n_drones = static_cast<int>(spec.drones.size());
+  world_ = std::make_unique<ImpactDynamicsWorld>(
+      dispatcher_.get(), broadphase_.get(), solver_.get(), config_.get(),
+      BodyId::obstacle(0, n_drones), 4 * static_cast<int>(spec.obstacles.size()) + 16);
   world_->setGravity(bt(spec.physics.gravity_W));
 
   // Elastic contacts: split impulse so penetration recovery adds no energy, and no velocity
@@ -105,7 +110,6 @@ BulletWorld::BulletWorld(const WorldSpec& spec) : spec_(spec) {
   }
 
   // Obstacles, in spec order (creation order is part of determinism).
-  const int n_drones = static_cast<int>(spec.drones.size());
   obstacles_.reserve(spec.obstacles.size());
   for (std::size_t i = 0; i < spec.obstacles.size(); ++i) {
     const ObstacleSpec& o = spec.obstacles[i];
@@ -293,20 +297,28 @@ void BulletWorld::step(double h) {
   // Substeps: enough that no moving obstacle travels more than a quarter of its smallest
   // half-extent per substep. Drones do not count: their contacts are inelastic anyway and CCD
   // keeps them from tunnelling, while a knocked or falling drone would substep the whole world.
-  double ratio = 0.0;
-  for (const auto& [body, size] : moving_)
-    ratio = std::max(ratio, body->getLinearVelocity().length() * h / (0.25 * size));
-  const int n = std::clamp(static_cast<int>(std::ceil(ratio)), 1, kMaxSubsteps);
-  last_substeps_ = n;
-  const double dt = h / n;
+  // The count is chosen again before every substep for what is left of the step: an impact
+  // inside the step can speed a light body up several times (a 0.2 kg ball struck by a 40 kg
+  // box), and Bullet's continuous collision response would then stop it dead.
   static_impulse_W_ = Vec3::Zero();
-  for (int k = 0; k < n; ++k) {
+  double remaining = h;
+  int taken = 0;
+  for (;;) {
+    double ratio = 0.0;
+    for (const auto& [body, size] : moving_)
+      ratio = std::max(ratio, body->getLinearVelocity().length() * remaining / (0.25 * size));
+    const int n = std::clamp(static_cast<int>(std::ceil(ratio)), 1, kMaxSubsteps - taken);
+    const double dt = n == 1 ? remaining : remaining / n;
     for (std::size_t i = 0; i < drones_.size(); ++i) {
       drones_[i]->applyCentralForce(bt(drone_force_W_[i]));
       drones_[i]->applyTorque(bt(drone_torque_W_[i]));
     }
     substep(dt);
+    ++taken;
+    if (n == 1) break;
+    remaining -= dt;
   }
+  last_substeps_ = taken;
   std::fill(drone_force_W_.begin(), drone_force_W_.end(), Vec3::Zero());
   std::fill(drone_torque_W_.begin(), drone_torque_W_.end(), Vec3::Zero());
 }
@@ -315,7 +327,8 @@ void BulletWorld::substep(double h) {
   for (Tumbler& t : tumblers_) t.q_before = eig(t.body->getCenterOfMassTransform().getRotation());
   // Exactly one internal step of h: the defaults would step at 60 Hz and interpolate.
   world_->stepSimulation(h, 1, h);
-  if (tracking_impulse_) static_impulse_W_ += static_impulse_of_last_substep();
+  if (tracking_impulse_)
+    static_impulse_W_ += static_impulse_of_last_substep() + world_->last_static_impulse();
   // Bullet moved each tumbler's orientation with its post-contact angular velocity held fixed
   // in the world; redo that rotation from the pre-step orientation with the exact torque-free
   // flow. Contact impulses were applied at the pre-step orientation, as Bullet does.

@@ -17,10 +17,11 @@ class btDefaultCollisionConfiguration;
 class btCollisionDispatcher;
 class btBroadphaseInterface;
 class btSequentialImpulseConstraintSolver;
-class btDiscreteDynamicsWorld;
 class btTriangleIndexVertexArray;
 
 namespace cmasim {
+
+class ImpactDynamicsWorld;
 
 // Every body's user index: 0 is the arena (all six walls), then drones, then obstacles.
 struct BodyId {
@@ -44,13 +45,15 @@ class BulletWorld {
   // world axes. Accumulated until the next step.
   void apply_drone_wrench(int i, const Vec3& f_W, const Vec3& tau_W);
 
-  // Advances the world by h seconds: one Bullet step of h, or n equal substeps (each exactly
+  // Advances the world by h seconds: one Bullet step of h, or several substeps (each exactly
   // one internal step) when a moving obstacle would otherwise travel more than a quarter of
-  // its smallest half-extent in one step (n <= kMaxSubsteps; drones rely on CCD). Fast small bodies
-  // then collide by ordinary, elastic contacts instead of Bullet's continuous collision response,
-  // which stops them but drops most of their energy. Drone wrenches are held over the substeps.
+  // its smallest half-extent in one step. The count is re-chosen before each substep for the
+  // rest of the step (at most kMaxSubsteps in all; drones rely on CCD). Fast small bodies then
+  // collide by ordinary, elastic contacts instead of Bullet's continuous collision response,
+  // which stops them dead. Contacts between obstacles (and the arena) are resolved pairwise by
+  // ElasticImpacts before Bullet's solver runs. Drone wrenches are held over the substeps.
   void step(double h);
-  static constexpr int kMaxSubsteps = 16;
+  static constexpr int kMaxSubsteps = 64;
   // Substeps taken by the last step().
   int last_substeps() const { return last_substeps_; }
 
@@ -91,7 +94,7 @@ class BulletWorld {
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
   std::unique_ptr<btBroadphaseInterface> broadphase_;
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
-  std::unique_ptr<btDiscreteDynamicsWorld> world_;
+  std::unique_ptr<ImpactDynamicsWorld> world_;
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btTriangleIndexVertexArray>> mesh_arrays_;
   std::vector<std::unique_ptr<btRigidBody>> bodies_;  // owns every body (walls included)
