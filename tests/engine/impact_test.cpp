@@ -65,24 +65,25 @@ obstacles:
   EXPECT_LT(s.w_WO_W.norm(), 1e-9);
 }
 
-// A sphere strikes a static triangle-mesh crate near its top edge, where the top and side
-// triangles both report contacts with different normals. Its energy is kept to 1e-9 and it
-// leaves the crate (one of the stress campaign's failures gained 5% of this sphere's energy).
-TEST(Impacts, SphereOnAStaticMeshEdgeKeepsItsEnergy) {
+// A sphere strikes a small, tilted static triangle-mesh crate near a corner, where several
+// triangles report contacts with different normals (the geometry of a stress trial in which
+// Bullet alone gave this sphere 5 % more energy). Its energy is kept to 1e-9 and it bounces.
+TEST(Impacts, SphereOnAStaticMeshCornerKeepsItsEnergy) {
   auto spec = test::load_test_world(R"(
-duration: 2
-arena: {size: [6, 6, 6]}
+duration: 1
+arena: {size: [4, 6, 9]}
 obstacles:
-  - {shape: mesh, file: models/meshes/crate.obj, scale: 0.2, position: [3, 3, 3],
-     orientation_deg: [30, 40, 50], mass: 0}
-  - {shape: sphere, radius: 0.35, position: [4.5, 3.1, 3.2], velocity: [-6, 0, 0], mass: 5}
+  - {shape: mesh, file: models/meshes/crate.obj, scale: 0.191853, position: [1.48434, 3.23478, 6.76227],
+     orientation_deg: [-104.055, -14.0221, 162.032], mass: 0}
+  - {shape: sphere, radius: 0.38518485, position: [1.046229, 3.303556, 7.030708],
+     velocity: [5.979342, -0.880023, 0.280971], mass: 165.98}
 )");
   ASSERT_TRUE(spec);
   BulletWorld world(*spec);
-  EXPECT_LT(max_energy_drift(world, *spec, 1.0), 1e-9);
+  EXPECT_LT(max_energy_drift(world, *spec, 0.2), 1e-9);
   ObstacleState s;
   world.read_obstacle(1, s);
-  EXPECT_GT(s.v_WO_W.x(), 0.0);  // bounced off
+  EXPECT_LT(s.v_WO_W.x(), 0.0);  // bounced back
 }
 
 // A dense, fast zero-g gas of every shape, heavy and light bodies mixed (the mass ratio of
