@@ -22,7 +22,11 @@ km: 7.94e-12                # N m/rpm^2
 max_rpm: 21714              # rpm
 motor_tau: 0.015            # s, first-order lag of rotor speed
 drag: [0.002, 0.002, 0.003] # N s/m, linear, body axes
-collision: {shape: box, size: [0.0848, 0.0848, 0.025]}   # m; the square inscribed in the 6 cm propeller circle (the rotors sit at its corners)
+# Collision: the sphere enclosing the 6 cm propeller circle and the 2.5 cm body height,
+# hypot(0.06, 0.0125) m (a prop guard). A sphere is the one shape whose contacts Bullet resolves
+# exactly against every other shape; a thin box or cylinder was overrun by obstacles moving more
+# than its 1.25 cm half-height per step and stayed stuck inside them (docs/stress.md).
+collision: {shape: sphere, radius: 0.0613}  # m
 mesh: {file: meshes/quadrotor.obj, scale: 0.06}              # render only
 controller:
   kp_velocity_xy: 4.0       # 1/s

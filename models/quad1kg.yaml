@@ -16,7 +16,9 @@ km: 1.5696e-9               # N m/rpm^2
 max_rpm: 7500               # rpm
 motor_tau: 0.03             # s
 drag: [0.05, 0.05, 0.08]    # N s/m
-collision: {shape: box, size: [0.523, 0.523, 0.1]}   # m; the square inscribed in the 0.37 m propeller circle
+# Collision: the sphere enclosing the 0.37 m propeller circle and the 0.1 m body height,
+# hypot(0.37, 0.05) m, as for crazyflie2 (see there).
+collision: {shape: sphere, radius: 0.3734}  # m
 mesh: {file: meshes/quadrotor.obj, scale: 0.37}
 controller:
   kp_velocity_xy: 4.0

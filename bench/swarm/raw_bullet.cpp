@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   bench::parse_size(argc, argv, n, m, duration);
   const auto spec = bench::load_swarm_arena(n, m, duration);
 
-  gContactBreakingThreshold = 0.0;
+  gContactBreakingThreshold = 1e-7;  // as the engine (engine/src/physics/bullet_world.cpp)
   RawWorld w;
   w.world.setGravity(bt(spec->physics.gravity_W));
   btContactSolverInfo& info = w.world.getSolverInfo();
@@ -87,9 +87,21 @@ int main(int argc, char** argv) {
   const VehicleModel& model = spec->models.empty() ? VehicleModel{} : spec->models[0];
   btCollisionShape* drone_shape = nullptr;
   if (!spec->drones.empty()) {
-    drone_shape = new btCylinderShapeZ(
-        btVector3(model.collision_radius, model.collision_radius, 0.5 * model.collision_height));
-    drone_shape->setMargin(0.001);
+    // The model's own collision shape, as the engine builds it.
+    switch (model.collision) {
+      case CollisionKind::Sphere:
+        drone_shape = new btSphereShape(model.collision_radius);
+        break;
+      case CollisionKind::Box:
+        drone_shape = new btBoxShape(bt(0.5 * model.collision_size));
+        drone_shape->setMargin(0.001);
+        break;
+      case CollisionKind::Cylinder:
+        drone_shape = new btCylinderShapeZ(btVector3(
+            model.collision_radius, model.collision_radius, 0.5 * model.collision_height));
+        drone_shape->setMargin(0.001);
+        break;
+    }
     w.shapes.emplace_back(drone_shape);
   }
   for (const DroneSpec& d : spec->drones)

@@ -175,6 +175,40 @@ obstacles:
   EXPECT_NEAR(b.v_WO_W.x(), 30.0, 1e-3 * 30.0);
 }
 
+// A drone with its rotors off lands on the floor, is knocked by a ball and slides (the floor
+// is frictionless) into a wall and along it. It stays on the floor and inside the walls: its
+// centre never more than 2 mm closer to a face than its collision radius. (With a contact
+// breaking threshold of exactly 0, rounding made Bullet drop such contacts every few steps and
+// the drone sank and left through the wall.)
+TEST(Physics, KnockedDroneSlidesOnTheFloorWithoutSinking) {
+  auto spec = test::load_test_world(R"(
+duration: 10
+arena: {size: [3, 3, 3]}
+obstacles:
+  - {shape: sphere, radius: 0.1, position: [0.3, 1.45, 0.12], velocity: [0.8, 0.1, 0], mass: 0.5}
+communities:
+  - {name: a, model: crazyflie2, count: 1, start: [1, 1.5, 0.5], goal: [1, 1.5, 0.5]}
+)");
+  ASSERT_TRUE(spec);
+  BulletWorld world(*spec);
+  const double r = spec->models[0].collision_radius, size = 3.0, h = 1.0 / spec->physics.rate_hz;
+  double worst = 0.0;  // deepest the centre came inside the radius of a face [m]
+  bool knocked = false;
+  for (int i = 0; i < 2400; ++i) {
+    world.step(h);
+    DroneState s;
+    world.read_drone(0, s);
+    if (i < 240) continue;  // landed after 0.3 s
+    knocked = knocked || s.v_WB_W.head<2>().norm() > 0.05;
+    for (int k = 0; k < 3; ++k) {
+      worst = std::max(worst, r - s.p_WB[k]);
+      if (k < 2) worst = std::max(worst, s.p_WB[k] - (size - r));
+    }
+  }
+  EXPECT_TRUE(knocked);
+  EXPECT_LT(worst, 0.002);
+}
+
 // Nothing ever sleeps, even a body at rest in mid-air for longer than Bullet's 2 s.
 TEST(Physics, BodiesNeverSleep) {
   auto spec = test::load_test_world(R"(

@@ -54,10 +54,10 @@ TEST(ShippedModels, LoadWithTheirFileValues) {
   EXPECT_EQ(cf.rotors[0].spin, -1);
   EXPECT_DOUBLE_EQ(cf.kf, 3.16e-10);
   EXPECT_DOUBLE_EQ(cf.max_rpm, 21714);
-  // A box inscribed in the 6 cm propeller circle: its bounding radius matches that circle's.
-  EXPECT_EQ(cf.collision, CollisionKind::Box);
-  EXPECT_EQ(cf.collision_size, Vec3(0.0848, 0.0848, 0.025));
-  EXPECT_NEAR(cf.bounding_radius(), 0.5 * std::sqrt(2 * 0.0848 * 0.0848 + 0.025 * 0.025), 1e-15);
+  // The sphere enclosing the 6 cm propeller circle and the 2.5 cm body height.
+  EXPECT_EQ(cf.collision, CollisionKind::Sphere);
+  EXPECT_DOUBLE_EQ(cf.collision_radius, 0.0613);
+  EXPECT_DOUBLE_EQ(cf.bounding_radius(), 0.0613);
   EXPECT_NEAR(cf.bounding_radius(), std::hypot(0.06, 0.0125), 1e-4);
   // The file says max_rpm gives a thrust-to-weight ratio of 2.25.
   const double ratio = 4 * cf.kf * cf.max_rpm * cf.max_rpm / (cf.mass * 9.81);

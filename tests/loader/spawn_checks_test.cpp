@@ -60,8 +60,8 @@ TEST(SpawnChecks, MeshUsesItsBoundingBox) {
 }
 
 TEST(SpawnChecks, ArenaMarginIsTheBoundingRadius) {
-  // crazyflie2 collides as a 0.0848 x 0.0848 x 0.025 m box: half its diagonal.
-  const double r = 0.5 * std::sqrt(2 * 0.0848 * 0.0848 + 0.025 * 0.025);
+  // crazyflie2 collides as a sphere of 0.0613 m.
+  const double r = 0.0613;
   char ok[64], bad[64];
   std::snprintf(ok, sizeof ok, "[%.17g, 5, 5]", r + 1e-9);
   std::snprintf(bad, sizeof bad, "[%.17g, 5, 5]", r - 1e-6);

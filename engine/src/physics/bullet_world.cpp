@@ -30,6 +30,9 @@ Quat eig(const btQuaternion& q) {
 // make a drone hover above the floor; 1 mm is below anything the tests resolve.
 constexpr double kMargin = 0.001;
 
+// See the constructor.
+constexpr double kContactBreakingFraction = 1e-7;
+
 }  // namespace
 
 void check_bullet_precision() {
@@ -53,10 +56,15 @@ void check_bullet_precision() {
 
 BulletWorld::BulletWorld(const WorldSpec& spec) : spec_(spec) {
   check_bullet_precision();
-  // Speculative contacts shave restitution off every impact; this is a process-wide global,
-  // set before any contact exists (written only once, so worlds built on several threads
-  // merely read it).
-  if (gContactBreakingThreshold != 0.0) gContactBreakingThreshold = 0.0;
+  // Contact breaking threshold, as a fraction of each shape's size. Bullet's 2 % keeps
+  // speculative contacts that shave restitution off every impact. Exactly 0 is worse: a
+  // manifold drops every point whose two ends differ tangentially by more than the threshold,
+  // and rounding alone makes a fresh point's ends differ, so contacts flickered in and out and
+  // a drone lying on the floor sank into it and slid through a wall. 1e-7 of the size is far
+  // above rounding and far below anything speculative. A process-wide global, set before any
+  // contact exists (written only once, so worlds built on several threads merely read it).
+  if (gContactBreakingThreshold != kContactBreakingFraction)
+    gContactBreakingThreshold = kContactBreakingFraction;
 
   config_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
