@@ -97,8 +97,8 @@ int main(int argc, char** argv) {
         drone_shape->setMargin(0.001);
         break;
       case CollisionKind::Cylinder:
-        drone_shape = new btCylinderShapeZ(btVector3(
-            model.collision_radius, model.collision_radius, 0.5 * model.collision_height));
+        drone_shape = new btCylinderShapeZ(btVector3(model.collision_radius, model.collision_radius,
+                                                     0.5 * model.collision_height));
         drone_shape->setMargin(0.001);
         break;
     }
