@@ -28,33 +28,47 @@ RotorMixer::RotorMixer(const VehicleModel& model)
 
 void RotorMixer::allocate(double thrust, const Vec3& tau_B,
                           std::array<double, kMaxRotors>& f) const {
-  // Split the allocation into the part that holds attitude (thrust, roll, pitch) and yaw.
-  Eigen::Matrix<double, kMaxRotors, 1> f_rp =
-      Apinv_ * Eigen::Vector4d(thrust, tau_B.x(), tau_B.y(), 0.0);
-  const Eigen::Matrix<double, kMaxRotors, 1> f_yaw = Apinv_.col(3) * tau_B.z();
+  // A compile-time rotor count lets the compiler unroll the loops of the common quad.
+  if (n_ == 4) {
+    allocate_n<4>(4, thrust, tau_B, f);
+  } else {
+    allocate_n<0>(n_, thrust, tau_B, f);
+  }
+}
 
+template <int N>
+void RotorMixer::allocate_n(int n, double thrust, const Vec3& tau_B,
+                            std::array<double, kMaxRotors>& f) const {
+  if constexpr (N > 0) n = N;
+  // Split the allocation into the part that holds attitude (thrust, roll, pitch) and yaw:
+  // f = f_rp + f_yaw, with f_rp = Apinv [T tx ty 0]^T and f_yaw = Apinv [0 0 0 tz]^T. Scalar
+  // loops over the real rotors only (the same sums, in the same order, as the matrix product).
+  std::array<double, kMaxRotors> f_rp, f_yaw;
+  const double mean = thrust / n;
   // Roll/pitch: the differential part d = f_rp - mean must fit in [0, f_max] around the mean
   // thrust. Shift the mean into range first (roll/pitch win over collective), then scale the
   // differential part if it still cannot fit.
-  const double mean = thrust / n_;
   double d_lo = 0.0, d_hi = 0.0;
-  for (int i = 0; i < n_; ++i) {
+  for (int i = 0; i < n; ++i) {
+    f_rp[i] = Apinv_(i, 0) * thrust + Apinv_(i, 1) * tau_B.x() + Apinv_(i, 2) * tau_B.y();
+    f_yaw[i] = Apinv_(i, 3) * tau_B.z();
     d_lo = std::min(d_lo, f_rp[i] - mean);
     d_hi = std::max(d_hi, f_rp[i] - mean);
   }
   double scale = 1.0;
   if (d_hi - d_lo > f_max_) scale = f_max_ / (d_hi - d_lo);
   const double m = std::clamp(mean, -d_lo * scale, f_max_ - d_hi * scale);
-  for (int i = 0; i < n_; ++i) f_rp[i] = m + (f_rp[i] - mean) * scale;
 
   // Yaw: the largest fraction lambda in [0, 1] that keeps every rotor in range.
   double lambda = 1.0;
-  for (int i = 0; i < n_; ++i) {
+  for (int i = 0; i < n; ++i) {
+    f_rp[i] = m + (f_rp[i] - mean) * scale;
     if (f_yaw[i] > 0.0) lambda = std::min(lambda, (f_max_ - f_rp[i]) / f_yaw[i]);
     if (f_yaw[i] < 0.0) lambda = std::min(lambda, -f_rp[i] / f_yaw[i]);
   }
   lambda = std::max(lambda, 0.0);
-  for (int i = 0; i < n_; ++i) f[i] = std::clamp(f_rp[i] + lambda * f_yaw[i], 0.0, f_max_);
+  for (int i = 0; i < n; ++i) f[i] = std::clamp(f_rp[i] + lambda * f_yaw[i], 0.0, f_max_);
+  for (int i = n; i < kMaxRotors; ++i) f[i] = 0.0;
 }
 
 Eigen::Vector4d RotorMixer::wrench(const std::array<double, kMaxRotors>& f) const {
@@ -67,6 +81,7 @@ QuadController::QuadController(const VehicleModel& model, const Vec3& gravity_W)
       gravity_W_(gravity_W),
       mixer_(model),
       tan_max_tilt_(std::tan(model.gains.max_tilt_deg * kPi / 180.0)),
+      g_(gravity_W.norm()),
       cos_tumble_tilt_(std::cos(kTumbleTiltDeg * kPi / 180.0)) {}
 
 void QuadController::reset() {
@@ -106,12 +121,12 @@ void QuadController::update(const QuadMeasurement& m, const Vec3& v_setpoint_W, 
   }
   const double a_xy = a_des_W.head<2>().norm();
   if (a_xy > g.max_accel) a_des_W.head<2>() *= g.max_accel / a_xy;
-  a_des_W.z() = std::clamp(a_des_W.z(), -0.8 * gravity_W_.norm(), g.max_accel);
+  a_des_W.z() = std::clamp(a_des_W.z(), -0.8 * g_, g.max_accel);
 
   // Desired force: cancel gravity and the model's linear drag, then limit the tilt.
   const Vec3 drag_W = R_WB * model_.drag.cwiseProduct(R_WB.transpose() * m.v_WB_W);
   Vec3 f_des_W = mass * (a_des_W - gravity_W_) + drag_W;
-  f_des_W.z() = std::max(f_des_W.z(), 0.05 * mass * gravity_W_.norm());
+  f_des_W.z() = std::max(f_des_W.z(), 0.05 * mass * g_);
   const double f_xy = f_des_W.head<2>().norm();
   const double f_xy_max = f_des_W.z() * tan_max_tilt_;
   if (f_xy > f_xy_max) f_des_W.head<2>() *= f_xy_max / f_xy;
@@ -143,7 +158,7 @@ void QuadController::update(const QuadMeasurement& m, const Vec3& v_setpoint_W, 
   const Vec3 tau_B = I.cwiseProduct(alpha_B) + m.w_WB_B.cross(I.cwiseProduct(m.w_WB_B));
 
   // Mixer and rotor speeds.
-  std::array<double, kMaxRotors> f{};
+  std::array<double, kMaxRotors> f;
   mixer_.allocate(thrust, tau_B, f);
   for (int i = 0; i < mixer_.rotor_count(); ++i)
     rotor_cmd_rpm[i] = std::min(std::sqrt(f[i] / model_.kf), model_.max_rpm);

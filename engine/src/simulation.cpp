@@ -91,7 +91,8 @@ class Simulation::Impl {
   std::vector<CommunityRuntime> communities;
   std::vector<planner::AgentState> snapshot_agents;
   std::vector<planner::ObstacleState> snapshot_obstacles;
-  std::vector<double> motor_alpha;  // per model: 1 - exp(-h / tau), the motor lag per step
+  std::vector<double> motor_alpha;    // per model: 1 - exp(-h / tau), the motor lag per step
+  std::vector<Eigen::Matrix3d> R_WB;  // per drone: its orientation as read from the physics
   std::vector<std::uint64_t> touching, touching_before;
   std::vector<SimObserver*> observers;
   bool started = false;
@@ -155,7 +156,8 @@ Simulation::Simulation(const WorldSpec& spec) : spec_(spec), impl_(std::make_uni
   state_.new_contacts.reserve(8 * bodies);
 
   // Sense the initial state.
-  for (int i = 0; i < n_drones; ++i) I.physics.read_drone(i, state_.drones[i]);
+  I.R_WB.resize(n_drones);
+  for (int i = 0; i < n_drones; ++i) I.physics.read_drone(i, state_.drones[i], I.R_WB[i]);
   for (int i = 0; i < static_cast<int>(spec.obstacles.size()); ++i)
     I.physics.read_obstacle(i, state_.obstacles[i]);
 }
@@ -236,7 +238,7 @@ StepStatus Simulation::step() {
   for (int i = 0; i < n_drones; ++i) {
     DroneState& d = state_.drones[i];
     const VehicleModel& m = spec.models[spec.drones[i].model];
-    const Eigen::Matrix3d R_WB = d.q_WB.toRotationMatrix();
+    const Eigen::Matrix3d& R_WB = I.R_WB[i];
     const QuadMeasurement meas{d.p_WB, d.q_WB, d.v_WB_W, d.w_WB_B, R_WB};
     I.controllers[i].update(meas, d.v_setpoint_W, h, d.rotor_cmd_rpm);
     d.disarmed = I.controllers[i].disarmed();
@@ -252,7 +254,9 @@ StepStatus Simulation::step() {
       rpm = std::clamp(rpm + (d.rotor_cmd_rpm[r] - rpm) * alpha, 0.0, m.max_rpm);
       const double f = m.kf * rpm * rpm;
       thrust += f;
-      hub_torque_B += m.rotors[r].p_B.cross(Vec3(0.0, 0.0, f));
+      // p_B x (0, 0, f), without the products with zero.
+      hub_torque_B.x() += m.rotors[r].p_B.y() * f;
+      hub_torque_B.y() -= m.rotors[r].p_B.x() * f;
       yaw_torque_B -= m.rotors[r].spin * m.km * rpm * rpm;
     }
     // Linear drag in body axes.
@@ -267,7 +271,7 @@ StepStatus Simulation::step() {
   state_.t = static_cast<double>(state_.tick) / spec.physics.rate_hz;
 
   // 5. record: sense, check for divergence, find contacts that started, notify observers.
-  for (int i = 0; i < n_drones; ++i) I.physics.read_drone(i, state_.drones[i]);
+  for (int i = 0; i < n_drones; ++i) I.physics.read_drone(i, state_.drones[i], I.R_WB[i]);
   for (int i = 0; i < n_obstacles; ++i) I.physics.read_obstacle(i, state_.obstacles[i]);
 
   StepStatus status = StepStatus::Running;

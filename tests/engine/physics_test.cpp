@@ -28,7 +28,8 @@ TEST(Physics, FreeFallMatchesClosedForm) {
   const int n = 1200;  // 5 s at 240 Hz
   for (int i = 0; i < n; ++i) world.step(h);
   DroneState s;
-  world.read_drone(0, s);
+  Eigen::Matrix3d R_WB;
+  world.read_drone(0, s, R_WB);
   const double drop = 190.0 - s.p_WB.z();
   EXPECT_NEAR(drop, g * h * h * n * (n + 1) / 2.0, 1e-9 * drop);
   const double t = n * h;
@@ -197,7 +198,8 @@ communities:
   for (int i = 0; i < 2400; ++i) {
     world.step(h);
     DroneState s;
-    world.read_drone(0, s);
+    Eigen::Matrix3d R_WB;
+    world.read_drone(0, s, R_WB);
     if (i < 240) continue;  // landed after 0.3 s
     knocked = knocked || s.v_WB_W.head<2>().norm() > 0.05;
     for (int k = 0; k < 3; ++k) {

@@ -4,28 +4,6 @@
 #include <cmath>
 
 namespace cmasim {
-namespace {
-
-constexpr int kBits = 21;  // per axis: 2^21 cells, far more than any arena needs
-constexpr std::int64_t kBias = std::int64_t{1} << (kBits - 1);
-
-std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z) {
-  const std::uint64_t mask = (std::uint64_t{1} << kBits) - 1;
-  return (static_cast<std::uint64_t>(x + kBias) & mask) << (2 * kBits) |
-         (static_cast<std::uint64_t>(y + kBias) & mask) << kBits |
-         (static_cast<std::uint64_t>(z + kBias) & mask);
-}
-
-struct Cell {
-  std::int64_t x, y, z;
-};
-Cell cell_of(const Vec3& p, double size) {
-  return {static_cast<std::int64_t>(std::floor(p.x() / size)),
-          static_cast<std::int64_t>(std::floor(p.y() / size)),
-          static_cast<std::int64_t>(std::floor(p.z() / size))};
-}
-
-}  // namespace
 
 double obstacle_surface_distance(const WorldSpec& spec, const ObstacleSpec& o,
                                  const ObstacleState& s, const Vec3& p_W) {
@@ -79,14 +57,17 @@ Proximity::Proximity(const WorldSpec& spec, double range) : spec_(spec), range_(
     obstacle_radius_.push_back(r);
     max_obstacle_radius_ = std::max(max_obstacle_radius_, r);
   }
-  // A cell at least as large as the search range (plus the largest obstacle and drone radii)
-  // means the 27 cells around a drone hold every candidate.
+  // Cells as large as the search reach: a query box then spans at most 3 cells per axis.
+  // (Measured on swarm-arena-v1: faster than cells twice as large, and than storing each item's
+  // reach box in every cell it overlaps to look up one cell per query.)
   double max_drone_radius = 0.0;
   for (double r : drone_radius_) max_drone_radius = std::max(max_drone_radius, r);
-  drone_cell_ = range_;
-  obstacle_cell_ = range_ + max_obstacle_radius_ + max_drone_radius;
-  drones_.resize(spec.drones.size());
-  obstacles_.resize(spec.obstacles.size());
+  obstacle_reach_ = range_ + max_obstacle_radius_ + max_drone_radius;
+  drone_p_W_.resize(spec.drones.size());
+  obstacle_p_W_.resize(spec.obstacles.size());
+  const std::size_t n = spec.drones.size(), m = spec.obstacles.size();
+  drone_grid_.reserve(n, n, std::max<std::size_t>(1024, 4 * n) + 1);
+  obstacle_grid_.reserve(m, m, std::max<std::size_t>(1024, 4 * m) + 1);
 }
 
 void Proximity::compute(const SimState& state, std::vector<double>& separation,
@@ -95,42 +76,23 @@ void Proximity::compute(const SimState& state, std::vector<double>& separation,
   const int m = static_cast<int>(state.obstacles.size());
   separation.assign(n, kNone);
   clearance.assign(n, kNone);
+  for (int i = 0; i < n; ++i) drone_p_W_[i] = state.drones[i].p_WB;
+  for (int j = 0; j < m; ++j) obstacle_p_W_[j] = state.obstacles[j].p_WO;
+  drone_grid_.build_points(drone_p_W_, range_, false);
+  obstacle_grid_.build_points(obstacle_p_W_, obstacle_reach_, false);
 
-  auto fill = [](std::vector<Entry>& grid, int count, double cell, auto&& position) {
-    for (int i = 0; i < count; ++i) {
-      const Cell c = cell_of(position(i), cell);
-      grid[i] = {pack(c.x, c.y, c.z), i};
-    }
-    std::sort(grid.begin(), grid.end(), [](const Entry& a, const Entry& b) {
-      return a.key < b.key || (a.key == b.key && a.index < b.index);
-    });
-  };
-  // Keys order cells by x, then y, then z, so the three z-neighbours of a column are one run.
-  auto visit = [](const std::vector<Entry>& grid, const Vec3& p, double cell, auto&& f) {
-    const Cell c = cell_of(p, cell);
-    for (std::int64_t dx = -1; dx <= 1; ++dx)
-      for (std::int64_t dy = -1; dy <= 1; ++dy) {
-        const std::uint64_t lo = pack(c.x + dx, c.y + dy, c.z - 1);
-        const std::uint64_t hi = pack(c.x + dx, c.y + dy, c.z + 1);
-        auto it = std::lower_bound(grid.begin(), grid.end(), lo,
-                                   [](const Entry& e, std::uint64_t k) { return e.key < k; });
-        for (; it != grid.end() && it->key <= hi; ++it) f(it->index);
-      }
-  };
-
-  fill(drones_, n, drone_cell_, [&](int i) { return state.drones[i].p_WB; });
-  fill(obstacles_, m, obstacle_cell_, [&](int i) { return state.obstacles[i].p_WO; });
+  const Vec3 drone_box = Vec3::Constant(range_), obstacle_box = Vec3::Constant(obstacle_reach_);
   for (int i = 0; i < n; ++i) {
-    const Vec3& p = state.drones[i].p_WB;
-    visit(drones_, p, drone_cell_, [&](int j) {
+    const Vec3& p = drone_p_W_[i];
+    drone_grid_.for_each_in_box(p - drone_box, p + drone_box, [&](int j) {
       if (j == i) return;
-      const double d2 = (state.drones[j].p_WB - p).squaredNorm();
+      const double d2 = (drone_p_W_[j] - p).squaredNorm();
       if (d2 <= range_ * range_) separation[i] = std::min(separation[i], std::sqrt(d2));
     });
-    visit(obstacles_, p, obstacle_cell_, [&](int j) {
+    obstacle_grid_.for_each_in_box(p - obstacle_box, p + obstacle_box, [&](int j) {
       // Cheap reject: the obstacle's bounding sphere is out of range.
       const double reach = range_ + drone_radius_[i] + obstacle_radius_[j];
-      if ((state.obstacles[j].p_WO - p).squaredNorm() > reach * reach) return;
+      if ((obstacle_p_W_[j] - p).squaredNorm() > reach * reach) return;
       const double d = obstacle_surface_distance(spec_, spec_.obstacles[j], state.obstacles[j], p) -
                        drone_radius_[i];
       if (d <= range_) clearance[i] = std::min(clearance[i], d);

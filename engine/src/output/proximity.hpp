@@ -1,13 +1,14 @@
 #pragma once
 // Proximity: for every drone, the nearest other drone (centre to centre) and the nearest
-// obstacle surface, within a fixed search range, using a uniform grid of sorted cell keys
-// (O(N log N) per query instead of all pairs). Buffers are sized once.
+// obstacle surface, within a fixed search range, using the planner's uniform grid (a counting
+// sort, O(N) per sample instead of all pairs). Buffers are sized once.
 #include <cstdint>
 #include <limits>
 #include <vector>
 
 #include "cmasim/engine/sim_state.hpp"
 #include "cmasim/engine/world_spec.hpp"
+#include "cmasim/planner/spatial_hash.hpp"
 
 namespace cmasim {
 
@@ -29,18 +30,14 @@ class Proximity {
   double range() const { return range_; }
 
  private:
-  struct Entry {
-    std::uint64_t key;
-    int index;
-  };
-
   const WorldSpec& spec_;
   double range_;
-  double drone_cell_, obstacle_cell_;
+  double obstacle_reach_ = 0.0;  // range + largest obstacle and drone radii
   std::vector<double> drone_radius_;
   std::vector<double> obstacle_radius_;  // bounding spheres
   double max_obstacle_radius_ = 0.0;
-  std::vector<Entry> drones_, obstacles_;
+  std::vector<Vec3> drone_p_W_, obstacle_p_W_;
+  planner::SpatialHash drone_grid_, obstacle_grid_;
 };
 
 }  // namespace cmasim

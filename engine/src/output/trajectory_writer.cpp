@@ -1,5 +1,6 @@
 #include "output/trajectory_writer.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "output/fixed_format.hpp"
@@ -75,10 +76,17 @@ TrajectoryWriter::TrajectoryWriter(const WorldSpec& spec, const std::string& out
   for (const VehicleModel& m : spec.models)
     rotor_columns_ = std::max(rotor_columns_, static_cast<int>(m.rotors.size()));
   for (const CommunitySpec& c : spec.communities) community_field_.push_back(csv_field(c.name));
+  const std::size_t events = 64 + 4 * (spec.drones.size() + spec.obstacles.size());
+  const std::size_t frame_bytes = sizeof(DroneState) * spec.drones.size() +
+                                  sizeof(ObstacleState) * spec.obstacles.size() +
+                                  sizeof(Event) * events;
+  frames_.resize(std::clamp<std::size_t>(kFrameMemory / frame_bytes, 4, 16));
+  wake_batch_ = static_cast<int>(frames_.size()) / 2;
+  last_wake_ = std::chrono::steady_clock::now();
   for (Frame& f : frames_) {
     f.drones.resize(spec.drones.size());
     f.obstacles.resize(spec.obstacles.size());
-    f.events.reserve(64 + 4 * (spec.drones.size() + spec.obstacles.size()));
+    f.events.reserve(events);
   }
 
   const bool files = !out_dir.empty();
@@ -124,11 +132,17 @@ void TrajectoryWriter::publish_current() {
   std::unique_lock lock(mutex_);
   if (error_) std::rethrow_exception(error_);
   ++ready_;
-  frame_ready_.notify_one();
+  const int frames = static_cast<int>(frames_.size());
+  // Wall time only paces the hand-over; the bytes written do not depend on it.
+  const auto now = std::chrono::steady_clock::now();
+  if (ready_ >= wake_batch_ || now - last_wake_ >= kMaxWakeInterval) {
+    frame_ready_.notify_one();
+    last_wake_ = now;
+  }
   // The next frame to fill must be free: wait while the writer still holds every other one.
-  frame_free_.wait(lock, [this] { return ready_ < kFrames || error_; });
+  frame_free_.wait(lock, [&] { return ready_ < frames || error_; });
   if (error_) std::rethrow_exception(error_);
-  current_ = (current_ + 1) % kFrames;
+  current_ = (current_ + 1) % frames;
   frames_[current_].has_rows = false;
   frames_[current_].events.clear();
 }
@@ -151,7 +165,7 @@ void TrajectoryWriter::run() {
       return;
     }
     std::lock_guard lock(mutex_);
-    next_to_write_ = (next_to_write_ + 1) % kFrames;
+    next_to_write_ = (next_to_write_ + 1) % static_cast<int>(frames_.size());
     --ready_;
     frame_free_.notify_one();
   }

@@ -3,7 +3,10 @@
 // The simulation thread only copies each recorded state into one of a few preallocated frames
 // and hands it over; formatting, hashing and file I/O happen on the writer thread. The bytes
 // written are a pure function of the frames, so outputs stay deterministic. When the writer
-// falls behind, the simulation waits for a free frame: memory stays bounded.
+// falls behind, the simulation waits for a free frame: memory stays bounded. The writer is woken
+// once half the frames are ready (or 0.1 s of wall time has passed), not once per frame: a wake-up
+// is a system call on the simulation thread, several per cent of a small world's tick.
+#include <chrono>
 #include <condition_variable>
 #include <exception>
 #include <memory>
@@ -49,7 +52,9 @@ class TrajectoryWriter {
     std::vector<ObstacleState> obstacles;
     std::vector<Event> events;  // contacts since the previous frame
   };
-  static constexpr int kFrames = 4;
+  // 4 to 16 frames, as many as fit in kFrameMemory.
+  static constexpr std::size_t kFrameMemory = std::size_t{64} << 20;
+  static constexpr auto kMaxWakeInterval = std::chrono::milliseconds(100);
 
   void publish_current();  // hands frames_[current_] over and takes the next free one
   void run();              // the writer thread
@@ -60,7 +65,9 @@ class TrajectoryWriter {
   std::vector<std::string> community_field_;  // CSV-quoted community names
   std::unique_ptr<OutputFile> trajectory_, obstacles_, events_;
 
-  Frame frames_[kFrames];
+  std::vector<Frame> frames_;
+  int wake_batch_ = 1;  // ready frames that wake the writer
+  std::chrono::steady_clock::time_point last_wake_;
   int current_ = 0;  // the frame the simulation thread is filling
   int ready_ = 0;    // frames handed over and not yet written
   int next_to_write_ = 0;

@@ -22,8 +22,16 @@ Vec3 eig(const btVector3& v) {
 btQuaternion bt(const Quat& q) {
   return btQuaternion(q.x(), q.y(), q.z(), q.w());
 }
-Quat eig(const btQuaternion& q) {
-  return Quat(q.w(), q.x(), q.y(), q.z());
+Eigen::Matrix3d eig(const btMatrix3x3& B) {
+  Eigen::Matrix3d R;
+  R << B[0][0], B[0][1], B[0][2], B[1][0], B[1][1], B[1][2], B[2][0], B[2][1], B[2][2];
+  return R;
+}
+// The orientation of a transform. Eigen's conversion is the same arithmetic as Bullet's
+// btMatrix3x3::getRotation (same branches, same operation order: bit-identical results), at a
+// fraction of the instructions of Bullet's inlined version.
+Quat rotation_of(const btTransform& T) {
+  return Quat(eig(T.getBasis()));
 }
 
 // Collision margin of convex shapes. Bullet's 4 cm default is added outside hulls and would
@@ -134,7 +142,8 @@ BulletWorld::BulletWorld(const WorldSpec& spec) : spec_(spec) {
       btVector3 lo, hi;
       shape->getAabb(btTransform::getIdentity(), lo, hi);
       const btVector3 extent = hi - lo;
-      moving_.emplace_back(body, 0.5 * extent[extent.minAxis()]);
+      const double quarter_half_extent = 0.25 * 0.5 * extent[extent.minAxis()];
+      moving_.emplace_back(body, 1.0 / (quarter_half_extent * quarter_half_extent));
       const Vec3 I = eig(inertia);
       if (I.maxCoeff() - I.minCoeff() > 1e-12 * I.maxCoeff()) {
         // No gyroscopic term in Bullet's step: step() integrates the rotation itself.
@@ -252,20 +261,21 @@ btCollisionShape* BulletWorld::make_drone_shape(const VehicleModel& m) {
   return shape;
 }
 
-void BulletWorld::read_drone(int i, DroneState& s) const {
+void BulletWorld::read_drone(int i, DroneState& s, Eigen::Matrix3d& R_WB) const {
   const btRigidBody* b = drones_[i];
   const btTransform& T = b->getCenterOfMassTransform();
+  R_WB = eig(T.getBasis());
   s.p_WB = eig(T.getOrigin());
-  s.q_WB = eig(T.getRotation());
+  s.q_WB = Quat(R_WB);
   s.v_WB_W = eig(b->getLinearVelocity());
-  s.w_WB_B = s.q_WB.conjugate() * eig(b->getAngularVelocity());
+  s.w_WB_B = R_WB.transpose() * eig(b->getAngularVelocity());
 }
 
 void BulletWorld::read_obstacle(int i, ObstacleState& s) const {
   const btRigidBody* b = obstacles_[i];
   const btTransform& T = b->getCenterOfMassTransform();
   s.p_WO = eig(T.getOrigin());
-  s.q_WO = eig(T.getRotation());
+  s.q_WO = rotation_of(T);
   s.v_WO_W = eig(b->getLinearVelocity());
   s.w_WO_W = eig(b->getAngularVelocity());
 }
@@ -312,9 +322,11 @@ void BulletWorld::step(double h) {
   double remaining = h;
   int taken = 0;
   for (;;) {
-    double ratio = 0.0;
-    for (const auto& [body, size] : moving_)
-      ratio = std::max(ratio, body->getLinearVelocity().length() * remaining / (0.25 * size));
+    // ratio = max |v| remaining / (size / 4), from squared speeds: one square root per step.
+    double ratio2 = 0.0;
+    for (const auto& [body, inv_quarter2] : moving_)
+      ratio2 = std::max(ratio2, body->getLinearVelocity().length2() * inv_quarter2);
+    const double ratio = std::sqrt(ratio2) * remaining;
     const int n = std::clamp(static_cast<int>(std::ceil(ratio)), 1, kMaxSubsteps - taken);
     const double dt = n == 1 ? remaining : remaining / n;
     for (std::size_t i = 0; i < drones_.size(); ++i) {
@@ -332,7 +344,7 @@ void BulletWorld::step(double h) {
 }
 
 void BulletWorld::substep(double h) {
-  for (Tumbler& t : tumblers_) t.q_before = eig(t.body->getCenterOfMassTransform().getRotation());
+  for (Tumbler& t : tumblers_) t.q_before = rotation_of(t.body->getCenterOfMassTransform());
   // Exactly one internal step of h: the defaults would step at 60 Hz and interpolate.
   world_->stepSimulation(h, 1, h);
   if (tracking_impulse_)

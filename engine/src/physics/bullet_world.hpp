@@ -37,8 +37,9 @@ class BulletWorld {
   BulletWorld(const BulletWorld&) = delete;
   BulletWorld& operator=(const BulletWorld&) = delete;
 
-  // Reads a drone's pose and velocities.
-  void read_drone(int i, DroneState& s) const;
+  // Reads a drone's pose and velocities, and its orientation as the matrix Bullet integrates
+  // (the controller's input; cheaper than converting the quaternion back).
+  void read_drone(int i, DroneState& s, Eigen::Matrix3d& R_WB) const;
   void read_obstacle(int i, ObstacleState& s) const;
 
   // Adds a force [N] through the drone's centre of mass and a torque [N m] about it, both in
@@ -108,7 +109,8 @@ class BulletWorld {
     Quat q_before;   // orientation before the current step
   };
   std::vector<Tumbler> tumblers_;
-  // Per moving obstacle, its smallest half-extent [m], for choosing substeps.
+  // Per moving obstacle, 1 / (a quarter of its smallest half-extent)^2 [1/m^2], for choosing
+  // substeps.
   std::vector<std::pair<btRigidBody*, double>> moving_;
   std::vector<Vec3> drone_force_W_, drone_torque_W_;  // held over the substeps of a step
   int last_substeps_ = 1;

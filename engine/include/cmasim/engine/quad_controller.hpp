@@ -38,6 +38,8 @@ class RotorMixer {
   double max_rotor_thrust() const { return f_max_; }
 
  private:
+  template <int N>  // N > 0: exactly N rotors; 0: n rotors
+  void allocate_n(int n, double thrust, const Vec3& tau_B, std::array<double, kMaxRotors>& f) const;
   int n_;
   double f_max_;
   // Fixed sizes (unused rotor columns are zero) keep the per-step products allocation-free
@@ -73,6 +75,7 @@ class QuadController {
   Vec3 gravity_W_;
   RotorMixer mixer_;
   double tan_max_tilt_;
+  double g_;  // |gravity| [m/s^2]
   Vec3 v_error_integral_W_ = Vec3::Zero();
   double yaw_sp_ = 0.0;
   Vec3 heading_W_ = Vec3::UnitX();  // (cos yaw_sp, sin yaw_sp, 0)

@@ -1,0 +1,86 @@
+// Proximity (the summary's min_separation / min_clearance) against an all-pairs reference, on a
+// crowded scene of every obstacle shape with drones placed so that many pairs fall near the
+// search range's edge.
+#include "output/proximity.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "test_worlds.hpp"
+
+namespace cmasim {
+namespace {
+
+// A small deterministic generator (no global randomness in tests).
+struct Lcg {
+  std::uint64_t s;
+  double uniform(double lo, double hi) {
+    s = s * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * static_cast<double>(s >> 11) / 9007199254740992.0;
+  }
+};
+
+TEST(Proximity, MatchesAllPairsOnACrowdedScene) {
+  auto spec = test::load_test_world(R"(
+duration: 1
+arena: {size: [8, 6, 4]}
+obstacles:
+  - {random: {count: 40, shape: sphere, radius: [0.1, 0.5], speed: [0, 1]}}
+  - {random: {count: 30, shape: box, size: [0.2, 0.8], speed: [0, 1]}}
+  - {random: {count: 30, shape: cylinder, radius: [0.1, 0.4], height: [0.2, 1.0], speed: [0, 1]}}
+communities:
+  - {name: a, model: crazyflie2, count: 60, start: [0.5, 0.5, 0.5], spacing: 0.3,
+     goal: [4, 3, 3]}
+)");
+  ASSERT_NE(spec, nullptr);
+  const double range = 0.5;
+  Proximity proximity(*spec, range);
+
+  // Random poses: drones packed into one corner, even inside obstacles, obstacles turned at random.
+  Lcg rng{42};
+  SimState state;
+  state.drones.resize(spec->drones.size());
+  state.obstacles.resize(spec->obstacles.size());
+  for (int trial = 0; trial < 5; ++trial) {
+    for (DroneState& d : state.drones)
+      d.p_WB = Vec3(rng.uniform(0, 3), rng.uniform(0, 3), rng.uniform(0, 2));
+    for (std::size_t j = 0; j < state.obstacles.size(); ++j) {
+      state.obstacles[j].p_WO = spec->obstacles[j].p_WO;
+      state.obstacles[j].q_WO =
+          Quat(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))
+              .normalized();
+    }
+    std::vector<double> separation, clearance;
+    proximity.compute(state, separation, clearance);
+
+    int near_drones = 0, near_obstacles = 0;
+    for (std::size_t i = 0; i < state.drones.size(); ++i) {
+      const Vec3& p = state.drones[i].p_WB;
+      double sep = Proximity::kNone, clear = Proximity::kNone;
+      for (std::size_t j = 0; j < state.drones.size(); ++j) {
+        const double d = (state.drones[j].p_WB - p).norm();
+        if (j != i && d <= range) sep = std::min(sep, d);
+      }
+      const double r = spec->models[spec->drones[i].model].bounding_radius();
+      for (std::size_t j = 0; j < state.obstacles.size(); ++j) {
+        const double d =
+            obstacle_surface_distance(*spec, spec->obstacles[j], state.obstacles[j], p) - r;
+        if (d <= range) clear = std::min(clear, d);
+      }
+      near_drones += std::isfinite(sep);
+      near_obstacles += std::isfinite(clear);
+      // The same arithmetic on the same pairs: exactly equal, not merely close.
+      EXPECT_EQ(separation[i], sep) << "drone " << i << ", trial " << trial;
+      EXPECT_EQ(clearance[i], clear) << "drone " << i << ", trial " << trial;
+    }
+    // The scene is crowded enough that both searches find something for many drones.
+    EXPECT_GT(near_drones, 10);
+    EXPECT_GT(near_obstacles, 10);
+  }
+}
+
+}  // namespace
+}  // namespace cmasim
