@@ -3,17 +3,28 @@
 # benchmarks. Usage: tools/run-bench.sh BUILD_DIR
 set -euo pipefail
 build=${1:-build-release}
+# A shared 2-core machine adds noise of up to +-30 % to single runs; noise only ever slows a run,
+# so each program runs REPEAT times, alternating raw and cmasim, and the fastest run counts.
+repeat=${REPEAT:-5}
 echo "== swarm-arena-v1: 20x20x10 m, N crazyflie2 at z = 5 m, M spheres, 240 Hz, 10 s simulated"
+echo "   (best of $repeat alternating runs each; single-threaded simulation)"
 printf '%-12s %14s %10s %14s %10s %8s\n' "N x M" "raw steps/s" "raw RTF" "cmasim steps/s" "cmasim RTF" "ratio"
+# Each program prints "... : S steps/s, R x real time"; prints "S R" of the best of the runs.
+best() {
+  sort -n -k1,1 -r | head -1
+}
+parse() {
+  sed -E 's/.*: ([0-9.]+) steps\/s, ([0-9.]+)x real time/\1 \2/'
+}
 for size in "10 50" "100 200" "1000 1000"; do
   set -- $size
-  raw=$("$build/bench/swarm/swarm_raw_bullet" "$1" "$2")
-  full=$("$build/bench/swarm/swarm_cmasim" "$1" "$2")
-  # Each program prints "... : S steps/s, R x real time".
-  raw_sps=$(sed -E 's/.*: ([0-9.]+) steps\/s, ([0-9.]+)x real time/\1/' <<<"$raw")
-  raw_rtf=$(sed -E 's/.*: ([0-9.]+) steps\/s, ([0-9.]+)x real time/\2/' <<<"$raw")
-  full_sps=$(sed -E 's/.*: ([0-9.]+) steps\/s, ([0-9.]+)x real time/\1/' <<<"$full")
-  full_rtf=$(sed -E 's/.*: ([0-9.]+) steps\/s, ([0-9.]+)x real time/\2/' <<<"$full")
+  raw_runs="" full_runs=""
+  for ((k = 0; k < repeat; ++k)); do
+    raw_runs+="$("$build/bench/swarm/swarm_raw_bullet" "$1" "$2" | parse)"$'\n'
+    full_runs+="$("$build/bench/swarm/swarm_cmasim" "$1" "$2" | parse)"$'\n'
+  done
+  read -r raw_sps raw_rtf <<<"$(best <<<"$raw_runs")"
+  read -r full_sps full_rtf <<<"$(best <<<"$full_runs")"
   ratio=$(awk -v a="$full_sps" -v b="$raw_sps" 'BEGIN { printf "%.2f", a / b }')
   printf '%-12s %14s %10s %14s %10s %8s\n' "$1x$2" "$raw_sps" "$raw_rtf" "$full_sps" "$full_rtf" "$ratio"
 done
