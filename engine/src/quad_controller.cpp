@@ -119,17 +119,18 @@ void QuadController::update(const QuadMeasurement& m, const Vec3& v_setpoint_W, 
     v_error_integral_W_ = (v_error_integral_W_ + e_v_W * dt).cwiseMax(-i_max).cwiseMin(i_max);
     a_des_W += g.ki_velocity * v_error_integral_W_;
   }
-  const double a_xy = a_des_W.head<2>().norm();
-  if (a_xy > g.max_accel) a_des_W.head<2>() *= g.max_accel / a_xy;
+  // Limits compare squares: the square roots are only taken when a limit acts.
+  const double a_xy2 = a_des_W.head<2>().squaredNorm();
+  if (a_xy2 > g.max_accel * g.max_accel) a_des_W.head<2>() *= g.max_accel / std::sqrt(a_xy2);
   a_des_W.z() = std::clamp(a_des_W.z(), -0.8 * g_, g.max_accel);
 
   // Desired force: cancel gravity and the model's linear drag, then limit the tilt.
   const Vec3 drag_W = R_WB * model_.drag.cwiseProduct(R_WB.transpose() * m.v_WB_W);
   Vec3 f_des_W = mass * (a_des_W - gravity_W_) + drag_W;
   f_des_W.z() = std::max(f_des_W.z(), 0.05 * mass * g_);
-  const double f_xy = f_des_W.head<2>().norm();
+  const double f_xy2 = f_des_W.head<2>().squaredNorm();
   const double f_xy_max = f_des_W.z() * tan_max_tilt_;
-  if (f_xy > f_xy_max) f_des_W.head<2>() *= f_xy_max / f_xy;
+  if (f_xy2 > f_xy_max * f_xy_max) f_des_W.head<2>() *= f_xy_max / std::sqrt(f_xy2);
 
   // Collective thrust: the projection of the desired force on the current body z axis.
   const Vec3 z_B_W = R_WB.col(2);

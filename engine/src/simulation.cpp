@@ -329,7 +329,7 @@ StepStatus Simulation::step() {
   for (int i = 0; i < n_drones; ++i) {
     DroneState& d = state_.drones[i];
     const double tol = spec.communities[spec.drones[i].community].tolerance;
-    const bool inside = (d.p_WB - spec.drones[i].goal_W).norm() <= tol;
+    const bool inside = (d.p_WB - spec.drones[i].goal_W).squaredNorm() <= tol * tol;
     if (inside && !d.reached) {
       d.reached = true;
       d.time_to_goal = state_.t;
