@@ -237,10 +237,13 @@ Report run_campaign(const CampaignOptions& o) {
     const int ready = ::poll(fds.data(), fds.size(), 200);
     if (ready < 0 && errno != EINTR)
       throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
-    for (std::size_t k = 0; k < running.size();) {
+    // fds[j] belongs to the child that was running[j] when poll() was called; k follows the
+    // children as finished ones are erased. (Reading a child by a finished one's revents would
+    // block on a running child until it ended, and leave the other job slots idle.)
+    for (std::size_t j = 0, k = 0; j < fds.size(); ++j) {
       Child& c = running[k];
       bool done = false, timed_out = false;
-      if (ready > 0 && (fds[k].revents & (POLLIN | POLLHUP | POLLERR))) {
+      if (ready > 0 && (fds[j].revents & (POLLIN | POLLHUP | POLLERR))) {
         char buf[1 << 14];
         const ssize_t n = ::read(c.fd, buf, sizeof buf);
         if (n > 0) c.output.append(buf, static_cast<std::size_t>(n));
