@@ -133,8 +133,9 @@ planner: {type: cma, vmax: 1.5}
 }
 
 // The adversarial world: 50 spheres of 5 cm at 30 m/s in a 2 m box for 60 s. Every
-// sphere stays inside (no centre outside a wall for longer than an overlap may last) and
-// nothing diverges. Its energy is reported, not asserted here (see docs/stress.md).
+// sphere stays inside (no centre outside a wall for longer than an overlap may last), nothing
+// diverges, and the gas keeps its energy: measured 2e-13 (substeps and pairwise impacts; Bullet
+// alone lost 97 %), asserted to 1e-9.
 TEST(InvariantChecker, AdversarialBoxKeepsEverySphereInside) {
   Diagnostics diag;
   auto spec = load_world_file(
@@ -146,6 +147,9 @@ TEST(InvariantChecker, AdversarialBoxKeepsEverySphereInside) {
   EXPECT_EQ(count(r, Invariant::OutsideArena), 0);
   EXPECT_EQ(count(r, Invariant::NonFinite), 0);
   EXPECT_EQ(count(r, Invariant::Momentum), 0);
+  EXPECT_EQ(count(r, Invariant::Energy), 0);
+  EXPECT_LT(r.margins.max_energy_drift, 1e-9);
+  EXPECT_EQ(r.margins.max_outside, 0.0);
   EXPECT_GT(r.contacts[4], 1000);  // it really is a wall-bashing world
 }
 
