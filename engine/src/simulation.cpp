@@ -234,14 +234,21 @@ StepStatus Simulation::step() {
     }
   }
 
-  // 3. control and 4a. forces: controller -> motor lag -> rotor thrusts at the hubs.
+  // 3a. control: every drone's controller, in a loop of its own. Each update is a long chain of
+  // square roots and divisions; with nothing after it in the loop body, the next drone's update
+  // overlaps it in the CPU.
+  for (int i = 0; i < n_drones; ++i) {
+    DroneState& d = state_.drones[i];
+    const QuadMeasurement meas{d.p_WB, d.q_WB, d.v_WB_W, d.w_WB_B, I.R_WB[i]};
+    I.controllers[i].update(meas, d.v_setpoint_W, h, d.rotor_cmd_rpm);
+    d.disarmed = I.controllers[i].disarmed();
+  }
+
+  // 3b. motors and 4a. forces: motor lag -> rotor thrusts at the hubs.
   for (int i = 0; i < n_drones; ++i) {
     DroneState& d = state_.drones[i];
     const VehicleModel& m = spec.models[spec.drones[i].model];
     const Eigen::Matrix3d& R_WB = I.R_WB[i];
-    const QuadMeasurement meas{d.p_WB, d.q_WB, d.v_WB_W, d.w_WB_B, R_WB};
-    I.controllers[i].update(meas, d.v_setpoint_W, h, d.rotor_cmd_rpm);
-    d.disarmed = I.controllers[i].disarmed();
     const Vec3 z_B_W = R_WB.col(2);
     const double alpha = I.motor_alpha[spec.drones[i].model];
     // Each rotor's thrust acts at its hub: summed here into the equivalent force and torque
