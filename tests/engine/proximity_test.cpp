@@ -7,21 +7,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 
+#include "cmasim/engine/rng.hpp"
 #include "test_worlds.hpp"
 
 namespace cmasim {
 namespace {
-
-// A small deterministic generator (no global randomness in tests).
-struct Lcg {
-  std::uint64_t s;
-  double uniform(double lo, double hi) {
-    s = s * 6364136223846793005ull + 1442695040888963407ull;
-    return lo + (hi - lo) * static_cast<double>(s >> 11) / 9007199254740992.0;
-  }
-};
 
 TEST(Proximity, MatchesAllPairsOnACrowdedScene) {
   auto spec = test::load_test_world(R"(
@@ -40,7 +31,7 @@ communities:
   Proximity proximity(*spec, range);
 
   // Random poses: drones packed into one corner, even inside obstacles, obstacles turned at random.
-  Lcg rng{42};
+  Xoshiro256 rng(42, 0);  // the project's generator: no global randomness in tests
   SimState state;
   state.drones.resize(spec->drones.size());
   state.obstacles.resize(spec->obstacles.size());

@@ -2,7 +2,6 @@
 // Proximity: for every drone, the nearest other drone (centre to centre) and the nearest
 // obstacle surface, within a fixed search range, using the planner's uniform grid (a counting
 // sort, O(N) per sample instead of all pairs). Buffers are sized once.
-#include <cstdint>
 #include <limits>
 #include <vector>
 
