@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "cmasim/engine/run.hpp"
+#include "cmasim/render/flight_plot.hpp"
 #include "cmasim/render/frame_recorder.hpp"
 #include "cmasim/render/paths_plot.hpp"
 #include "cmasim/render/render_error.hpp"
@@ -79,7 +80,7 @@ void register_render_command(CLI::App& app, int& exit_code) {
       cmd->add_option("--duration", args->duration, "Simulated seconds (overrides the file)")
           ->check(CLI::PositiveNumber);
   auto* seed = cmd->add_option("--seed", args->seed, "Random seed (overrides the file)");
-  cmd->add_flag("--no-paths", args->no_paths, "Do not write paths.png");
+  cmd->add_flag("--no-paths", args->no_paths, "Do not write paths.png and flight.png");
   cmd->add_flag("--no-trails", args->no_trails, "Do not draw trails behind the drones");
   auto* at = cmd->add_option("--at", args->at,
                              "Render one still at this simulated time [s] to --out FILE.png "
@@ -120,13 +121,14 @@ void register_render_command(CLI::App& app, int& exit_code) {
       return;
     }
     render::PathRecorder paths;
+    FlightSeries flight;
     StopOnRecorderFailure watchdog(*frames);
 
     RunOptions options;
     options.out_dir = out;
     options.stop = &g_render_stop;
     options.progress = true;
-    options.observers = {frames.get(), &paths, &watchdog};
+    options.observers = {frames.get(), &paths, &flight, &watchdog};
     const render::FrameRecorder* fr = frames.get();
     options.summary_numbers.emplace_back("frames_rendered",
                                          [fr] { return static_cast<double>(fr->frame_count()); });
@@ -151,6 +153,8 @@ void register_render_command(CLI::App& app, int& exit_code) {
     if (!args->no_paths) {
       try {
         render::write_paths_plot((std::filesystem::path(out) / "paths.png").string(), *spec, paths);
+        render::write_flight_plot((std::filesystem::path(out) / "flight.png").string(), *spec,
+                                  flight);
       } catch (const render::RenderError& e) {
         std::cerr << "cmasim: error: " << e.what() << '\n';
         ok = false;
@@ -161,7 +165,8 @@ void register_render_command(CLI::App& app, int& exit_code) {
               << r.wall_time << " s\n";
     for (const std::string& o : frames->outputs()) std::cout << "  " << o << '\n';
     if (!args->no_paths)
-      std::cout << "  " << (std::filesystem::path(out) / "paths.png").string() << '\n';
+      std::cout << "  " << (std::filesystem::path(out) / "paths.png").string() << '\n'
+                << "  " << (std::filesystem::path(out) / "flight.png").string() << '\n';
     if (!ok) {
       exit_code = kExitFailure;
     } else if (g_render_interrupted.load() || r.outcome == RunOutcome::Interrupted) {

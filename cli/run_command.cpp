@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cmasim/engine/run.hpp"
+#include "cmasim/render/flight_plot.hpp"
 #include "cmasim/render/frame_recorder.hpp"
 #include "cmasim/render/paths_plot.hpp"
 #include "cmasim/render/render_error.hpp"
@@ -72,6 +73,8 @@ void register_run_command(CLI::App& app, int& exit_code) {
     std::unique_ptr<render::FrameRecorder> frame_recorder;
     render::PathRecorder paths;
     options.observers.push_back(&paths);
+    FlightSeries flight;
+    options.observers.push_back(&flight);
     try {
       if (args->frames || args->video) {
         render::FrameRecorderOptions fo;
@@ -98,6 +101,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
     try {
       r = run_world(*spec, options);
       render::write_paths_plot(out + "/paths.png", *spec, paths);
+      render::write_flight_plot(out + "/flight.png", *spec, flight);
     } catch (const std::exception& e) {
       std::cerr << "cmasim: error: " << e.what() << '\n';
       exit_code = kExitFailure;

@@ -20,6 +20,16 @@ nlohmann::json number_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
+nlohmann::json flight_json(const FlightQuality& f) {
+  return {{"accel_median", number_or_null(f.accel_median)},
+          {"accel_p95", number_or_null(f.accel_p95)},
+          {"jerk_median", number_or_null(f.jerk_median)},
+          {"jerk_p95", number_or_null(f.jerk_p95)},
+          {"turn_updates", f.turn_updates},
+          {"sharp_turn_fraction", number_or_null(f.sharp_turn_fraction)},
+          {"speed_efficiency", number_or_null(f.speed_efficiency)}};
+}
+
 std::string summary_json(const WorldSpec& spec, const RunResult& r, const RunOptions& options) {
   using nlohmann::json;
   json j;
@@ -54,7 +64,8 @@ std::string summary_json(const WorldSpec& spec, const RunResult& r, const RunOpt
                       {"min_separation", number_or_null(d.min_separation)},
                       {"min_clearance", number_or_null(d.min_clearance)},
                       {"collisions", d.collisions},
-                      {"disarmed", d.disarmed}});
+                      {"disarmed", d.disarmed},
+                      {"flight", flight_json(d.flight)}});
   }
   j["drones"] = drones;
   json communities = json::array();
@@ -73,7 +84,12 @@ std::string summary_json(const WorldSpec& spec, const RunResult& r, const RunOpt
          {"min_separation", number_or_null(cr.min_separation)},
          {"min_clearance", number_or_null(cr.min_clearance)},
          {"order_parameter", cr.order_parameter},
-         {"stall_events", cr.stall_events}});
+         {"stall_events", cr.stall_events},
+         {"flight", flight_json(cr.flight)},
+         {"order",
+          {{"phi_corr", number_or_null(cr.phi_corr)},
+           {"phi_vel", number_or_null(cr.phi_vel)},
+           {"phi_coll", number_or_null(cr.phi_coll)}}}});
   }
   j["communities"] = communities;
   for (const auto& [key, value] : options.summary_numbers) j[key] = value();

@@ -79,6 +79,7 @@ struct CommunityRuntime {
   double plan_rate_hz = 0.0;
   std::int64_t plans_done = 0;
   std::int64_t next_plan_tick = 0;
+  bool planned = false;  // planned this tick
 };
 
 class Simulation::Impl {
@@ -201,7 +202,9 @@ StepStatus Simulation::step() {
   // 2. plan: one snapshot for every community due this tick; compute all, then commit all.
   bool snapshot_ready = false;
   for (CommunityRuntime& c : I.communities) {
+    c.planned = false;
     if (state_.tick < c.next_plan_tick || c.members.empty()) continue;
+    c.planned = true;
     if (!snapshot_ready) {
       for (int i = 0; i < n_drones; ++i) {
         I.snapshot_agents[i].p_W = state_.drones[i].p_WB;
@@ -230,6 +233,7 @@ StepStatus Simulation::step() {
         DroneState& d = state_.drones[c.members[k]];
         d.v_setpoint_W = c.outputs[k].v_setpoint_W;
         d.status = c.outputs[k].status;
+        if (c.planned) ++d.plan_updates;
       }
     }
   }

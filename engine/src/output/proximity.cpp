@@ -71,7 +71,10 @@ Proximity::Proximity(const WorldSpec& spec, double range) : spec_(spec), range_(
 }
 
 void Proximity::compute(const SimState& state, std::vector<double>& separation,
-                        std::vector<double>& clearance) {
+                        std::vector<double>& clearance, std::span<int> community_collisions,
+                        std::span<const char> skip) {
+  for (int& c : community_collisions) c = 0;
+  const bool pairs = !community_collisions.empty();
   const int n = static_cast<int>(state.drones.size());
   const int m = static_cast<int>(state.obstacles.size());
   separation.assign(n, kNone);
@@ -88,6 +91,14 @@ void Proximity::compute(const SimState& state, std::vector<double>& separation,
       if (j == i) return;
       const double d2 = (drone_p_W_[j] - p).squaredNorm();
       if (d2 <= range_ * range_) separation[i] = std::min(separation[i], std::sqrt(d2));
+      if (pairs && j > i) {
+        const double touch = drone_radius_[i] + drone_radius_[j];
+        const int c = spec_.drones[i].community;
+        if (d2 < touch * touch && spec_.drones[j].community == c &&
+            (skip.empty() || (!skip[i] && !skip[j])) &&
+            static_cast<std::size_t>(c) < community_collisions.size())
+          ++community_collisions[c];
+      }
     });
     obstacle_grid_.for_each_in_box(p - obstacle_box, p + obstacle_box, [&](int j) {
       // Cheap reject: the obstacle's bounding sphere is out of range.

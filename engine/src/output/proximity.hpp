@@ -3,6 +3,7 @@
 // obstacle surface, within a fixed search range, using the planner's uniform grid (a counting
 // sort, O(N) per sample instead of all pairs). Buffers are sized once.
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "cmasim/engine/sim_state.hpp"
@@ -24,8 +25,12 @@ class Proximity {
   // separation[i]: distance from drone i's centre to the nearest other drone's centre [m];
   // clearance[i]: distance from drone i's bounding sphere to the nearest obstacle surface [m]
   // (negative when overlapping). kNone where nothing lies within `range`.
+  // If `community_collisions` is not empty (one entry per community), it receives the number of
+  // unordered pairs of drones of the same community, neither of them excluded by `skip` (one
+  // flag per drone, or empty), whose centres are closer than the sum of their bounding radii.
   void compute(const SimState& state, std::vector<double>& separation,
-               std::vector<double>& clearance);
+               std::vector<double>& clearance, std::span<int> community_collisions = {},
+               std::span<const char> skip = {});
   double range() const { return range_; }
 
  private:

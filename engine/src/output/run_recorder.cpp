@@ -24,12 +24,26 @@ double proximity_range(const WorldSpec& spec) {
 }  // namespace
 // Proximity metrics are sampled at most this often (contacts themselves are exact, per step).
 constexpr double kMaxMetricsRateHz = 30.0;
+// Velocity samples for |a| and |jerk| (at most the physics rate): the rate of the issue's
+// trajectory.csv analysis, fixed so that the figures do not depend on the record rate.
+constexpr double kFlightRateHz = 60.0;
 
 RunRecorder::RunRecorder(const WorldSpec& spec, const std::string& out_dir, bool hash)
     : spec_(spec),
       proximity_(spec, proximity_range(spec)),
-      metrics_rate_hz_(std::min(kMaxMetricsRateHz, spec.record.rate_hz)) {
+      metrics_rate_hz_(std::min(kMaxMetricsRateHz, spec.record.rate_hz)),
+      flight_rate_hz_(std::min(kFlightRateHz, spec.physics.rate_hz)) {
   const std::size_t n = spec.drones.size();
+  flight_.resize(n);
+  plan_updates_.assign(n, 0);
+  setpoint_.assign(n, Vec3::Zero());
+  vmax_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    vmax_[i] = spec.communities[spec.drones[i].community].planner.vmax;
+  flock_.resize(spec.communities.size());
+  flock_pairs_.assign(spec.communities.size(), 0);
+  landed_.assign(n, 0);
+  flock_v_.reserve(n);
   last_p_W_.resize(n);
   drones_.resize(n);
   separation_.resize(n);
@@ -48,8 +62,23 @@ RunRecorder::RunRecorder(const WorldSpec& spec, const std::string& out_dir, bool
 }
 
 void RunRecorder::on_start(const WorldSpec& /*spec*/, const SimState& state) {
-  for (std::size_t i = 0; i < state.drones.size(); ++i) last_p_W_[i] = state.drones[i].p_WB;
+  for (std::size_t i = 0; i < state.drones.size(); ++i) {
+    last_p_W_[i] = state.drones[i].p_WB;
+    plan_updates_[i] = state.drones[i].plan_updates;
+    setpoint_[i] = state.drones[i].v_setpoint_W;
+  }
+  sample_flight(state);
   record_rows(state);
+}
+
+void RunRecorder::sample_flight(const SimState& state) {
+  ++flight_done_;
+  next_flight_tick_ = static_cast<std::int64_t>(std::ceil(
+      static_cast<double>(flight_done_) * spec_.physics.rate_hz / flight_rate_hz_ - 1e-9));
+  for (std::size_t i = 0; i < state.drones.size(); ++i) {
+    if (landed_[i]) continue;
+    flight_[i].add_velocity(state.t, state.drones[i].v_WB_W);
+  }
 }
 
 void RunRecorder::on_step(const WorldSpec& /*spec*/, const SimState& state) {
@@ -60,7 +89,18 @@ void RunRecorder::on_step(const WorldSpec& /*spec*/, const SimState& state) {
     const planner::PlanStatus s = state.drones[i].status;
     if (s == planner::PlanStatus::Stalled && last_status_[i] != s) ++stall_events_[i];
     last_status_[i] = s;
+    // Setpoint turns, per planner update, while in flight.
+    const DroneState& d = state.drones[i];
+    if (d.plan_updates != plan_updates_[i]) {
+      if (!landed_[i]) flight_[i].add_setpoint_update(setpoint_[i], d.v_setpoint_W, vmax_[i]);
+      plan_updates_[i] = d.plan_updates;
+      setpoint_[i] = d.v_setpoint_W;
+    }
   }
+  if (state.tick >= next_flight_tick_) sample_flight(state);
+  // A drone leaves the flight when it first reaches its goal or crashes (after its last sample).
+  for (std::size_t i = 0; i < state.drones.size(); ++i)
+    if (state.drones[i].reached || state.drones[i].disarmed) landed_[i] = 1;
   // Contacts that started, every step.
   for (const ContactEvent& e : state.new_contacts) {
     ++collisions_[static_cast<int>(e.kind)];
@@ -104,7 +144,7 @@ void RunRecorder::record_rows(const SimState& state) {
 
 void RunRecorder::sample_metrics(const SimState& state) {
   if (state.drones.empty()) return;
-  proximity_.compute(state, separation_, clearance_);
+  proximity_.compute(state, separation_, clearance_, flock_pairs_, landed_);
   for (std::size_t i = 0; i < state.drones.size(); ++i) {
     drones_[i].min_separation = min_or_none(drones_[i].min_separation, separation_[i]);
     drones_[i].min_clearance = min_or_none(drones_[i].min_clearance, clearance_[i]);
@@ -121,9 +161,16 @@ void RunRecorder::sample_metrics(const SimState& state) {
       sum += state.drones[i].v_WB_W / speed;
       ++n;
     }
-    if (n < 2) continue;
-    order_sum_[c] += (sum.squaredNorm() - n) / (static_cast<double>(n) * (n - 1));
-    ++order_samples_[c];
+    if (n >= 2) {
+      order_sum_[c] += (sum.squaredNorm() - n) / (static_cast<double>(n) * (n - 1));
+      ++order_samples_[c];
+    }
+    // Vasarhelyi's order parameters over the members in flight.
+    flock_v_.clear();
+    for (std::size_t i = 0; i < state.drones.size(); ++i)
+      if (spec_.drones[i].community == static_cast<int>(c) && !landed_[i])
+        flock_v_.push_back(state.drones[i].v_WB_W);
+    flock_[c].add(flock_v_, spec_.communities[c].planner.vmax, flock_pairs_[c]);
   }
 }
 
@@ -142,11 +189,28 @@ void RunRecorder::fill(RunResult& result, const SimState& state) {
     result.drones[i].reached = state.drones[i].reached;
     result.drones[i].time_to_goal = state.drones[i].time_to_goal;
     result.drones[i].disarmed = state.drones[i].disarmed;
+    FlightQuality& f = result.drones[i].flight;
+    const flight::Quantiles qa = flight::quantiles(flight_[i].accel());
+    const flight::Quantiles qj = flight::quantiles(flight_[i].jerk());
+    f.accel_median = qa.median;
+    f.accel_p95 = qa.p95;
+    f.jerk_median = qj.median;
+    f.jerk_p95 = qj.p95;
+    f.turn_updates = flight_[i].turn_updates();
+    f.sharp_turn_fraction = flight_[i].sharp_turn_fraction();
+    const double straight = (spec_.drones[i].goal_W - spec_.drones[i].start_W).norm();
+    f.speed_efficiency =
+        result.drones[i].reached
+            ? flight::speed_efficiency(straight, vmax_[i], result.drones[i].time_to_goal)
+            : NAN;
   }
   result.communities.clear();
   for (std::size_t c = 0; c < spec_.communities.size(); ++c) {
     CommunityResult cr;
     cr.name = spec_.communities[c].name;
+    flight::QuantileHistogram accel, jerk;  // the members' samples pooled
+    long long turns = 0, sharp = 0;
+    double efficiency_sum = 0.0;
     int members = 0;
     bool all = true;
     double last = 0.0, ratio_sum = 0.0;
@@ -163,13 +227,29 @@ void RunRecorder::fill(RunResult& result, const SimState& state) {
       cr.min_separation = min_or_none(cr.min_separation, d.min_separation);
       cr.min_clearance = min_or_none(cr.min_clearance, d.min_clearance);
       cr.stall_events += stall_events_[i];
+      accel.merge(flight_[i].accel());
+      jerk.merge(flight_[i].jerk());
+      turns += flight_[i].turn_updates();
+      sharp += flight_[i].sharp_turns();
+      efficiency_sum += d.flight.speed_efficiency;
     }
+    const flight::Quantiles qa = flight::quantiles(accel), qj = flight::quantiles(jerk);
+    cr.flight.accel_median = qa.median;
+    cr.flight.accel_p95 = qa.p95;
+    cr.flight.jerk_median = qj.median;
+    cr.flight.jerk_p95 = qj.p95;
+    cr.flight.turn_updates = turns;
+    cr.flight.sharp_turn_fraction = turns > 0 ? static_cast<double>(sharp) / turns : NAN;
+    cr.phi_corr = flock_[c].phi_corr();
+    cr.phi_vel = flock_[c].phi_vel();
+    cr.phi_coll = flock_[c].phi_coll();
     cr.drone_drone_contacts = community_drone_drone_[c];
     if (members > 0) {
       cr.mean_path_length /= members;
       cr.path_ratio = ratio_sum / members;
     }
     cr.success = members > 0 && all;
+    cr.flight.speed_efficiency = cr.success ? efficiency_sum / members : NAN;
     cr.time_to_goal = cr.success ? last : -1.0;
     cr.order_parameter = order_samples_[c] > 0 ? order_sum_[c] / order_samples_[c] : 0.0;
     result.communities.push_back(cr);

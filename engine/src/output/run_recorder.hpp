@@ -7,6 +7,7 @@
 
 #include "cmasim/engine/observer.hpp"
 #include "cmasim/engine/run.hpp"
+#include "output/flight_metrics.hpp"
 #include "output/proximity.hpp"
 #include "output/trajectory_writer.hpp"
 
@@ -30,6 +31,7 @@ class RunRecorder final : public SimObserver {
  private:
   void record_rows(const SimState& state);
   void sample_metrics(const SimState& state);
+  void sample_flight(const SimState& state);
 
   const WorldSpec& spec_;
   std::unique_ptr<TrajectoryWriter> writer_;
@@ -49,6 +51,18 @@ class RunRecorder final : public SimObserver {
   std::vector<double> order_sum_;           // per community
   std::vector<int> order_samples_;
   int collisions_[kContactKinds] = {0, 0, 0, 0, 0};
+  // Flight quality (flight_metrics.hpp): velocity sampled at kFlightRateHz while in flight.
+  double flight_rate_hz_;
+  std::int64_t flight_done_ = 0;
+  std::int64_t next_flight_tick_ = 0;
+  std::vector<flight::DroneFlight> flight_;
+  std::vector<std::uint32_t> plan_updates_;  // per drone, at the last step
+  std::vector<Vec3> setpoint_;               // per drone, the setpoint before the last update
+  std::vector<double> vmax_;                 // per drone, its community planner's speed limit
+  std::vector<flight::FlockOrder> flock_;    // per community
+  std::vector<int> flock_pairs_;             // per community, colliding pairs this sample
+  std::vector<char> landed_;                 // per drone: reached or disarmed (out of flight)
+  std::vector<Vec3> flock_v_;                // scratch: velocities of one community in flight
 };
 
 }  // namespace cmasim

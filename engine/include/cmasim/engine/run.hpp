@@ -38,6 +38,17 @@ struct RunOptions {
 
 enum class RunOutcome { Completed, Interrupted, Diverged };
 
+// Flight quality of one drone or a community's members pooled (docs/output.md; NaN is null in
+// JSON): quantiles of |a| and |jerk| from the velocity sampled at 60 Hz while in flight (t = 0
+// until the drone first reaches its goal), within 2 % (a bounded log-binned histogram).
+struct FlightQuality {
+  double accel_median = NAN, accel_p95 = NAN;  // [m/s^2]
+  double jerk_median = NAN, jerk_p95 = NAN;    // [m/s^3]
+  long long turn_updates = 0;                  // planner updates with both setpoints >= 0.1 vmax
+  double sharp_turn_fraction = NAN;            // of those, the fraction turning by more than 45 deg
+  double speed_efficiency = NAN;               // straight start-goal distance / (vmax time to goal)
+};
+
 struct DroneResult {
   int id = 0;
   int community = 0;
@@ -50,6 +61,7 @@ struct DroneResult {
   double min_clearance = NAN;   // [m], bounding sphere to nearest obstacle surface (< 0: overlap)
   int collisions = 0;           // contacts started with obstacles, drones or the arena
   bool disarmed = false;        // crashed: the tumble supervisor stopped its motors
+  FlightQuality flight;
 };
 
 struct CommunityResult {
@@ -64,6 +76,12 @@ struct CommunityResult {
   double min_clearance = NAN;
   double order_parameter = 0.0;  // time average of the mean pairwise cosine of velocities
   int stall_events = 0;          // times a member's planner entered the Stalled status
+  // Members pooled; speed_efficiency is the members' mean, NaN unless every member reached.
+  FlightQuality flight;
+  // Vasarhelyi et al. 2018 order parameters over the members in flight (docs/output.md).
+  double phi_corr = NAN;  // velocity correlation, mean pairwise cosine [-]
+  double phi_vel = NAN;   // mean speed / vmax [-]
+  double phi_coll = NAN;  // fraction of member pairs closer than their collision distance [-]
 };
 
 struct RunResult {

@@ -43,9 +43,10 @@ struct DroneState {
   std::array<double, kMaxRotors> rotor_rpm{};      // actual rotor speeds [rpm]
   std::array<double, kMaxRotors> rotor_cmd_rpm{};  // commanded rotor speeds [rpm]
   planner::PlanStatus status = planner::PlanStatus::Moving;
-  bool disarmed = false;       // the tumble supervisor stopped its motors (it crashed)
-  bool reached = false;        // has been inside the goal tolerance at least once
-  double time_to_goal = -1.0;  // first time inside the tolerance [s], -1 if never
+  std::uint32_t plan_updates = 0;  // planner outputs committed so far (v_setpoint_W's updates)
+  bool disarmed = false;           // the tumble supervisor stopped its motors (it crashed)
+  bool reached = false;            // has been inside the goal tolerance at least once
+  double time_to_goal = -1.0;      // first time inside the tolerance [s], -1 if never
 };
 
 struct ObstacleState {

@@ -1,0 +1,52 @@
+#pragma once
+// FlightSeries: the time series behind flight.png, gathered by observing a run: per drone, its
+// speed, the magnitude of its acceleration and the distance from its bounding sphere to the
+// nearest obstacle surface, every `interval_s` of simulated time. Memory is bounded like the
+// paths plot's: when a drone's buffer is full, every other point is dropped and the interval
+// doubles. Only the data; render/ draws it (render/flight_plot.hpp).
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "cmasim/engine/observer.hpp"
+
+namespace cmasim {
+
+class Proximity;
+
+class FlightSeries : public SimObserver {
+ public:
+  struct Point {
+    float t;          // [s]
+    float speed;      // |v| [m/s]
+    float accel;      // |a| [m/s^2], the velocity's difference over the last interval (0 first)
+    float clearance;  // [m], bounding sphere to nearest obstacle surface (< 0: overlap);
+                      // +inf if none within clearance_range
+  };
+
+  explicit FlightSeries(double interval_s = 0.05, int max_points_per_drone = 4096,
+                        double clearance_range = 5.0);
+  ~FlightSeries() override;
+
+  void on_start(const WorldSpec& spec, const SimState& state) override;
+  void on_step(const WorldSpec& spec, const SimState& state) override;
+
+  int drones() const { return static_cast<int>(series_.size()); }
+  const std::vector<Point>& series(int d) const { return series_[static_cast<std::size_t>(d)]; }
+  double interval_s() const { return interval_s_; }
+  double clearance_range() const { return range_; }
+
+ private:
+  void sample(const SimState& state);
+  double interval_s_;
+  int max_points_;
+  double range_;
+  double next_t_ = 0.0;
+  std::unique_ptr<Proximity> proximity_;
+  std::vector<double> separation_, clearance_;
+  std::vector<Vec3> last_v_;
+  double last_t_ = 0.0;
+  std::vector<std::vector<Point>> series_;
+};
+
+}  // namespace cmasim

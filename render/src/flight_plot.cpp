@@ -1,0 +1,140 @@
+// flight.png: speed, |a| and obstacle clearance over time, drawn with the 2D chart code.
+#include "cmasim/render/flight_plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "cmasim/render/chart.hpp"
+#include "cmasim/render/png_io.hpp"
+#include "cmasim/render/renderer.hpp"
+#include "raster.hpp"
+
+namespace cmasim::render {
+namespace {
+
+Rgba to_color(const Eigen::Vector3f& c) {
+  auto b = [](float v) {
+    return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+  };
+  return {b(c.x()), b(c.y()), b(c.z()), 255};
+}
+
+enum class Field { Speed, Accel, Clearance };
+
+float value(const FlightSeries::Point& p, Field f) {
+  switch (f) {
+    case Field::Speed:
+      return p.speed;
+    case Field::Accel:
+      return p.accel;
+    case Field::Clearance:
+      return p.clearance;
+  }
+  return 0.0f;
+}
+
+// The 99th percentile of |a| over all points: spikes (contacts, take-off) would otherwise
+// flatten every line; they are clipped at the top of the chart.
+double accel_top(const FlightSeries& s) {
+  std::vector<float> all;
+  for (int d = 0; d < s.drones(); ++d)
+    for (const FlightSeries::Point& p : s.series(d))
+      if (std::isfinite(p.accel)) all.push_back(p.accel);
+  if (all.empty()) return 1.0;
+  const std::size_t k = std::min(all.size() - 1, static_cast<std::size_t>(0.99 * all.size()));
+  std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(k), all.end());
+  return std::max(0.1, 1.2 * static_cast<double>(all[k]));
+}
+
+}  // namespace
+
+RgbaImage draw_flight_plot(const WorldSpec& spec, const FlightSeries& series, int width,
+                           int height) {
+  width = std::clamp(width, 200, 8192);
+  height = std::clamp(height, 240, 8192);
+  RgbaImage img;
+  img.resize(width, height);
+  raster::fill(img, {255, 255, 255, 255});
+  const int text = std::max(1, std::min(width, height) / 500);
+  const int nd = std::min(series.drones(), static_cast<int>(spec.drones.size()));
+
+  double t_end = 1.0, vmax = 0.0, c_lo = 0.0;
+  for (int d = 0; d < nd; ++d) {
+    if (!series.series(d).empty()) t_end = std::max(t_end, double(series.series(d).back().t));
+    for (const FlightSeries::Point& p : series.series(d))
+      if (std::isfinite(p.clearance)) c_lo = std::min(c_lo, double(p.clearance));
+  }
+  for (const CommunitySpec& c : spec.communities) vmax = std::max(vmax, c.planner.vmax);
+  double v_hi = std::max(vmax, 0.1);
+  for (int d = 0; d < nd; ++d)
+    for (const FlightSeries::Point& p : series.series(d)) v_hi = std::max(v_hi, double(p.speed));
+
+  struct Panel {
+    Field field;
+    const char* label;
+    double lo, hi;
+  };
+  const Panel panels[3] = {
+      {Field::Speed, "speed [m/s]", 0.0, 1.1 * v_hi},
+      {Field::Accel, "|a| [m/s^2]", 0.0, accel_top(series)},
+      {Field::Clearance, "obstacle clearance [m]", c_lo, series.clearance_range()},
+  };
+  const int panel_h = height / 3;
+  const Rgba grey{110, 110, 110, 255};
+  for (int k = 0; k < 3; ++k) {
+    const Panel& pn = panels[k];
+    ChartSpec cs;
+    if (k == 0) cs.title = "flight: " + spec.name;
+    cs.x_label = k == 2 ? "t [s]" : "";
+    cs.y_label = pn.label;
+    cs.x_lo = 0.0;
+    cs.x_hi = t_end;
+    cs.y_lo = pn.lo;
+    cs.y_hi = pn.hi;
+    cs.text_scale = text;
+    cs.title_scale = 2 * text;
+    Chart chart(img, {0, k * panel_h, width, panel_h}, cs);
+    std::vector<Eigen::Vector2d> line;
+    for (int d = 0; d < nd; ++d) {
+      const Rgba color =
+          to_color(community_color(spec.drones[static_cast<std::size_t>(d)].community));
+      line.clear();
+      auto flush = [&] {
+        if (line.size() >= 2) chart.polyline(line, {color, 1});
+        line.clear();
+      };
+      for (const FlightSeries::Point& p : series.series(d)) {
+        float v = value(p, pn.field);
+        // Beyond the clearance range nothing is near: the line runs along the top.
+        if (pn.field == Field::Clearance && !std::isfinite(v)) v = static_cast<float>(pn.hi);
+        if (!std::isfinite(v)) {
+          flush();
+          continue;
+        }
+        line.emplace_back(p.t, v);
+      }
+      flush();
+    }
+    if (pn.field == Field::Speed && vmax > 0.0)
+      chart.polyline({{0.0, vmax}, {t_end, vmax}}, {grey, 1, 6.0});
+    if (pn.field == Field::Clearance) chart.polyline({{0.0, 0.0}, {t_end, 0.0}}, {grey, 1, 6.0});
+    chart.frame();
+    if (k == 0) {
+      std::vector<LegendEntry> legend;
+      for (std::size_t c = 0; c < spec.communities.size() && c < 12; ++c)
+        legend.push_back(
+            {spec.communities[c].name, {to_color(community_color(static_cast<int>(c))), 2}});
+      legend.push_back({"vmax", {grey, 1, 6.0}});
+      chart.legend(legend);
+    }
+  }
+  return img;
+}
+
+void write_flight_plot(const std::string& path, const WorldSpec& spec, const FlightSeries& series,
+                       int width, int height) {
+  write_png(path, draw_flight_plot(spec, series, width, height), 6);
+}
+
+}  // namespace cmasim::render
