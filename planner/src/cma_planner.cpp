@@ -140,9 +140,14 @@ Vec3 CmaPlanner::separation_sum(int agent, const Vec3& x, const Vec3& right, con
                                : 0.0;
     if (eval && dist > 0.0 && gap < 0.5 * allowance + config_.guard_lag * closing)
       eval->add_guard(-d / dist, Vec3::Zero());
+    if (config_.soft_flock) {
+      // Unit push weighted from 0 at the allowance boundary to 1 at contact.
+      if (!(dist > 0.0)) return;
+      d *= std::clamp((allowance - gap) / allowance, 0.0, 1.0) / dist;
+    }
     if (config_.tie_break && dist > 0.0) {
-      const double c = -d.dot(ahead) / dist;  // > 0: the neighbour is ahead
-      if (c > 0.0) d += (0.5 * c * dist) * right;
+      const double c = -d.dot(ahead) / d.norm();  // > 0: the neighbour is ahead
+      if (c > 0.0) d += (0.5 * c * d.norm()) * right;
     }
     sum += d;
   });
@@ -217,11 +222,23 @@ CmaPlanner::Terms CmaPlanner::compute_terms(int agent, const Vec3& x, const Vec3
   const CmaWeights& w = config_.weights;
   t.goal = unit_or_zero(goal - x);
   const Vec3 right = config_.tie_break ? right_of(t.goal) : Vec3::Zero();
+  const bool soft = config_.soft_flock;
   t.separation = w.separation > 0.0 && config_.allowance > 0.0
-                     ? unit_or_zero(separation_sum(agent, x, right, t.goal, eval))
+                     ? (soft ? limit(separation_sum(agent, x, right, t.goal, eval), 1.0)
+                             : unit_or_zero(separation_sum(agent, x, right, t.goal, eval)))
                      : Vec3::Zero();
   const int others = community_size_ - 1;
-  if (others > 0) {
+  if (others > 0 && soft) {
+    // Magnitudes grow continuously from zero: velocity matching with the velocity difference in
+    // units of vmax; centering with the distance beyond one allowance from the others' centre,
+    // reaching 1 at two allowances.
+    t.alignment = limit(((sum_v_ - v_[agent]) / others - v_own) / config_.vmax, 1.0);
+    const Vec3 to_centre = (sum_p_ - p_[agent]) / others - x;
+    const double e = to_centre.norm();
+    const double reach = std::max(config_.allowance, 1e-3);
+    t.cohesion =
+        e > reach ? Vec3(to_centre * (std::min(1.0, (e - reach) / reach) / e)) : Vec3::Zero();
+  } else if (others > 0) {
     t.alignment = unit_or_zero((sum_v_ - v_[agent]) / others - v_own);
     t.cohesion = unit_or_zero((sum_p_ - p_[agent]) / others - x);
   } else {
@@ -440,8 +457,13 @@ void CmaPlanner::plan(const Snapshot& snapshot, const CommunityTask& task, doubl
     if (!m.escaping) {
       Eval eval;
       if (k >= 2) {
+        const bool feedforward = config_.bezier_tracking == BezierTracking::Feedforward;
         if (!m.curve_valid || m.curve_step >= k) {
-          const bool chain = m.curve_valid && (x - m.ctrl[k]).norm() <= vmax * dt_;
+          // Chord: the vehicle must be within one step of the curve's end to chain. Feed-forward
+          // flies the curve's own velocity, so the curve chains while the vehicle is within an
+          // allowance of it (the correction pulls it back); farther, it restarts at the vehicle.
+          const double drift = feedforward ? std::max(config_.allowance, vmax * dt_) : vmax * dt_;
+          const bool chain = m.curve_valid && (x - m.ctrl[k]).norm() <= drift;
           m.ctrl[0] = chain ? m.ctrl[k] : x;
           Vec3 xp = m.ctrl[0], vp = m.v_prev;
           for (int s = 1; s <= k; ++s) {
@@ -452,10 +474,19 @@ void CmaPlanner::plan(const Snapshot& snapshot, const CommunityTask& task, doubl
           m.curve_step = 0;
           m.curve_valid = true;
         }
+        Vec3 here = Vec3::Zero();  // the curve point the vehicle should be at now
+        for (int s = 0; s <= k; ++s) here += bern_[m.curve_step][s] * m.ctrl[s];
         ++m.curve_step;
         Vec3 target = Vec3::Zero();
         for (int s = 0; s <= k; ++s) target += bern_[m.curve_step][s] * m.ctrl[s];
-        v = limit((target - x) / dt_, vmax);
+        if (feedforward) {
+          // The curve's velocity over this tick, plus a correction toward the curve whose gain
+          // sits well below the velocity loop's bandwidth, bounded to 0.3 vmax.
+          const Vec3 correction = limit(config_.track_gain * (here - x), 0.3 * vmax);
+          v = limit((target - here) / dt_ + correction, vmax);
+        } else {
+          v = limit((target - x) / dt_, vmax);
+        }
         if (config_.braking || config_.surface_guard) {
           const Vec3 g = unit_or_zero(goal - x);
           obstacle_sum(a, x, goal, Vec3::Zero(), g, &eval);
@@ -469,6 +500,11 @@ void CmaPlanner::plan(const Snapshot& snapshot, const CommunityTask& task, doubl
       if (config_.surface_guard) v = guard(v, eval);
       if (config_.arrival && !eval.in_field)
         v = limit(v, vmax * std::min(1.0, d_goal / config_.braking_distance));
+      if (config_.max_accel > 0.0) {
+        // Slew limit: what the vehicle can follow. The guard still has the last word.
+        v = m.v_prev + limit(v - m.v_prev, config_.max_accel * dt_);
+        if (config_.surface_guard) v = guard(v, eval);
+      }
       if (config_.braking) {
         bool braked = false;
         v = apply_braking(a, x, v, eval, &braked);

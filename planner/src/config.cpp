@@ -10,6 +10,7 @@ namespace {
 constexpr std::array<std::string_view, 4> kTypeNames = {"straight", "cma", "cma-paper",
                                                         "astar-intervals"};
 constexpr std::array<std::string_view, 2> kMotionModes = {"paper", "closing"};
+constexpr std::array<std::string_view, 2> kBezierTracking = {"chord", "feedforward"};
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 #define CMASIM_NUM(KEY, FIELD, UNIT, LO, HI, EXCL, DOC)           \
@@ -25,7 +26,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
         [](PlannerConfig& c, double v) { c.FIELD = v != 0.0; }                \
   }
 
-const std::array<ParamDesc, 30> kParams = {
+const std::array<ParamDesc, 34> kParams = {
     CMASIM_NUM("rate", rate, "Hz", 0.0, 10000.0, true,
                "planner ticks per second of simulated time"),
     CMASIM_NUM("vmax", vmax, "m/s", 0.0, 100.0, true, "speed limit of every velocity setpoint"),
@@ -67,6 +68,26 @@ const std::array<ParamDesc, 30> kParams = {
               {},
               [](const PlannerConfig& c) -> double { return c.bezier_order; },
               [](PlannerConfig& c, double v) { c.bezier_order = static_cast<int>(v); }},
+    ParamDesc{
+        "bezier_tracking", ParamKind::Choice, "-",
+        "cma: how the vehicle flies its Bezier curve: `chord` aims from the measured "
+        "position at the next curve point (the paper); `feedforward` flies the curve's own "
+        "velocity plus a bounded correction of gain track_gain toward it",
+        0, 1, false, kBezierTracking,
+        [](const PlannerConfig& c) -> double { return static_cast<double>(c.bezier_tracking); },
+        [](PlannerConfig& c, double v) {
+          c.bezier_tracking = static_cast<BezierTracking>(int(v));
+        }},
+    CMASIM_NUM("track_gain", track_gain, "1/s", 0.0, kInf, false,
+               "cma (bezier_tracking: feedforward): gain of the position correction toward the "
+               "curve, at most 0.3 vmax; 0 switches the correction off"),
+    CMASIM_NUM("max_accel", max_accel, "m/s^2", 0.0, kInf, false,
+               "cma: the setpoint changes by at most this times the planner period per update "
+               "(braking and the surface guard may exceed it); 0 switches the limit off"),
+    CMASIM_BOOL("soft_flock", soft_flock,
+                "cma: separation, velocity matching and centering grow continuously from zero "
+                "(at the allowance boundary, at equal velocity, within the allowance of the "
+                "centre) instead of switching between zero and a unit vector"),
     CMASIM_BOOL("real_bodies", real_bodies,
                 "cma: grow obstacle regions by the vehicle radius; separate at physical size"),
     CMASIM_BOOL("arrival", arrival, "cma: slow down and stop at the goal instead of orbiting it"),
@@ -138,6 +159,9 @@ PlannerConfig default_planner_config(PlannerType type) {
     c.goal_clearance = false;
     c.evasion = false;
     c.guard_lag = 0.0;
+    c.bezier_tracking = BezierTracking::Chord;
+    c.max_accel = 0.0;
+    c.soft_flock = false;
   }
   return c;
 }

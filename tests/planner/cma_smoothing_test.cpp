@@ -199,6 +199,7 @@ TEST(Cma, AFastCrosserOnACollisionCourseIsAvoided) {
   plain.interpolation = 0;
   plain.braking = false;
   plain.surface_guard = false;
+  plain.max_accel = 0;  // one tick from rest: the slew limit would hide the rule's direction
   CmaPlanner p0(plain, 1);
   // The rule alone bends away but still passes 0.41 m from the centre.
   EXPECT_LT(miss_distance(k.agents[0].p_W, k.run(p0)[0].v_setpoint_W, c, v_o, 2.0), 0.81);
@@ -227,14 +228,17 @@ TEST(CmaEvasion, ACollisionCourseOutsideTheFieldIsBrakedFor) {
   k.goals = {Vec3(10, 0, 0)};
   k.obstacles = {sphere_at({0.8, 1.6, 0}, 0.3, {0, -2, 0})};
   const Vec3 c = k.obstacles[0].p_W, v_o = k.obstacles[0].v_W;
-  PlannerConfig off = default_planner_config(PlannerType::Cma);
+  // One tick: without the slew limit, which would keep the setpoint near its start (zero).
+  PlannerConfig on = default_planner_config(PlannerType::Cma);
+  on.max_accel = 0;
+  PlannerConfig off = on;
   off.evasion = false;
   CmaPlanner p0(off, 1);
   const auto out0 = k.run(p0);
   EXPECT_EQ(out0[0].status, PlanStatus::Moving);
   EXPECT_LT(miss_distance(k.agents[0].p_W, out0[0].v_setpoint_W, c, v_o, 2.0), 0.61);
 
-  CmaPlanner p1(default_planner_config(PlannerType::Cma), 1);
+  CmaPlanner p1(on, 1);
   const auto out1 = k.run(p1);
   EXPECT_EQ(out1[0].status, PlanStatus::Braking);
   EXPECT_GE(miss_distance(k.agents[0].p_W, out1[0].v_setpoint_W, c, v_o, 2.0), 0.61);
@@ -283,12 +287,66 @@ TEST(CmaGuard, TheVehicleGuardBandGrowsWithTheClosingSpeed) {
   PlannerConfig c = default_planner_config(PlannerType::Cma);
   c.bezier_order = 0;
   c.interpolation = 0;
+  c.max_accel = 0;  // one tick from rest
   c.guard_lag = 0.0;
   CmaPlanner p0(c, 1);
   EXPECT_GT(k.run(p0)[0].v_setpoint_W.x(), 0.1);
   c.guard_lag = 0.3;
   CmaPlanner p1(c, 1);
   EXPECT_LE(k.run(p1)[0].v_setpoint_W.x(), 1e-12);
+}
+
+}  // namespace
+}  // namespace cmasim::planner
+
+namespace cmasim::planner {
+namespace {
+
+// Smooth flight (issue 11): the setpoint of `cma` changes by at most max_accel x dt per update
+// when nothing brakes, and reaches vmax from rest in vmax / max_accel.
+TEST(CmaSmooth, SetpointSlewIsLimited) {
+  Tick k;
+  k.agents = {agent_at({0, 0, 0}, Vec3::Zero(), 0, 0.06)};
+  k.members = {0};
+  k.goals = {Vec3(20, 5, 0)};
+  const PlannerConfig c = default_planner_config(PlannerType::Cma);
+  ASSERT_GT(c.max_accel, 0.0);
+  CmaPlanner p(c, 1);
+  const double dt = 1.0 / 48;
+  Vec3 v_prev = Vec3::Zero();
+  for (int n = 0; n < 48 * 2; ++n) {
+    const auto out = k.run(p, dt);
+    ASSERT_NE(out[0].status, PlanStatus::Braking);
+    EXPECT_LE((out[0].v_setpoint_W - v_prev).norm(), c.max_accel * dt * (1 + 1e-12)) << n;
+    v_prev = out[0].v_setpoint_W;
+    k.agents[0].p_W += v_prev * dt;
+    k.agents[0].v_W = v_prev;
+    k.t += dt;
+  }
+  EXPECT_NEAR(v_prev.norm(), c.vmax, 1e-6);  // 0.25 s at 4 m/s^2 to reach 1 m/s
+}
+
+// soft_flock: separation grows from zero at the allowance boundary (gap = allowance) instead of
+// jumping to a unit vector; the published rule jumps.
+TEST(CmaSmooth, SoftSeparationGrowsFromZeroAtTheAllowance) {
+  auto separation = [](bool soft, double gap) {
+    Tick k;
+    const double r = 0.06;
+    k.agents = {agent_at({0, 0, 0}, Vec3::Zero(), 0, r),
+                agent_at({gap + 2 * r, 0, 0}, Vec3::Zero(), 0, r)};
+    k.members = {0, 1};
+    k.goals = {Vec3(0, 10, 0), Vec3(0.2, 10, 0)};
+    PlannerConfig c = default_planner_config(PlannerType::Cma);
+    c.soft_flock = soft;
+    c.tie_break = false;
+    CmaPlanner p(c, 2);
+    k.run(p);
+    return p.terms(0, k.agents[0].p_W, k.agents[0].v_W).separation;
+  };
+  EXPECT_NEAR(separation(true, 0.499).norm(), 0.002, 1e-9);  // (0.5 - 0.499) / 0.5
+  EXPECT_NEAR(separation(true, 0.25).norm(), 0.5, 1e-9);
+  EXPECT_NEAR(separation(true, 0.25).x(), -0.5, 1e-9);  // away from the neighbour
+  EXPECT_NEAR(separation(false, 0.499).norm(), 1.0, 1e-12);
 }
 
 }  // namespace

@@ -13,6 +13,10 @@ namespace cmasim::planner {
 
 enum class PlannerType : std::uint8_t { Straight, Cma, CmaPaper, AStarIntervals };
 enum class MotionMode : std::uint8_t { Paper, Closing };
+// How a vehicle flies its Bezier curve: `chord` (the paper: toward the next curve point from
+// where the vehicle is, a position loop of gain 1/dt) or `feedforward` (the curve's own velocity
+// plus a bounded, low-gain correction toward it).
+enum class BezierTracking : std::uint8_t { Chord, Feedforward };
 
 struct CmaWeights {
   double separation = 1.0;  // c1
@@ -38,6 +42,10 @@ struct PlannerConfig {
   MotionMode motion_mode = MotionMode::Closing;
   double interpolation = 0.5;  // r of v*_{n+1} = (1-r) v_{n+1} + r v_n; 0 switches it off [-]
   int bezier_order = 3;        // k predicted steps per Bezier curve; 0 or 1 switches it off
+  BezierTracking bezier_tracking = BezierTracking::Feedforward;
+  double track_gain = 1.0;     // feedforward: gain of the correction toward the curve [1/s]
+  double max_accel = 4.0;      // setpoint slew limit [m/s^2]; 0 switches it off
+  bool soft_flock = true;      // separation, alignment, cohesion grow continuously from zero
   bool real_bodies = true;     // grow regions by the vehicle radius, separate at physical size
   bool arrival = true;         // slow down and stop at the goal
   bool braking = true;         // may slow or wait when obstacle avoidance dominates
