@@ -13,7 +13,7 @@ export GALLIUM_DRIVER := llvmpipe
 
 CMAKE_CONFIGURE = cmake -S . -G Ninja -DCMASIM_WERROR=ON
 
-.PHONY: all deps build run test bench asan-test fuzz format clean
+.PHONY: all deps build run test campaign bench asan-test fuzz format clean
 
 all: build
 
@@ -30,7 +30,12 @@ run: build
 	$(BUILD)/cli/cmasim run --force $(ARGS)
 
 test: build
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE campaign
+
+# The long flight-robustness campaign (200 full-physics runs on untuned fields, label
+# `campaign`): its own step of .ci/run, not part of `make test`.
+campaign: build
+	cd $(BUILD) && ctest --output-on-failure -L campaign
 
 bench: deps
 	$(CMAKE_CONFIGURE) -B build-release -DCMAKE_BUILD_TYPE=Release -DCMASIM_BUILD_TESTS=OFF

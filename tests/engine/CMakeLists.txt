@@ -8,3 +8,14 @@ target_include_directories(engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src
 # Replaces the global operator new to count allocations: its own executable.
 cmasim_add_test(engine_alloc_tests SOURCES alloc_test.cpp test_worlds.cpp ${CMASIM_ALLOCATION_HOOK}
                 LIBS cmasim_engine)
+# Smooth-flight targets in full physics (issue 11): shipped worlds, seeds 1-20.
+cmasim_add_test(engine_flight_tests SOURCES flight_test.cpp flight_runs.cpp LIBS cmasim_engine)
+# The long robustness campaign (200 runs): label `campaign`, excluded from `make test` and run
+# as its own step of .ci/run (`make campaign`).
+add_executable(engine_flight_campaign_tests flight_campaign_test.cpp flight_runs.cpp)
+target_link_libraries(engine_flight_campaign_tests PRIVATE cmasim_engine GTest::gtest_main)
+target_compile_definitions(engine_flight_campaign_tests PRIVATE
+                           CMASIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cmasim_defaults(engine_flight_campaign_tests)
+gtest_discover_tests(engine_flight_campaign_tests DISCOVERY_MODE PRE_TEST
+                     PROPERTIES TIMEOUT 1800 LABELS campaign)

@@ -1,0 +1,108 @@
+// Smooth flight (issue 11): the targets, in full physics with the shipped models, as
+// `cmasim run` flies them. Figures are the ones summary.json reports (flight_metrics.hpp):
+// quantiles within 2 %, which the thresholds below absorb.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "flight_runs.hpp"
+
+namespace cmasim::test {
+namespace {
+
+using planner::PlannerType;
+
+// One drone, empty 30 x 12 x 6 m room (the issue's case).
+constexpr const char* kEmptyRoom = R"(
+name: empty
+duration: 60
+arena: {size: [30, 12, 6]}
+communities:
+  - {name: solo, model: crazyflie2, count: 1, start: [2, 2, 2], goal: [27, 9, 4], tolerance: 0.25}
+planner: {type: cma, rate: 48, vmax: 1.0}
+record: {rate: 60}
+)";
+
+TEST(Flight, OneDroneInAnEmptyRoomFliesLikeTheStraightPlanner) {
+  const FlightRun cma = run_flight(kEmptyRoom);
+  const FlightRun straight = run_flight(kEmptyRoom, {.planner = PlannerType::Straight});
+  ASSERT_TRUE(cma.all_reached) << cma.describe();
+  ASSERT_TRUE(straight.all_reached) << straight.describe();
+  const FlightQuality& f = cma.result.drones[0].flight;
+  // Take-off and arrival are a few percent of the samples: the median is the cruise's.
+  EXPECT_LE(f.accel_median, 0.1) << cma.describe();
+  EXPECT_LE(cma.time_to_goal, 1.05 * straight.time_to_goal)
+      << cma.time_to_goal << " vs " << straight.time_to_goal;
+  EXPECT_EQ(f.sharp_turn_fraction, 0.0);
+  EXPECT_GT(f.speed_efficiency, 0.9);
+}
+
+TEST(Flight, DefaultWorldIsSmoothFastAndClean) {
+  const FlightRun cma = run_flight("worlds/default.yaml");
+  const FlightRun straight = run_flight("worlds/default.yaml", {.planner = PlannerType::Straight});
+  ASSERT_TRUE(cma.all_reached) << cma.describe();
+  ASSERT_TRUE(straight.all_reached) << straight.describe();
+  const CommunityResult& c = cma.result.communities[0];
+  EXPECT_LE(c.flight.accel_median, 0.3) << cma.describe();
+  EXPECT_LE(c.flight.sharp_turn_fraction, 0.005) << cma.describe();
+  EXPECT_LE(cma.time_to_goal, 1.2 * straight.time_to_goal)
+      << cma.time_to_goal << " vs " << straight.time_to_goal;
+  EXPECT_EQ(cma.drone_obstacle, 0);
+  EXPECT_EQ(cma.drone_drone, 0);
+}
+
+TEST(Flight, DynamicFieldShippedSeedsStayCleanAndSmooth) {
+  int clean = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const FlightRun r = run_flight("worlds/dynamic_field.yaml", {.seed = seed});
+    clean += r.clean();
+    EXPECT_TRUE(r.clean()) << "seed " << seed << ": " << r.describe();
+    EXPECT_LE(r.result.communities[0].flight.accel_median, 0.5)
+        << "seed " << seed << ": " << r.describe();
+  }
+  EXPECT_EQ(clean, 20);
+}
+
+std::vector<std::string> scenario_worlds() {
+  std::vector<std::string> files;
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(CMASIM_SOURCE_DIR) + "/worlds/scenarios"))
+    if (e.path().extension() == ".yaml")
+      files.push_back("worlds/scenarios/" + e.path().filename().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+class ScenarioWorld : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ScenarioWorld, SucceedsWithoutContacts) {
+  const FlightRun r = run_flight(GetParam());
+  EXPECT_TRUE(r.all_reached) << r.describe();
+  EXPECT_EQ(r.drone_obstacle, 0) << r.describe();
+  EXPECT_EQ(r.drone_drone, 0) << r.describe();
+}
+
+INSTANTIATE_TEST_SUITE_P(Worlds, ScenarioWorld, ::testing::ValuesIn(scenario_worlds()),
+                         [](const auto& info) {
+                           return std::filesystem::path(info.param).stem().string();
+                         });
+
+TEST(Flight, Flock30KeepsItsOrder) {
+  const FlightRun r = run_flight("worlds/flock30.yaml");
+  ASSERT_EQ(r.result.communities.size(), 1u);
+  const CommunityResult& c = r.result.communities[0];
+  EXPECT_TRUE(r.all_reached) << r.describe();
+  EXPECT_GE(c.phi_corr, 0.95) << r.describe();
+  EXPECT_GE(c.phi_vel, 0.85) << r.describe();
+  EXPECT_EQ(r.drone_drone, 0) << r.describe();
+  EXPECT_EQ(r.drone_obstacle, 0) << r.describe();
+  // min_separation is centre to centre (summary.json's). Measured: 0.362 m, i.e. a surface gap of
+  // 0.239 m between the 0.0613 m bounding spheres (docs/planner.md).
+  const double allowance = 0.5;
+  // NaN: no two drones ever came within the proximity range (0.5 m), which passes too.
+  EXPECT_FALSE(c.min_separation < 0.5 * allowance) << r.describe();
+}
+
+}  // namespace
+}  // namespace cmasim::test
