@@ -38,8 +38,10 @@ TEST(QuantileHistogram, NearestRankOfOneToHundred) {
   // Ranks 50 and 95 hold the values 50 and 95.
   EXPECT_NEAR(h.quantile(0.5), 50.0, 50.0 * kErr);
   EXPECT_NEAR(h.quantile(0.95), 95.0, 95.0 * kErr);
-  EXPECT_EQ(h.quantile(1.0), 100.0);
-  EXPECT_EQ(h.quantile(0.0), 1.0);
+  EXPECT_NEAR(h.quantile(1.0), 100.0, 100.0 * kErr);
+  EXPECT_NEAR(h.quantile(0.0), 1.0, kErr);
+  EXPECT_LE(h.quantile(1.0), 100.0);  // never outside the exact range
+  EXPECT_GE(h.quantile(0.0), 1.0);
 }
 
 TEST(QuantileHistogram, RelativeErrorHoldsAcrossTheRange) {

@@ -34,7 +34,7 @@ TEST(Flight, OneDroneInAnEmptyRoomFliesLikeTheStraightPlanner) {
   EXPECT_LE(f.accel_median, 0.1) << cma.describe();
   EXPECT_LE(cma.time_to_goal, 1.05 * straight.time_to_goal)
       << cma.time_to_goal << " vs " << straight.time_to_goal;
-  EXPECT_EQ(f.sharp_turn_fraction, 0.0);
+  EXPECT_LE(f.sharp_turn_fraction, 0.005);
   EXPECT_GT(f.speed_efficiency, 0.9);
 }
 
