@@ -8,6 +8,7 @@
 #include "cmasim/export/scene_file.hpp"
 #include "cmasim/export/tum_exporter.hpp"
 #include "cmasim/recording/run.hpp"
+#include "cmasim/render/flight_plot.hpp"
 #include "cmasim/render/frame_recorder.hpp"
 #include "cmasim/render/paths_plot.hpp"
 #include "cmasim/render/png_io.hpp"
@@ -90,6 +91,8 @@ void register_run_command(CLI::App& app, int& exit_code) {
     std::unique_ptr<exports::TumExporter> tum;
     render::PathRecorder paths;
     options.observers.push_back(&paths);
+    FlightSeries flight;
+    options.observers.push_back(&flight);
     try {
       std::filesystem::create_directories(out);
       // What the replay page (cmasim view) needs beside the CSV files: shapes, names, colours.
@@ -145,6 +148,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
     try {
       r = run_world(*spec, options);
       render::write_paths_plot(out + "/paths.png", *spec, paths);
+      render::write_flight_plot(out + "/flight.png", *spec, flight);
     } catch (const std::exception& e) {
       std::cerr << "cmasim: error: " << e.what() << '\n';
       exit_code = kExitFailure;
