@@ -16,7 +16,7 @@ namespace {
 void campaign(const char* world, std::uint64_t first, std::uint64_t last) {
   int clean = 0, n = 0;
   for (std::uint64_t seed = first; seed <= last; ++seed, ++n) {
-    const FlightRun r = run_flight(world, {.seed = seed});
+    const FlightRun r = run_flight(world, seed_options(seed));
     if (r.clean())
       ++clean;
     else

@@ -10,10 +10,10 @@
 namespace cmasim::flight {
 namespace {
 
-constexpr double kErr = 0.0198;  // sqrt(1.04) - 1, the documented bound
+const double kErr = std::sqrt(1.04) - 1.0 + 1e-12;  // the documented bound, 1.98 %
 
 TEST(QuantileHistogram, ErrorBoundIsTheDocumentedOne) {
-  EXPECT_NEAR(QuantileHistogram::max_relative_error(), kErr, 1e-4);
+  EXPECT_NEAR(QuantileHistogram::max_relative_error(), 0.0198, 1e-4);
   // The bins cover [kLo, kHi].
   EXPECT_GE(QuantileHistogram::kLo * std::pow(QuantileHistogram::kRatio, QuantileHistogram::kBins),
             QuantileHistogram::kHi);

@@ -24,6 +24,17 @@ struct FlightRunOptions {
   bool no_obstacles = false;
 };
 
+inline FlightRunOptions seed_options(std::uint64_t seed) {
+  FlightRunOptions o;
+  o.seed = seed;
+  return o;
+}
+inline FlightRunOptions straight_options() {
+  FlightRunOptions o;
+  o.planner = planner::PlannerType::Straight;
+  return o;
+}
+
 // A world file (relative to the source tree) or YAML text (if it contains a newline).
 FlightRun run_flight(const std::string& world, const FlightRunOptions& options = {});
 

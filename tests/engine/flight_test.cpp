@@ -26,7 +26,7 @@ record: {rate: 60}
 
 TEST(Flight, OneDroneInAnEmptyRoomFliesLikeTheStraightPlanner) {
   const FlightRun cma = run_flight(kEmptyRoom);
-  const FlightRun straight = run_flight(kEmptyRoom, {.planner = PlannerType::Straight});
+  const FlightRun straight = run_flight(kEmptyRoom, straight_options());
   ASSERT_TRUE(cma.all_reached) << cma.describe();
   ASSERT_TRUE(straight.all_reached) << straight.describe();
   const FlightQuality& f = cma.result.drones[0].flight;
@@ -40,7 +40,7 @@ TEST(Flight, OneDroneInAnEmptyRoomFliesLikeTheStraightPlanner) {
 
 TEST(Flight, DefaultWorldIsSmoothFastAndClean) {
   const FlightRun cma = run_flight("worlds/default.yaml");
-  const FlightRun straight = run_flight("worlds/default.yaml", {.planner = PlannerType::Straight});
+  const FlightRun straight = run_flight("worlds/default.yaml", straight_options());
   ASSERT_TRUE(cma.all_reached) << cma.describe();
   ASSERT_TRUE(straight.all_reached) << straight.describe();
   const CommunityResult& c = cma.result.communities[0];
@@ -55,7 +55,7 @@ TEST(Flight, DefaultWorldIsSmoothFastAndClean) {
 TEST(Flight, DynamicFieldShippedSeedsStayCleanAndSmooth) {
   int clean = 0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    const FlightRun r = run_flight("worlds/dynamic_field.yaml", {.seed = seed});
+    const FlightRun r = run_flight("worlds/dynamic_field.yaml", seed_options(seed));
     clean += r.clean();
     EXPECT_TRUE(r.clean()) << "seed " << seed << ": " << r.describe();
     EXPECT_LE(r.result.communities[0].flight.accel_median, 0.5)
