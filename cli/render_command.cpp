@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cmasim/recording/flight_series.hpp"
 #include "cmasim/recording/run.hpp"
 #include "cmasim/render/flight_plot.hpp"
 #include "cmasim/render/frame_recorder.hpp"
@@ -154,7 +155,7 @@ void register_render_command(CLI::App& app, int& exit_code) {
       try {
         render::write_paths_plot((std::filesystem::path(out) / "paths.png").string(), *spec, paths);
         render::write_flight_plot((std::filesystem::path(out) / "flight.png").string(), *spec,
-                                  flight);
+                                  flight.trace());
       } catch (const render::RenderError& e) {
         std::cerr << "cmasim: error: " << e.what() << '\n';
         ok = false;

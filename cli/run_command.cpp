@@ -7,6 +7,7 @@
 #include "cmasim/export/mcap_exporter.hpp"
 #include "cmasim/export/scene_file.hpp"
 #include "cmasim/export/tum_exporter.hpp"
+#include "cmasim/recording/flight_series.hpp"
 #include "cmasim/recording/run.hpp"
 #include "cmasim/render/flight_plot.hpp"
 #include "cmasim/render/frame_recorder.hpp"
@@ -148,7 +149,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
     try {
       r = run_world(*spec, options);
       render::write_paths_plot(out + "/paths.png", *spec, paths);
-      render::write_flight_plot(out + "/flight.png", *spec, flight);
+      render::write_flight_plot(out + "/flight.png", *spec, flight.trace());
     } catch (const std::exception& e) {
       std::cerr << "cmasim: error: " << e.what() << '\n';
       exit_code = kExitFailure;

@@ -22,7 +22,7 @@ Rgba to_color(const Eigen::Vector3f& c) {
 
 enum class Field { Speed, Accel, Clearance };
 
-float value(const FlightSeries::Point& p, Field f) {
+float value(const FlightPoint& p, Field f) {
   switch (f) {
     case Field::Speed:
       return p.speed;
@@ -36,10 +36,10 @@ float value(const FlightSeries::Point& p, Field f) {
 
 // The 99th percentile of |a| over all points: spikes (contacts, take-off) would otherwise
 // flatten every line; they are clipped at the top of the chart.
-double accel_top(const FlightSeries& s) {
+double accel_top(const FlightTrace& s) {
   std::vector<float> all;
-  for (int d = 0; d < s.drones(); ++d)
-    for (const FlightSeries::Point& p : s.series(d))
+  for (const std::vector<FlightPoint>& drone : s.drones)
+    for (const FlightPoint& p : drone)
       if (std::isfinite(p.accel)) all.push_back(p.accel);
   if (all.empty()) return 1.0;
   const std::size_t k = std::min(all.size() - 1, static_cast<std::size_t>(0.99 * all.size()));
@@ -49,26 +49,28 @@ double accel_top(const FlightSeries& s) {
 
 }  // namespace
 
-RgbaImage draw_flight_plot(const WorldSpec& spec, const FlightSeries& series, int width,
-                           int height) {
+RgbaImage draw_flight_plot(const WorldSpec& spec, const FlightTrace& trace, int width, int height) {
   width = std::clamp(width, 200, 8192);
   height = std::clamp(height, 240, 8192);
   RgbaImage img;
   img.resize(width, height);
   raster::fill(img, {255, 255, 255, 255});
   const int text = std::max(1, std::min(width, height) / 500);
-  const int nd = std::min(series.drones(), static_cast<int>(spec.drones.size()));
+  const int nd =
+      std::min(static_cast<int>(trace.drones.size()), static_cast<int>(spec.drones.size()));
 
   double t_end = 1.0, vmax = 0.0, c_lo = 0.0;
   for (int d = 0; d < nd; ++d) {
-    if (!series.series(d).empty()) t_end = std::max(t_end, double(series.series(d).back().t));
-    for (const FlightSeries::Point& p : series.series(d))
+    if (!trace.drones[static_cast<std::size_t>(d)].empty())
+      t_end = std::max(t_end, double(trace.drones[static_cast<std::size_t>(d)].back().t));
+    for (const FlightPoint& p : trace.drones[static_cast<std::size_t>(d)])
       if (std::isfinite(p.clearance)) c_lo = std::min(c_lo, double(p.clearance));
   }
   for (const CommunitySpec& c : spec.communities) vmax = std::max(vmax, c.planner.vmax);
   double v_hi = std::max(vmax, 0.1);
   for (int d = 0; d < nd; ++d)
-    for (const FlightSeries::Point& p : series.series(d)) v_hi = std::max(v_hi, double(p.speed));
+    for (const FlightPoint& p : trace.drones[static_cast<std::size_t>(d)])
+      v_hi = std::max(v_hi, double(p.speed));
 
   struct Panel {
     Field field;
@@ -77,8 +79,8 @@ RgbaImage draw_flight_plot(const WorldSpec& spec, const FlightSeries& series, in
   };
   const Panel panels[3] = {
       {Field::Speed, "speed [m/s]", 0.0, 1.1 * v_hi},
-      {Field::Accel, "|a| [m/s^2]", 0.0, accel_top(series)},
-      {Field::Clearance, "obstacle clearance [m]", c_lo, series.clearance_range()},
+      {Field::Accel, "|a| [m/s^2]", 0.0, accel_top(trace)},
+      {Field::Clearance, "obstacle clearance [m]", c_lo, trace.clearance_range},
   };
   const int panel_h = height / 3;
   const Rgba grey{110, 110, 110, 255};
@@ -104,7 +106,7 @@ RgbaImage draw_flight_plot(const WorldSpec& spec, const FlightSeries& series, in
         if (line.size() >= 2) chart.polyline(line, {color, 1});
         line.clear();
       };
-      for (const FlightSeries::Point& p : series.series(d)) {
+      for (const FlightPoint& p : trace.drones[static_cast<std::size_t>(d)]) {
         float v = value(p, pn.field);
         // Beyond the clearance range nothing is near: the line runs along the top.
         if (pn.field == Field::Clearance && !std::isfinite(v)) v = static_cast<float>(pn.hi);
@@ -132,9 +134,9 @@ RgbaImage draw_flight_plot(const WorldSpec& spec, const FlightSeries& series, in
   return img;
 }
 
-void write_flight_plot(const std::string& path, const WorldSpec& spec, const FlightSeries& series,
+void write_flight_plot(const std::string& path, const WorldSpec& spec, const FlightTrace& trace,
                        int width, int height) {
-  write_png(path, draw_flight_plot(spec, series, width, height), 6);
+  write_png(path, draw_flight_plot(spec, trace, width, height), 6);
 }
 
 }  // namespace cmasim::render

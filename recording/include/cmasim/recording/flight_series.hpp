@@ -3,11 +3,11 @@
 // speed, the magnitude of its acceleration and the distance from its bounding sphere to the
 // nearest obstacle surface, every `interval_s` of simulated time. Memory is bounded like the
 // paths plot's: when a drone's buffer is full, every other point is dropped and the interval
-// doubles. Only the data; render/ draws it (render/flight_plot.hpp).
-#include <limits>
+// doubles. Only the data (a FlightTrace); render/ draws it (render/flight_plot.hpp).
 #include <memory>
 #include <vector>
 
+#include "cmasim/spec/flight_trace.hpp"
 #include "cmasim/spec/observer.hpp"
 
 namespace cmasim {
@@ -16,13 +16,7 @@ class Proximity;
 
 class FlightSeries : public SimObserver {
  public:
-  struct Point {
-    float t;          // [s]
-    float speed;      // |v| [m/s]
-    float accel;      // |a| [m/s^2], the velocity's difference over the last interval (0 first)
-    float clearance;  // [m], bounding sphere to nearest obstacle surface (< 0: overlap);
-                      // +inf if none within clearance_range
-  };
+  using Point = FlightPoint;
 
   explicit FlightSeries(double interval_s = 0.05, int max_points_per_drone = 4096,
                         double clearance_range = 5.0);
@@ -31,22 +25,23 @@ class FlightSeries : public SimObserver {
   void on_start(const WorldSpec& spec, const SimState& state) override;
   void on_step(const WorldSpec& spec, const SimState& state) override;
 
-  int drones() const { return static_cast<int>(series_.size()); }
-  const std::vector<Point>& series(int d) const { return series_[static_cast<std::size_t>(d)]; }
-  double interval_s() const { return interval_s_; }
-  double clearance_range() const { return range_; }
+  const FlightTrace& trace() const { return trace_; }
+  int drones() const { return static_cast<int>(trace_.drones.size()); }
+  const std::vector<Point>& series(int d) const {
+    return trace_.drones[static_cast<std::size_t>(d)];
+  }
+  double interval_s() const { return trace_.interval_s; }
+  double clearance_range() const { return trace_.clearance_range; }
 
  private:
   void sample(const SimState& state);
-  double interval_s_;
+  FlightTrace trace_;
   int max_points_;
-  double range_;
   double next_t_ = 0.0;
   std::unique_ptr<Proximity> proximity_;
   std::vector<double> separation_, clearance_;
   std::vector<Vec3> last_v_;
   double last_t_ = 0.0;
-  std::vector<std::vector<Point>> series_;
 };
 
 }  // namespace cmasim

@@ -1,19 +1,20 @@
 #pragma once
 // flight.png: three stacked charts over simulated time, one line per drone in its community's
 // colour: speed (with vmax dashed), |a|, and the distance from the drone's bounding sphere to the
-// nearest obstacle surface (0 dashed: contact). The data comes from a FlightSeries (engine); this
-// file only draws it, into a raster (no GL).
+// nearest obstacle surface (0 dashed: contact). The data is a FlightTrace (filled by recording/'s
+// FlightSeries); this file only draws it, into a raster (no GL).
 #include <string>
 
-#include "cmasim/recording/flight_series.hpp"
 #include "cmasim/render/image.hpp"
+#include "cmasim/spec/flight_trace.hpp"
+#include "cmasim/spec/world_spec.hpp"
 
 namespace cmasim::render {
 
-RgbaImage draw_flight_plot(const WorldSpec& spec, const FlightSeries& series, int width = 1000,
+RgbaImage draw_flight_plot(const WorldSpec& spec, const FlightTrace& trace, int width = 1000,
                            int height = 900);
 // draw_flight_plot + write_png (through a temporary file and a rename). Throws RenderError.
-void write_flight_plot(const std::string& path, const WorldSpec& spec, const FlightSeries& series,
+void write_flight_plot(const std::string& path, const WorldSpec& spec, const FlightTrace& trace,
                        int width = 1000, int height = 900);
 
 }  // namespace cmasim::render
