@@ -40,9 +40,9 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE campaign
 
 # The long flight-robustness campaign (200 full-physics runs on untuned fields, label
-# `campaign`): its own step of .ci/run, not part of `make test`.
+# `campaign`, two tests that run side by side): its own step of .ci/run, not part of `make test`.
 campaign: build
-	cd $(BUILD) && ctest --output-on-failure -L campaign
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L campaign
 
 bench: deps web-deps
 	$(CMAKE_CONFIGURE) -B build-release -DCMAKE_BUILD_TYPE=Release -DCMASIM_BUILD_TESTS=OFF

@@ -57,6 +57,10 @@ void CmaPlanner::reserve(std::size_t agents, std::size_t obstacles) {
   agent_hash_.reserve(agents, agents, std::max<std::size_t>(1024, 4 * agents));
   obstacle_hash_.reserve(obstacles, 64 * obstacles + 1024,
                          std::max<std::size_t>(1024, 4 * obstacles));
+  threat_lo_.reserve(obstacles);
+  threat_hi_.reserve(obstacles);
+  threat_hash_.reserve(obstacles, 64 * obstacles + 1024,
+                       std::max<std::size_t>(1024, 4 * obstacles));
 }
 
 void CmaPlanner::prepare(const Snapshot& s, const CommunityTask& task) {
@@ -119,6 +123,67 @@ void CmaPlanner::prepare(const Snapshot& s, const CommunityTask& task) {
     obstacle_hash_.build_boxes(obs_lo_, obs_hi_, std::max(2.0 * radius_sum / m, 1e-3), planar);
   else
     obstacle_hash_.build_boxes({}, {}, 1.0, planar);
+
+  // evasion looks for collision courses beyond the fields: a sphere at twice vmax crosses a
+  // field in a fraction of braking_horizon, too late to step aside once it is inside.
+  threat_lo_.resize(m);
+  threat_hi_.resize(m);
+  const double horizon = config_.braking_horizon;
+  double threat_sum = 0.0;
+  for (std::size_t j = 0; j < m; ++j) {
+    const Vec3& c = obs_c_[j];
+    if (obs_v_[j].squaredNorm() <= kTiny) {
+      threat_lo_[j] = threat_hi_[j] = c;  // still: never a course threat
+      continue;
+    }
+    const Vec3 end = c + horizon * obs_v_[j];
+    const double pad =
+        s.obstacles[j].bounding_radius + r_max_ + 0.5 * config_.allowance + horizon * config_.vmax;
+    threat_lo_[j] = c.cwiseMin(end) - Vec3::Constant(pad);
+    threat_hi_[j] = c.cwiseMax(end) + Vec3::Constant(pad);
+    threat_sum += 0.5 * (threat_hi_[j] - threat_lo_[j]).maxCoeff();
+  }
+  if (m > 0 && config_.weights.obstacle > 0.0 && config_.evasion && config_.braking)
+    threat_hash_.build_boxes(threat_lo_, threat_hi_, std::max(2.0 * threat_sum / m, 1e-3), planar);
+  else
+    threat_hash_.build_boxes({}, {}, 1.0, planar);
+}
+
+void CmaPlanner::stopping_guard(int agent, const ObstacleState& o, int j, const Vec3& x,
+                                Eval* eval) const {
+  if (!eval || !config_.surface_guard || !(config_.guard_lag > 0.0)) return;
+  const bool planar = config_.planar;
+  Vec3 d = x - flatten(closest_point_on_shape(o, x, 1.0, planar), planar);
+  if (planar) d.z() = 0.0;
+  const double dist = d.norm();
+  if (!(dist > 0.0)) return;
+  const Vec3 toward = -d / dist;
+  const double closing = (v_[agent] - obs_v_[j]).dot(toward);
+  if (!(closing > 0.0)) return;
+  // The vehicle lags its setpoint by about guard_lag and then decelerates at about max_accel:
+  // within that distance of the surface, stop closing on it now (a thin, goal-shrunk field
+  // would otherwise be entered too fast to stop).
+  const double r_a = config_.real_bodies ? snap_.agents[agent].radius : 0.0;
+  double band = config_.guard_lag * closing;
+  if (config_.max_accel > 0.0) band += closing * closing / (2.0 * config_.max_accel);
+  if (dist - r_a < band) eval->add_guard(toward, obs_v_[j]);
+}
+
+void CmaPlanner::add_course_threats(int agent, const Vec3& x, Eval* eval) const {
+  const double r_a = snap_.agents[agent].radius;
+  const Vec3& v_a = v_[agent];
+  const double horizon = config_.braking_horizon;
+  threat_hash_.for_each_at(x, [&](int j) {
+    if (eval->threat_count >= kMaxThreats || obs_v_[j].squaredNorm() <= kTiny ||
+        eval->has_threat(j))
+      return;
+    const Vec3 dc = obs_c_[j] - x;
+    const Vec3 w = obs_v_[j] - v_a;
+    const double ww = w.squaredNorm();
+    const double tau = ww > kTiny ? std::clamp(-dc.dot(w) / ww, 0.0, horizon) : 0.0;
+    const double safe = snap_.obstacles[j].bounding_radius + r_a + 0.5 * config_.allowance;
+    if ((dc + tau * w).squaredNorm() < safe * safe) eval->threats[eval->threat_count++] = j;
+  });
 }
 
 Vec3 CmaPlanner::separation_sum(int agent, const Vec3& x, const Vec3& right, const Vec3& ahead,
@@ -172,26 +237,14 @@ Vec3 CmaPlanner::obstacle_sum(int agent, const Vec3& x, const Vec3& goal, const 
     auto contains = [&](const Vec3& q, double sc) {
       return real ? distance_to_shape(o, q, sc, planar) <= r_a : shape_gauge(o, q, planar) <= sc;
     };
-    // evasion: an obstacle outside its (possibly goal-shrunk) field that is on a collision
-    // course at the vehicle's current velocity is still a braking threat.
-    auto course_threat = [&]() {
-      if (!eval || !config_.evasion || obs_v_[j].squaredNorm() <= kTiny ||
-          eval->threat_count >= kMaxThreats)
-        return;
-      const Vec3 dc = obs_c_[j] - x;
-      const Vec3 w = obs_v_[j] - v_[agent];
-      const double ww = w.squaredNorm();
-      const double tau =
-          ww > kTiny ? std::clamp(-dc.dot(w) / ww, 0.0, config_.braking_horizon) : 0.0;
-      const double safe = o.bounding_radius + snap_.agents[agent].radius + 0.5 * config_.allowance;
-      if ((dc + tau * w).squaredNorm() < safe * safe) eval->threats[eval->threat_count++] = j;
-    };
-    if (!contains(x, scale)) return course_threat();
+    // An obstacle outside its (possibly goal-shrunk) field may still be a course threat:
+    // add_course_threats, after this loop, finds those.
+    if (!contains(x, scale)) return stopping_guard(agent, o, j, x, eval);
     // evasion: the goal does not shield a vehicle from an obstacle that closes in on it.
     const bool closing = config_.evasion && obs_v_[j].dot(x - obs_c_[j]) > 0.0;
     if (config_.goal_clearance && !closing && contains(goal, scale)) {
       scale = std::max(1.0, 0.9 * shape_gauge(o, goal, planar));
-      if (!contains(x, scale)) return course_threat();
+      if (!contains(x, scale)) return stopping_guard(agent, o, j, x, eval);
     }
     Vec3 d = x - obs_c_[j];
     if (real) {
@@ -213,6 +266,7 @@ Vec3 CmaPlanner::obstacle_sum(int agent, const Vec3& x, const Vec3& goal, const 
         eval->threats[eval->threat_count++] = j;
     }
   });
+  if (eval && config_.evasion) add_course_threats(agent, x, eval);
   return sum;
 }
 
@@ -311,8 +365,14 @@ Vec3 CmaPlanner::apply_braking(int agent, const Vec3& x, const Vec3& v_plan, con
     }
     return worst;
   };
-  if (margin(v_plan) >= 0.0) return v_plan;
-  // The fastest threat decides the side-step direction: off its line of motion.
+  // What the vehicle will fly: the guard may ask for more than vmax (to keep pace with an
+  // obstacle that recedes or chases), and the final limit takes it back to vmax.
+  const double vmax = config_.vmax;
+  const Vec3 v_fly = limit(v_plan, vmax);
+  const double plan_margin = margin(v_fly);
+  if (plan_margin >= 0.0) return v_plan;
+  // The fastest threat decides the side-step directions: off its line of motion. Fleeing along
+  // that line never works against an obstacle faster than vmax.
   int fast = eval.threats[0];
   for (int k = 1; k < eval.threat_count; ++k)
     if (obs_v_[eval.threats[k]].squaredNorm() > obs_v_[fast].squaredNorm()) fast = eval.threats[k];
@@ -322,19 +382,33 @@ Vec3 CmaPlanner::apply_braking(int agent, const Vec3& x, const Vec3& v_plan, con
   if (config_.planar) off.z() = 0.0;
   Vec3 side = unit_or_zero(off);
   if (side.squaredNorm() == 0.0) side = right_of(u);
-  const double vmax = config_.vmax;
-  const Vec3 candidates[4] = {0.5 * v_plan, Vec3::Zero(), vmax * side,
+  // The second side direction, across both (none when planar: it would leave the plane).
+  const Vec3 across = config_.planar ? Vec3::Zero() : unit_or_zero(u.cross(side));
+  const Vec3 ahead = unit_or_zero(v_fly);
+  const Vec3 candidates[9] = {0.5 * v_fly,
+                              Vec3::Zero(),
+                              vmax * side,
+                              vmax * unit_or_zero(side + ahead),
+                              vmax * unit_or_zero(side + across),
+                              vmax * unit_or_zero(side - across),
+                              vmax * across,
+                              -vmax * across,
                               vmax * unit_or_zero(eval.obstacle_sum)};
-  Vec3 best = v_plan;
-  double best_margin = margin(v_plan);
+  // A safe candidate closest to the plan; if none is safe, the one that misses by the most.
+  Vec3 best = v_fly;
+  double best_margin = plan_margin;
+  double best_change = std::numeric_limits<double>::infinity();
+  bool safe_found = false;
   for (const Vec3& c : candidates) {
     const double mg = margin(c);
+    const double change = (c - v_fly).squaredNorm();
     if (mg >= 0.0) {
-      best = c;
-      best_margin = mg;
-      break;
-    }
-    if (mg > best_margin) {
+      if (!safe_found || change < best_change) {
+        best = c;
+        best_change = change;
+        safe_found = true;
+      }
+    } else if (!safe_found && mg > best_margin) {
       best = c;
       best_margin = mg;
     }

@@ -116,8 +116,10 @@ const std::array<ParamDesc, 34> kParams = {
     CMASIM_NUM("stall_progress", stall_progress, "m", 0.0, kInf, false,
                "cma: less progress toward the goal than this over one window is a stall"),
     CMASIM_NUM("guard_lag", guard_lag, "s", 0.0, kInf, false,
-               "cma (surface_guard): the half-allowance band around another vehicle grows by the "
-               "closing speed times this, so a lagging vehicle stops in time; 0 switches it off"),
+               "cma (surface_guard): how long the vehicle lags its setpoint. The half-allowance "
+               "band around another vehicle grows by the closing speed s times this, and outside "
+               "an obstacle's field the guard acts within s x guard_lag + s^2 / (2 max_accel) of "
+               "its surface, so a lagging vehicle stops in time; 0 switches both off"),
     CMASIM_NUM("braking_horizon", braking_horizon, "s", 0.0, kInf, true,
                "cma (braking): look-ahead time of the collision-course test for moving obstacles"),
     CMASIM_NUM("replan", replan, "s", 0.0, kInf, true, "astar-intervals: replanning period"),

@@ -13,7 +13,7 @@ cmasim_add_test(engine_alloc_tests SOURCES alloc_test.cpp test_worlds.cpp ${CMAS
 # Smooth-flight targets in full physics (issue 11): shipped worlds, seeds 1-20.
 cmasim_add_test(engine_flight_tests SOURCES flight_test.cpp flight_runs.cpp LIBS cmasim_recording)
 # The long robustness campaign (200 runs): label `campaign`, excluded from `make test` and run
-# as its own step of .ci/run (`make campaign`).
+# as its own step of .ci/run (`make campaign`, its two tests side by side).
 add_executable(engine_flight_campaign_tests flight_campaign_test.cpp flight_runs.cpp)
 target_link_libraries(engine_flight_campaign_tests PRIVATE cmasim_recording GTest::gtest_main)
 target_compile_definitions(engine_flight_campaign_tests PRIVATE

@@ -268,11 +268,82 @@ double parked_clearance(const PlannerConfig& c) {
 
 TEST(CmaEvasion, AVehicleParkedAtItsGoalDodgesAnObstacleThatClosesIn) {
   // Without evasion, goal_clearance shrinks the region that covers the goal, and so the vehicle
-  // parked on it, to the obstacle itself: it never reacts and is run over.
+  // parked on it, to the obstacle itself: it never reacts and is run over. (The surface guard's
+  // stopping band, which also acts outside a field, is switched off too: alone it recedes just
+  // in time, measured 0.028 m clear.)
   PlannerConfig off = default_planner_config(PlannerType::Cma);
   off.evasion = false;
+  off.guard_lag = 0.0;
   EXPECT_LT(parked_clearance(off), 0.0);
   EXPECT_GT(parked_clearance(default_planner_config(PlannerType::Cma)), 0.0);
+  PlannerConfig band_only = off;
+  band_only.guard_lag = default_planner_config(PlannerType::Cma).guard_lag;
+  EXPECT_GT(parked_clearance(band_only), 0.0);
+}
+
+// Closest surface distance over a kinematic run of a vehicle flying to (20, 0, 2) at vmax while a
+// sphere (r 0.4) chases it from 3 m behind at 2 m/s, 5 cm off its line. *braked_at: the centre
+// distance at the first Braking tick (0 if none).
+double chased_clearance(const PlannerConfig& c, double* braked_at) {
+  Tick k;
+  k.agents = {agent_at({0, 0, 2}, {1, 0, 0}, 0, 0.06)};
+  k.members = {0};
+  k.goals = {Vec3(20, 0, 2)};
+  k.obstacles = {sphere_at({-3, 0.05, 2}, 0.4, {2, 0, 0})};
+  CmaPlanner p(c, 1);
+  double worst = std::numeric_limits<double>::infinity();
+  *braked_at = 0.0;
+  const double dt = 1.0 / 48;
+  for (int n = 0; n < 48 * 4; ++n) {
+    const auto out = k.run(p, dt);
+    if (out[0].status == PlanStatus::Braking && *braked_at == 0.0)
+      *braked_at = (k.agents[0].p_W - k.obstacles[0].p_W).norm();
+    EXPECT_LE(out[0].v_setpoint_W.norm(), c.vmax * (1 + 1e-12));
+    k.agents[0].p_W += out[0].v_setpoint_W * dt;
+    k.agents[0].v_W = out[0].v_setpoint_W;
+    k.obstacles[0].p_W += k.obstacles[0].v_W * dt;
+    k.t += dt;
+    worst = std::min(worst, (k.agents[0].p_W - k.obstacles[0].p_W).norm() - 0.46);
+  }
+  return worst;
+}
+
+TEST(CmaEvasion, AChaserFasterThanVmaxIsSeenBeforeItsFieldAndSteppedAsideFrom) {
+  // The sphere's field reaches 0.4 * 2 * (1 + 2) + 0.06 = 2.46 m; closing at 1 m/s, it comes
+  // within braking_horizon (2 s) of the safe miss distance (0.71 m) at about 2.7 m, outside its
+  // field: the course threat is seen there, and a side step at vmax clears it.
+  double braked_at = 0.0;
+  EXPECT_GT(chased_clearance(default_planner_config(PlannerType::Cma), &braked_at), 0.0);
+  EXPECT_GT(braked_at, 2.46);
+
+  // Without braking, the field and the surface guard make the vehicle flee along the sphere's
+  // path at vmax, which cannot outrun it: run over.
+  PlannerConfig flee = default_planner_config(PlannerType::Cma);
+  flee.braking = false;
+  EXPECT_LT(chased_clearance(flee, &braked_at), 0.0);
+}
+
+TEST(CmaGuard, OutsideAShrunkFieldTheVehicleStopsClosingWithinItsStoppingDistance) {
+  // As in worlds/scenarios/goal_near_obstacle.yaml: a still sphere (r 0.6) whose field
+  // goal_clearance shrinks to 1.35 x its radius, because the goal lies 0.3 m beyond its surface.
+  // The vehicle (r 0.06), 1.0 m from the centre (outside the shrunk field), flies at it at 1 m/s.
+  // Stopping band: 0.3 s x 1 m/s + (1 m/s)^2 / (2 x 4 m/s^2) = 0.425 m > its gap of 0.34 m.
+  Tick k;
+  k.agents = {agent_at({14, 5, 1.5}, {1, 0, 0}, 0, 0.06)};
+  k.members = {0};
+  k.goals = {Vec3(15.9, 5, 1.5)};
+  k.obstacles = {sphere_at({15, 5, 1.5}, 0.6, {0, 0, 0})};
+  PlannerConfig on = default_planner_config(PlannerType::Cma);
+  on.bezier_order = 0;  // the rule's setpoint itself, one tick
+  on.max_accel = 4.0;
+  CmaPlanner p1(on, 1);
+  EXPECT_LE(k.run(p1)[0].v_setpoint_W.x(), 1e-12);
+
+  PlannerConfig off = on;
+  off.guard_lag = 0.0;  // no band: it keeps closing on the sphere at this distance (the slew
+                        // limit lets a first setpoint grow by 4 m/s^2 x 1/48 s = 0.083 m/s)
+  CmaPlanner p0(off, 1);
+  EXPECT_GT(k.run(p0)[0].v_setpoint_W.x(), 0.05);
 }
 
 TEST(CmaGuard, TheVehicleGuardBandGrowsWithTheClosingSpeed) {

@@ -94,13 +94,19 @@ class CmaPlanner final : public Planner {
   const PlannerConfig& config() const { return config_; }
 
  private:
-  static constexpr int kMaxThreats = 8;
+  static constexpr int kMaxThreats = 16;
   static constexpr int kMaxGuards = 16;
   struct Eval {                        // by-products of one rule evaluation
     Vec3 obstacle_sum = Vec3::Zero();  // raw t5 before normalisation
     bool in_field = false;
-    int threats[kMaxThreats];  // moving obstacles whose field contains the vehicle
+    // Moving obstacles whose field contains the vehicle, or (evasion) on a collision course.
+    int threats[kMaxThreats];
     int threat_count = 0;
+    bool has_threat(int j) const {
+      for (int k = 0; k < threat_count; ++k)
+        if (threats[k] == j) return true;
+      return false;
+    }
     // surface_guard: unit directions toward what is too close, and that thing's velocity.
     Vec3 guard_n[kMaxGuards];
     Vec3 guard_v[kMaxGuards];
@@ -135,6 +141,13 @@ class CmaPlanner final : public Planner {
   Vec3 guard(const Vec3& v, const Eval& eval) const;
   Vec3 obstacle_sum(int agent, const Vec3& x, const Vec3& goal, const Vec3& right,
                     const Vec3& ahead, Eval* eval) const;
+  // surface_guard: a guard against obstacle j, outside the vehicle's field of it, when the
+  // vehicle closes on its surface faster than it can stop there.
+  void stopping_guard(int agent, const ObstacleState& o, int j, const Vec3& x, Eval* eval) const;
+  // evasion: adds to eval's threats every moving obstacle outside the vehicle's fields whose
+  // course, at the vehicle's current velocity, passes within the safe distance inside
+  // braking_horizon.
+  void add_course_threats(int agent, const Vec3& x, Eval* eval) const;
   Vec3 apply_braking(int agent, const Vec3& x, const Vec3& v_plan, const Eval& eval,
                      bool* braked) const;
   Vec3 escape_velocity(Member& m, int agent, const Vec3& x, const Vec3& goal, double t);
@@ -149,12 +162,15 @@ class CmaPlanner final : public Planner {
   std::vector<Vec3> p_;  // agent positions (flattened when planar)
   std::vector<Vec3> v_;  // agent velocities
   std::vector<Vec3> obs_lo_, obs_hi_;
+  // evasion: the box each moving obstacle can reach a vehicle from within braking_horizon (its
+  // swept path grown by the safe distance and by what the vehicle can fly meanwhile).
+  std::vector<Vec3> threat_lo_, threat_hi_;
   std::vector<Vec3> obs_c_, obs_v_;  // obstacle centres and velocities (flattened)
   std::vector<double> obs_amp_;      // paper: a_j; closing: unused
   std::vector<int> sorted_members_;
   std::vector<int> slot_agent_;  // task.members of the last tick
   std::vector<Vec3> goal_;       // goals of the last tick (flattened)
-  SpatialHash agent_hash_, obstacle_hash_;
+  SpatialHash agent_hash_, obstacle_hash_, threat_hash_;
   Vec3 sum_p_ = Vec3::Zero(), sum_v_ = Vec3::Zero();
   int community_size_ = 0;
   double r_max_ = 0.0;
