@@ -277,13 +277,13 @@ void claim_output(const Sweep& sw, const std::string& out_dir, bool force, bool 
   if (const auto m = read_json(out / "sweep.json")) {
     if (m->value("fingerprint", "") == sw.fingerprint()) return;
     if (!force)
-      throw SpecChanged("'" + out_dir + "' holds runs of another sweep (spec " +
-                        m->value("spec", std::string("?")) + ", fingerprint " +
-                        m->value("fingerprint", std::string("?")) + "; this one is " +
-                        sw.fingerprint() +
-                        "): the spec, a world file or the seeds changed. Pass --force to keep "
-                        "the runs whose world and seed are unchanged and run the rest, or "
-                        "choose another --out");
+      throw SpecChanged(
+          "'" + out_dir + "' holds runs of another sweep (spec " +
+          m->value("spec", std::string("?")) + ", fingerprint " +
+          m->value("fingerprint", std::string("?")) + "; this one is " + sw.fingerprint() +
+          "): the spec, a world file, the seeds or the cmasim build changed. Pass --force to keep "
+          "the runs whose world and seed are unchanged and run the rest, or "
+          "choose another --out");
     if (whole) remove_stale_shards(out_dir, sw.fingerprint());
   }
   write_manifest(out, sw);

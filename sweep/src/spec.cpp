@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "cmasim/spec/world_loader.hpp"
+#include "cmasim/sweep/executable_identity.hpp"
 #include "sweep_impl.hpp"
 
 namespace cmasim::sweep {
@@ -230,16 +231,6 @@ std::string emit(const YAML::Node& root) {
   YAML::Emitter e;
   e << root;
   return std::string(e.c_str()) + "\n";
-}
-
-// The running executable's SHA-256: a rebuilt cmasim may simulate differently, so its runs are
-// not mixed with an older build's.
-const std::string& executable_sha() {
-  static const std::string sha = [] {
-    const auto text = read_file("/proc/self/exe");
-    return text ? sha256_hex(*text) : std::string("unknown");
-  }();
-  return sha;
 }
 
 }  // namespace
@@ -664,7 +655,7 @@ std::unique_ptr<Sweep> Sweep::load(const std::string& spec_path, Diagnostics& di
       }
       std::string content;
       canonical(t.root, content);
-      s.cell_world_sha[w * s.cells.size() + c] = sha256_hex(executable_sha() + "\n" + content);
+      s.cell_world_sha[w * s.cells.size() + c] = sha256_hex(executable_identity() + "\n" + content);
     }
   }
   if (diag.error_count() > errors_before) return nullptr;

@@ -2,6 +2,8 @@
 // changed tree included), the plan's order and its stable hashes.
 #include <gtest/gtest.h>
 
+#include "cmasim/batch/process.hpp"
+#include "cmasim/sweep/executable_identity.hpp"
 #include "cmasim/sweep/sweep.hpp"
 #include "helpers.hpp"
 
@@ -154,6 +156,27 @@ seeds: {from: 1, to: 5}
   int errors = 0;
   for (const Diagnostic& x : d.all()) errors += x.severity == Severity::Error;
   EXPECT_EQ(errors, 1) << all_messages(d);
+}
+
+}  // namespace
+}  // namespace cmasim::sweep
+
+namespace cmasim::sweep {
+namespace {
+
+TEST(ExecutableIdentity, IsTheLinkersBuildIdAsReadelfPrintsIt) {
+  const std::string& id = executable_identity();
+  EXPECT_EQ(&id, &executable_identity());  // computed once
+  const std::string prefix = "gnu-build-id:";
+  ASSERT_EQ(id.rfind(prefix, 0), 0u) << id << " (Debian's linker emits a build-id by default)";
+  const std::string hex = id.substr(prefix.size());
+  EXPECT_EQ(hex.find_first_not_of("0123456789abcdef"), std::string::npos) << hex;
+  // An independent reader of the same note: binutils' readelf on this test executable.
+  const std::string readelf = batch::find_program("readelf");
+  if (readelf.empty()) GTEST_SKIP() << "readelf is not installed";
+  const batch::ProcessResult r = batch::run_process({readelf, "-n", batch::self_executable()});
+  ASSERT_TRUE(r.ok()) << r.describe();
+  EXPECT_NE(r.out.find("Build ID: " + hex + "\n"), std::string::npos) << r.out;
 }
 
 }  // namespace
