@@ -140,8 +140,6 @@ void register_render_command(CLI::App& app, int& exit_code) {
       exit_code = kExitFailure;
       return;
     }
-    // Videos are closed by on_finish; make sure even if the run ended another way.
-    frames->on_finish(*spec, SimState{}, false);
 
     bool ok = true;
     if (frames->failed()) {

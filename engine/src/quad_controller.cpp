@@ -6,7 +6,13 @@
 namespace cmasim {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-}
+// The velocity loop never asks to fall faster than 0.8 g, so the desired force m (a - g) always
+// points up (at least 0.2 m g): thrust can only push away from z_B.
+constexpr double kMaxDescentAccelG = 0.8;
+// ... and after the drag term, the desired force keeps at least 5 % of the weight upward, so its
+// direction (the attitude target) stays defined and the tilt limit below can act.
+constexpr double kMinLiftFraction = 0.05;
+}  // namespace
 
 RotorMixer::RotorMixer(const VehicleModel& model)
     : n_(static_cast<int>(model.rotors.size())),
@@ -122,12 +128,12 @@ void QuadController::update(const QuadMeasurement& m, const Vec3& v_setpoint_W, 
   // Limits compare squares: the square roots are only taken when a limit acts.
   const double a_xy2 = a_des_W.head<2>().squaredNorm();
   if (a_xy2 > g.max_accel * g.max_accel) a_des_W.head<2>() *= g.max_accel / std::sqrt(a_xy2);
-  a_des_W.z() = std::clamp(a_des_W.z(), -0.8 * g_, g.max_accel);
+  a_des_W.z() = std::clamp(a_des_W.z(), -kMaxDescentAccelG * g_, g.max_accel);
 
   // Desired force: cancel gravity and the model's linear drag, then limit the tilt.
   const Vec3 drag_W = R_WB * model_.drag.cwiseProduct(R_WB.transpose() * m.v_WB_W);
   Vec3 f_des_W = mass * (a_des_W - gravity_W_) + drag_W;
-  f_des_W.z() = std::max(f_des_W.z(), 0.05 * mass * g_);
+  f_des_W.z() = std::max(f_des_W.z(), kMinLiftFraction * mass * g_);
   const double f_xy2 = f_des_W.head<2>().squaredNorm();
   const double f_xy_max = f_des_W.z() * tan_max_tilt_;
   if (f_xy2 > f_xy_max * f_xy_max) f_des_W.head<2>() *= f_xy_max / std::sqrt(f_xy2);

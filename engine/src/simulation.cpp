@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "cmasim/engine/quad_controller.hpp"
 #include "cmasim/planner/planner.hpp"
@@ -61,6 +62,22 @@ planner::ObstacleState planner_obstacle_shape(const WorldSpec& spec, const Obsta
   return s;
 }
 
+// The event of a contact that started between bodies a and b (a's kind not above b's).
+ContactEvent contact_event(const BodyRef& a, const BodyRef& b) {
+  const bool b_drone = b.kind == BodyKind::Drone;
+  switch (a.kind) {
+    case BodyKind::Arena:
+      return b_drone ? ContactEvent{ContactKind::DroneArena, b.index, -1}
+                     : ContactEvent{ContactKind::ObstacleArena, b.index, -1};
+    case BodyKind::Drone:
+      return b_drone ? ContactEvent{ContactKind::DroneDrone, a.index, b.index}
+                     : ContactEvent{ContactKind::DroneObstacle, a.index, b.index};
+    case BodyKind::Obstacle:
+      break;
+  }
+  return ContactEvent{ContactKind::ObstacleObstacle, a.index, b.index};
+}
+
 bool finite(const Vec3& v) {
   return v.allFinite();
 }
@@ -83,7 +100,8 @@ struct CommunityRuntime {
 
 class Simulation::Impl {
  public:
-  explicit Impl(const WorldSpec& spec) : spec(spec), physics(spec) {}
+  Impl(const WorldSpec& spec, const SimulationOptions& options)
+      : spec(spec), physics(spec, options.track_static_impulse) {}
 
   const WorldSpec& spec;
   BulletWorld physics;
@@ -96,9 +114,11 @@ class Simulation::Impl {
   std::vector<std::uint64_t> touching, touching_before;
   std::vector<SimObserver*> observers;
   bool started = false;
+  bool finished = false;
 };
 
-Simulation::Simulation(const WorldSpec& spec) : spec_(spec), impl_(std::make_unique<Impl>(spec)) {
+Simulation::Simulation(const WorldSpec& spec, const SimulationOptions& options)
+    : spec_(spec), impl_(std::make_unique<Impl>(spec, options)) {
   Impl& I = *impl_;
   const double h = 1.0 / spec.physics.rate_hz;
   const int n_drones = static_cast<int>(spec.drones.size());
@@ -181,24 +201,45 @@ void Simulation::penetrations(std::span<BodyPenetration> out) const {
   impl_->physics.deepest_penetrations(out);
 }
 Vec3 Simulation::static_impulse_on_obstacles() const {
+  if (!impl_->physics.tracks_static_impulse())
+    throw std::logic_error(
+        "Simulation::static_impulse_on_obstacles needs SimulationOptions::track_static_impulse");
   return impl_->physics.static_impulse_on_obstacles();
 }
 
+void Simulation::start_observers() {
+  impl_->started = true;
+  for (SimObserver* o : impl_->observers) o->on_start(spec_, state_);
+}
+
+void Simulation::finish(bool complete) {
+  Impl& I = *impl_;
+  if (I.finished) return;
+  if (!I.started) start_observers();
+  I.finished = true;
+  for (SimObserver* o : I.observers) o->on_finish(spec_, state_, complete);
+}
+
 StepStatus Simulation::step() {
+  if (!impl_->started) start_observers();
+  plan();
+  control();
+  physics();
+  StepStatus status = sense();
+  const bool all_inside = goals();
+  record();
+  const double h = 1.0 / spec_.physics.rate_hz;
+  if (status == StepStatus::Running && (state_.t >= spec_.duration - 0.5 * h || all_inside))
+    status = StepStatus::Finished;
+  return status;
+}
+
+void Simulation::plan() {
   Impl& I = *impl_;
   const WorldSpec& spec = spec_;
-  const double h = 1.0 / spec.physics.rate_hz;
   const int n_drones = static_cast<int>(state_.drones.size());
   const int n_obstacles = static_cast<int>(state_.obstacles.size());
-
-  if (!I.started) {
-    I.started = true;
-    for (SimObserver* o : I.observers) o->on_start(spec, state_);
-  }
-
-  // 1. sense: state_ already holds the state after the last step (or the initial state).
-
-  // 2. plan: one snapshot for every community due this tick; compute all, then commit all.
+  // One snapshot for every community due this tick; compute all, then commit all.
   bool snapshot_ready = false;
   for (CommunityRuntime& c : I.communities) {
     if (state_.tick < c.next_plan_tick || c.members.empty()) continue;
@@ -224,27 +265,37 @@ StepStatus Simulation::step() {
     c.next_plan_tick = static_cast<std::int64_t>(
         std::ceil(static_cast<double>(c.plans_done) * c.physics_rate_hz / c.plan_rate_hz - 1e-9));
   }
-  if (snapshot_ready) {
-    for (CommunityRuntime& c : I.communities) {
-      for (std::size_t k = 0; k < c.members.size(); ++k) {
-        DroneState& d = state_.drones[c.members[k]];
-        d.v_setpoint_W = c.outputs[k].v_setpoint_W;
-        d.status = c.outputs[k].status;
-      }
+  if (!snapshot_ready) return;
+  for (CommunityRuntime& c : I.communities) {
+    for (std::size_t k = 0; k < c.members.size(); ++k) {
+      DroneState& d = state_.drones[c.members[k]];
+      d.v_setpoint_W = c.outputs[k].v_setpoint_W;
+      d.status = c.outputs[k].status;
     }
   }
+}
 
-  // 3a. control: every drone's controller, in a loop of its own. Each update is a long chain of
-  // square roots and divisions; with nothing after it in the loop body, the next drone's update
-  // overlaps it in the CPU.
+void Simulation::control() {
+  Impl& I = *impl_;
+  const double h = 1.0 / spec_.physics.rate_hz;
+  // Every drone's controller, in a loop of its own. Each update is a long chain of square roots
+  // and divisions; with nothing after it in the loop body, the next drone's update overlaps it
+  // in the CPU.
+  const int n_drones = static_cast<int>(state_.drones.size());
   for (int i = 0; i < n_drones; ++i) {
     DroneState& d = state_.drones[i];
     const QuadMeasurement meas{d.p_WB, d.q_WB, d.v_WB_W, d.w_WB_B, I.R_WB[i]};
     I.controllers[i].update(meas, d.v_setpoint_W, h, d.rotor_cmd_rpm);
     d.disarmed = I.controllers[i].disarmed();
   }
+}
 
-  // 3b. motors and 4a. forces: motor lag -> rotor thrusts at the hubs.
+void Simulation::physics() {
+  Impl& I = *impl_;
+  const WorldSpec& spec = spec_;
+  const double h = 1.0 / spec.physics.rate_hz;
+  const int n_drones = static_cast<int>(state_.drones.size());
+  // Motors, then forces: motor lag -> rotor thrusts at the hubs.
   for (int i = 0; i < n_drones; ++i) {
     DroneState& d = state_.drones[i];
     const VehicleModel& m = spec.models[spec.drones[i].model];
@@ -272,12 +323,17 @@ StepStatus Simulation::step() {
                                  R_WB * (hub_torque_B + Vec3(0.0, 0.0, yaw_torque_B)));
   }
 
-  // 4b. physics: one Bullet step of h (substeps only for fast bodies, see BulletWorld::step).
+  // One Bullet step of h (substeps only for fast bodies, see BulletWorld::step).
   I.physics.step(h);
   ++state_.tick;
   state_.t = static_cast<double>(state_.tick) / spec.physics.rate_hz;
+}
 
-  // 5. record: sense, check for divergence, find contacts that started, notify observers.
+StepStatus Simulation::sense() {
+  Impl& I = *impl_;
+  const WorldSpec& spec = spec_;
+  const int n_drones = static_cast<int>(state_.drones.size());
+  const int n_obstacles = static_cast<int>(state_.obstacles.size());
   for (int i = 0; i < n_drones; ++i) I.physics.read_drone(i, state_.drones[i], I.R_WB[i]);
   for (int i = 0; i < n_obstacles; ++i) I.physics.read_obstacle(i, state_.obstacles[i]);
 
@@ -313,25 +369,19 @@ StepStatus Simulation::step() {
     for (std::uint64_t key : I.touching) {
       while (before != I.touching_before.end() && *before < key) ++before;
       if (before != I.touching_before.end() && *before == key) continue;
-      int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xffffffffu);
-      // Decode body ids (0 = arena, then drones, then obstacles); a < b.
-      const bool a_arena = a == BodyId::kArena, a_drone = a >= 1 && a <= n_drones;
-      const bool b_drone = b >= 1 && b <= n_drones;
-      ContactEvent e{};
-      if (a_arena) {
-        e = b_drone ? ContactEvent{ContactKind::DroneArena, b - 1, -1}
-                    : ContactEvent{ContactKind::ObstacleArena, b - 1 - n_drones, -1};
-      } else if (a_drone) {
-        e = b_drone ? ContactEvent{ContactKind::DroneDrone, a - 1, b - 1}
-                    : ContactEvent{ContactKind::DroneObstacle, a - 1, b - 1 - n_drones};
-      } else {
-        e = ContactEvent{ContactKind::ObstacleObstacle, a - 1 - n_drones, b - 1 - n_drones};
-      }
-      state_.new_contacts.push_back(e);
+      // The pair's bodies; a's id is the lower one, so a's kind is too.
+      const BodyRef a = BodyId::decode(static_cast<int>(key >> 32), n_drones);
+      const BodyRef b = BodyId::decode(static_cast<int>(key & 0xffffffffu), n_drones);
+      state_.new_contacts.push_back(contact_event(a, b));
     }
   }
 
-  // Goals: a drone has reached its goal the first time it is inside the tolerance.
+  return status;
+}
+
+bool Simulation::goals() {
+  const WorldSpec& spec = spec_;
+  const int n_drones = static_cast<int>(state_.drones.size());
   bool all_inside = n_drones > 0;
   for (int i = 0; i < n_drones; ++i) {
     DroneState& d = state_.drones[i];
@@ -343,12 +393,11 @@ StepStatus Simulation::step() {
     }
     all_inside = all_inside && inside;
   }
+  return all_inside;
+}
 
-  for (SimObserver* o : I.observers) o->on_step(spec, state_);
-
-  if (status == StepStatus::Running && (state_.t >= spec.duration - 0.5 * h || all_inside))
-    status = StepStatus::Finished;
-  return status;
+void Simulation::record() {
+  for (SimObserver* o : impl_->observers) o->on_step(spec_, state_);
 }
 
 }  // namespace cmasim

@@ -11,6 +11,13 @@ namespace {
 
 constexpr double kTiny = 1e-12;
 
+// Half the allowance: the shell a vehicle keeps around its body toward another vehicle
+// (surface_guard), toward an obstacle on a collision course with it (braking, evasion), and
+// about an obstacle whose boundary it follows (stall_escape).
+double guard_shell(const PlannerConfig& c) {
+  return 0.5 * c.allowance;
+}
+
 Vec3 unit_or_zero(const Vec3& v) {
   const double n = v.norm();
   return n > kTiny && std::isfinite(n) ? Vec3(v / n) : Vec3::Zero();
@@ -138,7 +145,7 @@ Vec3 CmaPlanner::separation_sum(int agent, const Vec3& x, const Vec3& right, con
     const double closing = config_.guard_lag > 0.0 && dist > 0.0
                                ? std::max(0.0, -(v_[agent] - v_[j]).dot(d) / dist)
                                : 0.0;
-    if (eval && dist > 0.0 && gap < 0.5 * allowance + config_.guard_lag * closing)
+    if (eval && dist > 0.0 && gap < guard_shell(config_) + config_.guard_lag * closing)
       eval->add_guard(-d / dist, Vec3::Zero());
     if (config_.tie_break && dist > 0.0) {
       const double c = -d.dot(ahead) / dist;  // > 0: the neighbour is ahead
@@ -178,7 +185,7 @@ Vec3 CmaPlanner::obstacle_sum(int agent, const Vec3& x, const Vec3& goal, const 
       const double ww = w.squaredNorm();
       const double tau =
           ww > kTiny ? std::clamp(-dc.dot(w) / ww, 0.0, config_.braking_horizon) : 0.0;
-      const double safe = o.bounding_radius + snap_.agents[agent].radius + 0.5 * config_.allowance;
+      const double safe = o.bounding_radius + snap_.agents[agent].radius + guard_shell(config_);
       if ((dc + tau * w).squaredNorm() < safe * safe) eval->threats[eval->threat_count++] = j;
     };
     if (!contains(x, scale)) return course_threat();
@@ -289,7 +296,7 @@ Vec3 CmaPlanner::apply_braking(int agent, const Vec3& x, const Vec3& v_plan, con
       const double ww = w.squaredNorm();
       const double tau = ww > kTiny ? std::clamp(-d.dot(w) / ww, 0.0, horizon) : 0.0;
       const double miss = (d + tau * w).norm();
-      const double safe = snap_.obstacles[j].bounding_radius + r_a + 0.5 * config_.allowance;
+      const double safe = snap_.obstacles[j].bounding_radius + r_a + guard_shell(config_);
       worst = std::min(worst, miss - safe);
     }
     return worst;
@@ -334,7 +341,7 @@ Vec3 CmaPlanner::escape_velocity(Member& m, int agent, const Vec3& x, const Vec3
   Eval e;
   int nearest = -1;
   double d_near = std::numeric_limits<double>::infinity();
-  const double shell = r_a + 0.5 * config_.allowance;
+  const double shell = r_a + guard_shell(config_);
   obstacle_hash_.for_each_at(x, [&](int j) {
     const double d = distance_to_shape(snap_.obstacles[j], x, 1.0, planar);
     // evasion: a moving obstacle makes no lasting trap, so only still ones are followed.

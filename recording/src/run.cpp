@@ -37,11 +37,12 @@ std::string summary_json(const WorldSpec& spec, const RunResult& r, const RunOpt
   j["real_time_factor"] = r.wall_time > 0.0 ? r.sim_time / r.wall_time : 0.0;
   j["trajectory_sha256"] = r.trajectory_sha256;
   j["obstacles_sha256"] = r.obstacles_sha256;
-  j["collisions"] = {{"drone_obstacle", r.collisions[0]},
-                     {"drone_drone", r.collisions[1]},
-                     {"drone_arena", r.collisions[2]},
-                     {"obstacle_obstacle", r.collisions[3]},
-                     {"obstacle_arena", r.collisions[4]}};
+  auto count = [&r](ContactKind k) { return r.collisions[static_cast<std::size_t>(k)]; };
+  j["collisions"] = {{"drone_obstacle", count(ContactKind::DroneObstacle)},
+                     {"drone_drone", count(ContactKind::DroneDrone)},
+                     {"drone_arena", count(ContactKind::DroneArena)},
+                     {"obstacle_obstacle", count(ContactKind::ObstacleObstacle)},
+                     {"obstacle_arena", count(ContactKind::ObstacleArena)}};
   j["obstacle_energy"] = {{"initial", r.obstacle_energy_initial},
                           {"final", r.obstacle_energy_final}};
   json drones = json::array();
@@ -85,7 +86,7 @@ std::string summary_json(const WorldSpec& spec, const RunResult& r, const RunOpt
 RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
   RunResult result;
   const auto wall_start = Clock::now();
-  Simulation sim(spec);
+  Simulation sim(spec, options.simulation);
   RunRecorder recorder(spec, options.out_dir, options.hash_without_files, options.sinks);
   sim.add_observer(&recorder);
   for (SimObserver* o : options.observers) sim.add_observer(o);
@@ -96,20 +97,25 @@ RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
   const auto loop_start = Clock::now();
   auto next_progress = wall_start + std::chrono::seconds(2);
   StepStatus status = StepStatus::Running;
-  while (status == StepStatus::Running) {
-    if (options.stop && options.stop->load(std::memory_order_relaxed)) {
-      result.outcome = RunOutcome::Interrupted;
-      break;
+  try {
+    while (status == StepStatus::Running) {
+      if (options.stop && options.stop->load(std::memory_order_relaxed)) {
+        result.outcome = RunOutcome::Interrupted;
+        break;
+      }
+      status = sim.step();
+      for (SimInspector* i : options.inspectors) i->on_step(sim);
+      // Progress line for long runs, on a terminal only; checked every 256 ticks.
+      if (show_progress && (sim.state().tick & 255) == 0 && Clock::now() >= next_progress) {
+        const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+        std::fprintf(stderr, "\r%s: t = %.1f / %.0f s  (%.1fx real time) ", spec.name.c_str(),
+                     sim.state().t, spec.duration, sim.state().t / wall);
+        next_progress = Clock::now() + std::chrono::milliseconds(500);
+      }
     }
-    status = sim.step();
-    for (SimInspector* i : options.inspectors) i->on_step(sim);
-    // Progress line for long runs, on a terminal only; checked every 256 ticks.
-    if (show_progress && (sim.state().tick & 255) == 0 && Clock::now() >= next_progress) {
-      const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
-      std::fprintf(stderr, "\r%s: t = %.1f / %.0f s  (%.1fx real time) ", spec.name.c_str(),
-                   sim.state().t, spec.duration, sim.state().t / wall);
-      next_progress = Clock::now() + std::chrono::milliseconds(500);
-    }
+  } catch (...) {
+    sim.finish(false);  // observers close what they hold (videos) before the error goes up
+    throw;
   }
   result.loop_wall_time = std::chrono::duration<double>(Clock::now() - loop_start).count();
   if (show_progress) std::fprintf(stderr, "\n");
@@ -119,8 +125,7 @@ RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
   }
 
   const bool complete = result.outcome == RunOutcome::Completed;
-  for (SimObserver* o : options.observers) o->on_finish(spec, sim.state(), complete);
-  recorder.on_finish(spec, sim.state(), complete);
+  sim.finish(complete);
   recorder.finish();
   recorder.fill(result, sim.state());
   result.sim_time = sim.state().t;

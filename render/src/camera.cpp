@@ -167,7 +167,7 @@ Camera top_camera(const WorldSpec& spec, double aspect) {
   return cam;
 }
 
-Camera follow_camera(const WorldSpec& spec, const SimState& state, int community, double aspect) {
+Camera follow_camera(const WorldSpec& spec, const SimState& state, int community) {
   Vec3 centroid = Vec3::Zero();
   int n = 0;
   const std::size_t nd = std::min(spec.drones.size(), state.drones.size());
@@ -210,7 +210,6 @@ Camera follow_camera(const WorldSpec& spec, const SimState& state, int community
   cam.up_W = Vec3::UnitZ();
   cam.near_m = 0.05;
   cam.far_m = farthest_corner(spec, cam.eye_W) * 1.05 + 1.0;
-  (void)aspect;
   return cam;
 }
 
@@ -266,7 +265,7 @@ Camera make_camera(const WorldSpec& spec, const SimState& state, const CameraRef
     case CameraRef::Kind::Top:
       return top_camera(spec, aspect);
     case CameraRef::Kind::Follow:
-      return follow_camera(spec, state, ref.index, aspect);
+      return follow_camera(spec, state, ref.index);
     case CameraRef::Kind::Spec:
       break;
   }

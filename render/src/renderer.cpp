@@ -258,7 +258,6 @@ struct Renderer::Impl {
   void build_static_scene() {
     std::vector<float> v;
     const Vec3 s = spec.arena.size;
-    const Vec3 c = 0.5 * s;
     // Room faces, visible from inside only (front faces point into the room).
     const Rgba floor_rgba{0.86f, 0.86f, 0.84f, 1.0f}, wall_rgba{0.94f, 0.95f, 0.97f, 1.0f};
     auto corner = [&s](int x, int y, int z) { return Vec3(x * s.x(), y * s.y(), z * s.z()); };
@@ -334,7 +333,6 @@ struct Renderer::Impl {
       }
     }
     goal_lines = {first_goal, static_cast<GLsizei>(v.size() / kFlatFloats) - first_goal};
-    (void)c;
     glGenBuffers(1, &static_vbo);
     glBindBuffer(GL_ARRAY_BUFFER, static_vbo);
     glBufferData(GL_ARRAY_BUFFER,

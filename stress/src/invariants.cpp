@@ -130,7 +130,6 @@ void InvariantChecker::on_start(const Simulation& sim) {
   conservative_ = conserves_obstacle_energy(spec);
   energy0_ = sim.obstacle_kinetic_energy();
   momentum_expected_ = sim.obstacle_momentum();
-  (void)sim.static_impulse_on_obstacles();  // starts the engine's impulse tracking
   momentum_scale_ = 0.0;
   for (std::size_t i = 0; i < spec.obstacles.size(); ++i)
     momentum_scale_ += spec.obstacles[i].mass * sim.state().obstacles[i].v_WO_W.norm();

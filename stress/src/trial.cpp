@@ -45,6 +45,7 @@ TrialResult run_trial(const WorldSpec& spec, int index, const InvariantLimits& l
   options.hash_without_files = true;
   options.stop = stop;
   options.inspectors.push_back(&checker);
+  options.simulation.track_static_impulse = true;  // the momentum invariant needs it
   const RunResult run = run_world(spec, options);
   r.steps = run.steps;
   r.sim_time = run.sim_time;

@@ -71,7 +71,9 @@ record: {rate: 60}
   const RunResult r = run_world(*spec, options);
   g_counting = false;
   EXPECT_EQ(r.outcome, RunOutcome::Completed);
-  EXPECT_GT(r.collisions[3] + r.collisions[4], 0);  // the obstacles did collide meanwhile
+  EXPECT_GT(r.collisions[static_cast<std::size_t>(ContactKind::ObstacleObstacle)] +
+                r.collisions[static_cast<std::size_t>(ContactKind::ObstacleArena)],
+            0);  // the obstacles did collide meanwhile
   EXPECT_EQ(g_allocations.load(), 0);
 }
 

@@ -105,7 +105,7 @@ TEST(Golden, SmallWorldFollowWithTrail) {
     r.trails().observe(s);
   }
   s.drones[0].q_WB = Quat(Eigen::AngleAxisd(0.3, Vec3::UnitY()));
-  r.render(s, follow_camera(w, s, 0, 64.0 / 48.0), 64, 48);
+  r.render(s, follow_camera(w, s, 0), 64, 48);
   RgbaImage img;
   r.read_color(img);
   check_golden("small_follow_64x48", img);

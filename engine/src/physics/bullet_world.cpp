@@ -41,6 +41,10 @@ constexpr double kMargin = 0.001;
 // See the constructor.
 constexpr double kContactBreakingFraction = 1e-7;
 
+// A contact point at most this far apart [m] counts as touching (docs/output.md, events.csv):
+// far above rounding, far below anything the tests resolve.
+constexpr double kTouchingDistance = 1e-6;
+
 }  // namespace
 
 void check_bullet_precision() {
@@ -62,7 +66,8 @@ void check_bullet_precision() {
         std::to_string(inertia.x()) + ", expected 0.2)");
 }
 
-BulletWorld::BulletWorld(const WorldSpec& spec) : spec_(spec) {
+BulletWorld::BulletWorld(const WorldSpec& spec, bool track_static_impulse)
+    : spec_(spec), track_static_impulse_(track_static_impulse) {
   check_bullet_precision();
   // Contact breaking threshold, as a fraction of each shape's size. Bullet's 2 % keeps
   // speculative contacts that shave restitution off every impact. Exactly 0 is worse: a
@@ -347,7 +352,7 @@ void BulletWorld::substep(double h) {
   for (Tumbler& t : tumblers_) t.q_before = rotation_of(t.body->getCenterOfMassTransform());
   // Exactly one internal step of h: the defaults would step at 60 Hz and interpolate.
   world_->stepSimulation(h, 1, h);
-  if (tracking_impulse_)
+  if (track_static_impulse_)
     static_impulse_W_ += static_impulse_of_last_substep() + world_->last_static_impulse();
   // Bullet moved each tumbler's orientation with its post-contact angular velocity held fixed
   // in the world; redo that rotation from the pre-step orientation with the exact torque-free
@@ -372,7 +377,7 @@ void BulletWorld::touching_pairs(std::vector<std::uint64_t>& keys) const {
     const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
     bool touching = false;
     for (int c = 0; c < manifold->getNumContacts() && !touching; ++c)
-      touching = manifold->getContactPoint(c).getDistance() <= 1e-6;
+      touching = manifold->getContactPoint(c).getDistance() <= kTouchingDistance;
     if (!touching) continue;
     auto a = static_cast<std::uint64_t>(manifold->getBody0()->getUserIndex());
     auto b = static_cast<std::uint64_t>(manifold->getBody1()->getUserIndex());
@@ -398,12 +403,6 @@ void BulletWorld::deepest_penetrations(std::span<BodyPenetration> out) const {
     if (a >= 0 && depth > out[a].depth) out[a] = BodyPenetration{depth, b};
     if (b >= 0 && depth > out[b].depth) out[b] = BodyPenetration{depth, a};
   }
-}
-
-Vec3 BulletWorld::static_impulse_on_obstacles() const {
-  // Summed over the substeps of the last step, once someone has asked (see the header).
-  tracking_impulse_ = true;
-  return static_impulse_W_;
 }
 
 Vec3 BulletWorld::static_impulse_of_last_substep() const {

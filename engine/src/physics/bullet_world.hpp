@@ -23,16 +23,30 @@ namespace cmasim {
 
 class ImpactDynamicsWorld;
 
-// Every body's user index: 0 is the arena (all six walls), then drones, then obstacles.
+// What a body is: the arena (all six walls count as one body), a drone or an obstacle.
+enum class BodyKind : std::uint8_t { Arena, Drone, Obstacle };
+struct BodyRef {
+  BodyKind kind = BodyKind::Arena;
+  int index = 0;  // into WorldSpec::drones or WorldSpec::obstacles (0 for the arena)
+};
+
+// The one numbering of bodies inside Bullet (each body's user index), made and read only here:
+// 0 is the arena, then the drones, then the obstacles, so a pair's lower id has the lower kind.
 struct BodyId {
   static constexpr int kArena = 0;
   static int drone(int i) { return 1 + i; }
   static int obstacle(int i, int drone_count) { return 1 + drone_count + i; }
+  static BodyRef decode(int id, int drone_count) {
+    if (id == kArena) return {BodyKind::Arena, 0};
+    if (id <= drone_count) return {BodyKind::Drone, id - 1};
+    return {BodyKind::Obstacle, id - 1 - drone_count};
+  }
 };
 
 class BulletWorld {
  public:
-  explicit BulletWorld(const WorldSpec& spec);
+  // With `track_static_impulse`, every step also sums static_impulse_on_obstacles().
+  explicit BulletWorld(const WorldSpec& spec, bool track_static_impulse = false);
   ~BulletWorld();
   BulletWorld(const BulletWorld&) = delete;
   BulletWorld& operator=(const BulletWorld&) = delete;
@@ -66,9 +80,10 @@ class BulletWorld {
   void deepest_penetrations(std::span<BodyPenetration> out) const;
   // Impulse [N s] that static bodies (arena walls, static obstacles) applied to the moving
   // obstacles during the last step (all its substeps), summed over every contact point, world
-  // axes. Summing costs a pass over the contacts per substep, so it starts with the first call
-  // (invariant checkers call it before the first step); until then it returns zero.
-  Vec3 static_impulse_on_obstacles() const;
+  // axes. Summing costs a pass over the contacts per substep, so it is only done when the world
+  // was built with track_static_impulse; otherwise this is zero.
+  Vec3 static_impulse_on_obstacles() const { return static_impulse_W_; }
+  bool tracks_static_impulse() const { return track_static_impulse_; }
 
   // Kinetic energy of the obstacles (translation + rotation) [J] and their linear momentum.
   double obstacle_kinetic_energy() const;
@@ -86,9 +101,9 @@ class BulletWorld {
                         double friction);
   btCollisionShape* make_obstacle_shape(const ObstacleSpec& o, bool is_static);
   btCollisionShape* make_drone_shape(const VehicleModel& m);
+  // One Bullet step of h, then the exact free rotation of the tumblers.
   void substep(double h);
-  Vec3 static_impulse_of_last_substep()
-      const;  // one Bullet step of h, then the exact free rotation of tumblers
+  Vec3 static_impulse_of_last_substep() const;
 
   const WorldSpec& spec_;
   std::unique_ptr<btDefaultCollisionConfiguration> config_;
@@ -102,7 +117,8 @@ class BulletWorld {
   std::vector<btRigidBody*> drones_;
   std::vector<btRigidBody*> obstacles_;
   // Moving obstacles whose inertia is not isotropic: their free rotation is integrated by
-  // free_rotation_step() instead of Bullet's (dissipative) implicit gyroscopic step.
+  // substep() (an exact torque-free rotation) instead of Bullet's dissipative implicit
+  // gyroscopic step.
   struct Tumbler {
     btRigidBody* body;
     Vec3 inertia_B;  // principal moments [kg m^2]
@@ -114,7 +130,7 @@ class BulletWorld {
   std::vector<std::pair<btRigidBody*, double>> moving_;
   std::vector<Vec3> drone_force_W_, drone_torque_W_;  // held over the substeps of a step
   int last_substeps_ = 1;
-  mutable bool tracking_impulse_ = false;
+  bool track_static_impulse_ = false;
   Vec3 static_impulse_W_ = Vec3::Zero();
 };
 

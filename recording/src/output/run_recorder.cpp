@@ -65,7 +65,7 @@ void RunRecorder::on_step(const WorldSpec& /*spec*/, const SimState& state) {
   }
   // Contacts that started, every step.
   for (const ContactEvent& e : state.new_contacts) {
-    ++collisions_[static_cast<int>(e.kind)];
+    ++collisions_[static_cast<std::size_t>(e.kind)];
     switch (e.kind) {
       case ContactKind::DroneObstacle:
         ++drone_obstacle_[e.a];
@@ -134,7 +134,7 @@ void RunRecorder::finish() {
 }
 
 void RunRecorder::fill(RunResult& result, const SimState& state) {
-  for (int k = 0; k < kContactKinds; ++k) result.collisions[k] = collisions_[k];
+  result.collisions = collisions_;
   if (writer_) {
     result.trajectory_sha256 = writer_->trajectory_sha256();
     result.obstacles_sha256 = writer_->obstacles_sha256();

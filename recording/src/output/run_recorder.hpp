@@ -1,6 +1,7 @@
 #pragma once
 // RunRecorder: the observer that keeps the per-drone and per-community metrics for summary.json
 // and hands states to the TrajectoryWriter at the record rate (contacts at every step).
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -50,7 +51,7 @@ class RunRecorder final : public SimObserver {
   std::vector<int> community_drone_drone_;  // per community
   std::vector<double> order_sum_;           // per community
   std::vector<int> order_samples_;
-  int collisions_[kContactKinds] = {0, 0, 0, 0, 0};
+  std::array<int, kContactKinds> collisions_{};  // by ContactKind
 };
 
 }  // namespace cmasim

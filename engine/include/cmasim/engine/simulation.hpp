@@ -1,20 +1,29 @@
 #pragma once
 // Simulation: steps a SimState through the world a WorldSpec describes.
 //
-// One tick (one physics step of h = 1 / physics.rate) runs, in this order:
-//   1. sense   - read every body's pose and velocity from the physics world into SimState;
-//   2. plan    - if a planner tick is due (every 1 / planner.rate), build ONE snapshot of all
-//                drones and obstacles, let every community's planner compute all its members'
-//                setpoints from it, then commit them all (results do not depend on drone order);
-//   3. control - the cascaded controller turns each setpoint into rotor speed commands;
-//                motors follow with a first-order lag, clamped to [0, max_rpm];
-//   4. physics - apply each rotor's thrust at its hub, the yaw reaction torques and drag, then
-//                advance Bullet by exactly one internal step of h (or by n equal substeps,
-//                each one internal step, while a fast obstacle would otherwise cross more
-//                than a quarter of its smallest half-extent per step);
-//   5. record  - sense the new state, check it for NaN/Inf, detect contacts that started, and
-//                hand the state to the observers (recorders, renderers).
-// After construction the tick allocates nothing.
+// One tick (one physics step of h = 1 / physics.rate) is the cycle sense -> plan -> control ->
+// physics -> record. The state a step produces is sensed at the end of that step, because the
+// observers must see it; the next tick plans from it (the first tick from the state the
+// constructor sensed). So step() runs these private stages, each a function of the same name:
+//   plan    - if a planner tick is due (every 1 / planner.rate), build ONE snapshot of all
+//             drones and obstacles, let every community's planner compute all its members'
+//             setpoints from it, then commit them all (results do not depend on drone order);
+//   control - the cascaded controller turns each setpoint into rotor speed commands;
+//   physics - motors follow their commands with a first-order lag, clamped to [0, max_rpm];
+//             each rotor's thrust acts at its hub (summed into a force and a torque about the
+//             centre of mass), with the yaw reaction torques and drag; then Bullet advances by
+//             exactly one internal step of h (or by n equal substeps, each one internal step,
+//             while a fast obstacle would otherwise cross more than a quarter of its smallest
+//             half-extent per step);
+//   sense   - read every body's pose and velocity from the physics world into SimState, check
+//             them for NaN/Inf (then the step returns Diverged), and list the contacts that
+//             started during the step (SimState::new_contacts);
+//   goals   - a drone has reached its goal the first time its centre is within its community's
+//             `tolerance` of it (DroneState::reached, time_to_goal); the tick that finds every
+//             drone inside at once ends the run (Finished), as does reaching the duration;
+//   record  - hand the state to the observers (recorders, renderers), read-only.
+// Observers see on_start before the first tick, on_step after every tick and on_finish once,
+// from finish(). After construction the tick allocates nothing.
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -33,10 +42,17 @@ enum class StepStatus : std::uint8_t {
   Diverged,  // a NaN/Inf appeared: see Simulation::failure()
 };
 
+// What a simulation computes beyond the tick itself; off by default because it costs time.
+struct SimulationOptions {
+  // Sum the impulse static bodies give the moving obstacles over every step (a pass over all
+  // contacts per substep), for static_impulse_on_obstacles(). Invariant checkers need it.
+  bool track_static_impulse = false;
+};
+
 class Simulation {
  public:
   // Builds the physics world. The spec must outlive the simulation.
-  explicit Simulation(const WorldSpec& spec);
+  explicit Simulation(const WorldSpec& spec, const SimulationOptions& options = {});
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -44,8 +60,11 @@ class Simulation {
   // Observers are called in the order added; they must outlive the simulation.
   void add_observer(SimObserver* observer);
 
-  // Runs one tick (see above).
+  // Runs one tick (see above); the first call first gives the observers on_start.
   StepStatus step();
+  // Ends the run: every observer's on_finish, once (later calls do nothing). `complete` is false
+  // for an interrupted or failed run. Observers that never saw on_start get it first.
+  void finish(bool complete);
 
   const WorldSpec& spec() const { return spec_; }
   const SimState& state() const { return state_; }
@@ -59,13 +78,22 @@ class Simulation {
   void penetrations(std::span<BodyPenetration> out) const;
   // The impulse [N s] that static bodies (arena walls and static obstacles) gave the moving
   // obstacles during the last step. In a world without drones or gravity on the obstacles,
-  // obstacle momentum changes by exactly this much per step. Tracking starts with the first
-  // call: call it once before the first step.
+  // obstacle momentum changes by exactly this much per step. Needs
+  // SimulationOptions::track_static_impulse; throws std::logic_error without it.
   Vec3 static_impulse_on_obstacles() const;
   // Human-readable reason of a Diverged status, naming the body and the tick.
   const std::string& failure() const { return failure_; }
 
  private:
+  // The stages of a tick, in the order step() runs them (see the top of this file).
+  void plan();
+  void control();
+  void physics();
+  StepStatus sense();
+  bool goals();
+  void record();
+  void start_observers();
+
   class Impl;
   const WorldSpec& spec_;
   SimState state_;

@@ -2,6 +2,7 @@
 // run_world: the main job. Steps a world to its end, streams trajectory.csv, obstacles.csv and
 // events.csv into an output directory as it goes, and writes summary.json atomically at the end
 // (also after an interruption, with "complete": false).
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <functional>
@@ -9,13 +10,12 @@
 #include <utility>
 #include <vector>
 
+#include "cmasim/engine/simulation.hpp"
 #include "cmasim/recording/record_sink.hpp"
 #include "cmasim/spec/observer.hpp"
 #include "cmasim/spec/world_spec.hpp"
 
 namespace cmasim {
-
-class Simulation;
 
 // Sees the Simulation itself (not just its state) after every step: invariant checkers need
 // contact depths, impulses and energies. Read-only, like an observer.
@@ -32,6 +32,7 @@ struct RunOptions {
   const std::atomic<bool>* stop = nullptr;  // polled every tick (e.g. set by SIGINT)
   std::vector<SimObserver*> observers;      // extra observers (renderers), after the recorder
   std::vector<SimInspector*> inspectors;    // called after the observers, every step
+  SimulationOptions simulation;             // e.g. impulse tracking for invariant checkers
   // Extra output formats (MCAP, TUM), fed every recorded frame on the recorder's writer thread
   // and finished with the CSV files. Not owned.
   std::vector<RecordSink*> sinks;
@@ -77,9 +78,9 @@ struct RunResult {
   double wall_time = 0.0;       // [s], set-up and output included
   double loop_wall_time = 0.0;  // [s], the tick loop alone (for benchmarks)
   long long steps = 0;
-  std::string trajectory_sha256;                                      // of trajectory.csv's bytes
-  std::string obstacles_sha256;                                       // of obstacles.csv's bytes
-  int collisions[5] = {0, 0, 0, 0, 0};                                // by ContactKind
+  std::string trajectory_sha256;                // of trajectory.csv's bytes
+  std::string obstacles_sha256;                 // of obstacles.csv's bytes
+  std::array<int, kContactKinds> collisions{};  // contacts started, by ContactKind: [int(kind)]
   double obstacle_energy_initial = 0.0, obstacle_energy_final = 0.0;  // [J]
   std::vector<DroneResult> drones;
   std::vector<CommunityResult> communities;

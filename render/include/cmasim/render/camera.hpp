@@ -53,7 +53,7 @@ std::optional<PixelHit> project(const Camera& cam, int width, int height, const 
 // Built-in cameras. `aspect` = width / height.
 Camera overview_camera(const WorldSpec& spec, double aspect);  // whole arena, perspective
 Camera top_camera(const WorldSpec& spec, double aspect);       // straight down, orthographic
-Camera follow_camera(const WorldSpec& spec, const SimState& state, int community, double aspect);
+Camera follow_camera(const WorldSpec& spec, const SimState& state, int community);
 Camera spec_camera(const WorldSpec& spec, const CameraSpec& cs);
 
 // A camera chosen by name, resolved once. Names: "overview", "top", "follow" (first community),
