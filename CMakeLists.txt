@@ -19,6 +19,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CompilerSettings)
 include(Dependencies)
 include(Layers)
+include(Install)
 
 # The fuzz build instruments our own code for libFuzzer, ASan and UBSan; the system libraries
 # (Bullet, assimp, yaml-cpp) stay as Debian built them. See docs/fuzzing.md.
@@ -55,3 +56,4 @@ if(CMASIM_FUZZ)
 endif()
 
 cmasim_check_layers()
+cmasim_install_package()

@@ -6,4 +6,3 @@ target_link_libraries(cmasim PRIVATE cmasim_recording cmasim_engine cmasim_stres
                                      cmasim_export cmasim_web cmasim_planner CLI11::CLI11
                                      nlohmann_json::nlohmann_json)
 cmasim_defaults(cmasim)
-target_compile_definitions(cmasim PRIVATE CMASIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")

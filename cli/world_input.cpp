@@ -1,6 +1,5 @@
 #include "world_input.hpp"
 
-#include <filesystem>
 #include <iostream>
 
 namespace cmasim::cli {
@@ -10,8 +9,7 @@ std::unique_ptr<const WorldSpec> load_world_for_cli(const std::string& path,
   Diagnostics diag;
   std::unique_ptr<const WorldSpec> spec;
   if (path.empty()) {
-    spec = load_world_text(default_world_text(), kDefaultWorldName,
-                           std::filesystem::path(CMASIM_SOURCE_ROOT).string(), options, diag);
+    spec = load_default_world(options, diag);
   } else {
     spec = load_world_file(path, options, diag);
   }

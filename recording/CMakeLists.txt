@@ -3,9 +3,10 @@
 # summary.json; atomic whole-file writes.
 file(GLOB_RECURSE CMASIM_RECORDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(cmasim_recording STATIC ${CMASIM_RECORDING_SOURCES})
-target_include_directories(cmasim_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+target_include_directories(cmasim_recording PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cmasim_recording
   PUBLIC cmasim_engine cmasim_spec
   PRIVATE nlohmann_json::nlohmann_json OpenSSL::Crypto Threads::Threads)
 cmasim_defaults(cmasim_recording)
+cmasim_install_library(cmasim_recording recording)

@@ -3,12 +3,16 @@
 # generator. Render links this library alone, so it can read snapshots but never step one.
 file(GLOB_RECURSE CMASIM_SPEC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 
-# Shipped vehicle models and the default world are embedded, so `cmasim run` works from any
-# directory. cmake/Embed.cmake turns each file into a string constant at build time.
+# The default world, the shipped vehicle models and their meshes are embedded, so the binary
+# needs nothing from the source tree: `cmasim run` works from any directory and from an
+# installed prefix. cmake/Embed.cmake turns each file into a string constant at build time; the
+# loader reads them as "<builtin>/<path>" (cmasim/spec/embedded_files.hpp).
 set(CMASIM_EMBEDDED_FILES
   ${PROJECT_SOURCE_DIR}/worlds/default.yaml
   ${PROJECT_SOURCE_DIR}/models/crazyflie2.yaml
-  ${PROJECT_SOURCE_DIR}/models/quad1kg.yaml)
+  ${PROJECT_SOURCE_DIR}/models/quad1kg.yaml
+  ${PROJECT_SOURCE_DIR}/models/meshes/quadrotor.obj
+  ${PROJECT_SOURCE_DIR}/models/meshes/crate.obj)
 set(CMASIM_EMBED_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_files.cpp)
 add_custom_command(
   OUTPUT ${CMASIM_EMBED_CPP}
@@ -19,13 +23,12 @@ add_custom_command(
   VERBATIM)
 
 add_library(cmasim_spec STATIC ${CMASIM_SPEC_SOURCES} ${CMASIM_EMBED_CPP})
-target_include_directories(cmasim_spec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+target_include_directories(cmasim_spec PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cmasim_spec
   PUBLIC cmasim_planner Eigen3::Eigen
   PRIVATE yaml-cpp assimp::assimp)
-target_compile_definitions(cmasim_spec PRIVATE
-  CMASIM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 cmasim_defaults(cmasim_spec)
 # GCC 12 reports a false dangling-pointer warning inside yaml-cpp 0.7's inline node code.
 set_source_files_properties(${CMASIM_SPEC_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-dangling-pointer)
+cmasim_install_library(cmasim_spec spec)

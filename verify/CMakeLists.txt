@@ -3,6 +3,7 @@
 # verification protocol and statistics. Eigen and the planner library only.
 file(GLOB_RECURSE CMASIM_VERIFY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(cmasim_verify STATIC ${CMASIM_VERIFY_SOURCES})
-target_include_directories(cmasim_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(cmasim_verify PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(cmasim_verify PUBLIC cmasim_planner Eigen3::Eigen)
 cmasim_defaults(cmasim_verify)
+cmasim_install_library(cmasim_verify verify)

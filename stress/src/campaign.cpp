@@ -16,6 +16,7 @@
 
 #include "cmasim/recording/atomic_file.hpp"
 #include "cmasim/spec/diagnostics.hpp"
+#include "cmasim/spec/embedded_files.hpp"
 #include "cmasim/spec/world_loader.hpp"
 
 namespace cmasim::stress {
@@ -171,12 +172,14 @@ void write_fail_file(const std::string& dir, const CampaignOptions& options, con
   for (const Violation& v : r.first_violations) text += "# " + v.message + "\n";
   text += "# Reproduce: cmasim run " + fail_file_name(r.seed) +
           "; check again: cmasim stress --replay " + fail_file_name(r.seed) + "\n";
-  // The mesh path is relative to the project root; give the output directory its own copy.
+  // The mesh path is relative to the project root (the binary embeds the file); give the
+  // output directory its own copy, so the failing world runs from there.
   if (t.yaml.find(kSharedMesh) != std::string::npos) {
     const std::filesystem::path target = std::filesystem::path(dir) / kSharedMesh;
     std::filesystem::create_directories(target.parent_path());
-    std::filesystem::copy_file(std::filesystem::path(default_world_base_dir()) / kSharedMesh,
-                               target, std::filesystem::copy_options::overwrite_existing);
+    const EmbeddedFile* mesh = find_builtin_file(std::string(kBuiltinPrefix) + kSharedMesh);
+    if (!mesh) throw std::runtime_error(std::string("no embedded ") + kSharedMesh);
+    write_file_atomically(target.string(), mesh->text);
   }
   write_file_atomically(dir + "/" + fail_file_name(r.seed), text);
 }

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "cmasim/spec/embedded_files.hpp"
 #include "test_util.hpp"
 
 namespace cmasim {
@@ -39,6 +40,38 @@ TEST(DefaultWorld, EmbeddedTextIsTheFile) {
   EXPECT_EQ(default_world_text(), ss.str());
 }
 
+// Every embedded file is the file of the source tree, byte for byte, and a builtin model's mesh
+// read from memory is the same mesh as read from disk.
+TEST(EmbeddedFiles, AreTheFilesAndTheMeshesLoadAlike) {
+  int meshes = 0;
+  for (const EmbeddedFile& f : embedded_files()) {
+    std::ifstream in(std::string(CMASIM_SOURCE_DIR) + "/" + std::string(f.path), std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    EXPECT_EQ(f.text, ss.str()) << f.path;
+    EXPECT_EQ(find_builtin_file("<builtin>/" + std::string(f.path)), &f);
+    meshes += f.path.ends_with(".obj");
+  }
+  EXPECT_GE(meshes, 2);
+  EXPECT_EQ(find_builtin_file("models/crazyflie2.yaml"), nullptr);  // only "<builtin>/" paths
+  EXPECT_EQ(find_builtin_file("<builtin>/models/nosuch.obj"), nullptr);
+  const std::string obstacle =
+      "obstacles:\n  - {shape: mesh, file: MESH, scale: 0.5, position: [5, 5, 5], mass: 0}\n";
+  auto load_mesh = [&](const std::string& file) {
+    std::string yaml = "duration: 1\narena: {size: [10, 10, 10]}\n" + obstacle;
+    yaml.replace(yaml.find("MESH"), 4, file);
+    Diagnostics diag;
+    auto w = test::load_text(yaml, diag);
+    EXPECT_TRUE(w) << test::dump(diag);
+    return w ? w->meshes.at(0) : MeshData{};
+  };
+  const MeshData a = load_mesh("<builtin>/models/meshes/quadrotor.obj");
+  const MeshData b = load_mesh(std::string(CMASIM_SOURCE_DIR) + "/models/meshes/quadrotor.obj");
+  EXPECT_EQ(a.vertices, b.vertices);
+  EXPECT_EQ(a.triangles, b.triangles);
+  EXPECT_GT(a.triangles.size(), 10u);
+}
+
 TEST(DefaultWorld, Loads) {
   Diagnostics diag;
   const auto w = load_default_world({}, diag);
@@ -51,8 +84,11 @@ TEST(DefaultWorld, Loads) {
   EXPECT_EQ(w->drones.size(), 5u);
   EXPECT_EQ(w->obstacles.size(), 20u);  // the paper's 3D room: 20 bouncing obstacles
   EXPECT_EQ(w->models.size(), 1u);
-  EXPECT_GE(w->models[0].mesh, 0);  // the render mesh resolved against the project root
-  EXPECT_TRUE(std::filesystem::exists(default_world_base_dir() + "/models/crazyflie2.yaml"));
+  // The render mesh comes from the binary itself, not from the source tree.
+  ASSERT_GE(w->models[0].mesh, 0);
+  EXPECT_EQ(w->meshes[w->models[0].mesh].path, "<builtin>/models/meshes/quadrotor.obj");
+  EXPECT_GT(w->meshes[w->models[0].mesh].triangles.size(), 10u);
+  EXPECT_EQ(default_world_base_dir(), "<builtin>");
   // Same seed, same world.
   Diagnostics diag2;
   const auto again = load_default_world({}, diag2);

@@ -7,17 +7,22 @@
 #include <cmath>
 #include <filesystem>
 
+#include "cmasim/spec/embedded_files.hpp"
+
 namespace cmasim::loader {
 
 std::string resolve_path(const std::string& base_dir, const std::string& relative) {
+  if (relative.starts_with(kBuiltinPrefix)) return relative;  // names an embedded file
   std::filesystem::path p(relative);
   if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
   return p.lexically_normal().string();
 }
 
 std::string read_mesh(const std::string& path, double scale, MeshData& out) {
+  const EmbeddedFile* builtin = find_builtin_file(path);
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return "mesh file '" + path + "' not found";
+  if (!builtin && !std::filesystem::is_regular_file(path, ec))
+    return "mesh file '" + path + "' not found";
   Assimp::Importer importer;
   // Points and lines are dropped; quads and polygons become triangles. The scale is applied
   // below rather than through aiProcess_GlobalScale, so it is exact for every format.
@@ -25,9 +30,15 @@ std::string read_mesh(const std::string& path, double scale, MeshData& out) {
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   // The world is z up: keep a Collada file's own axes instead of turning Z_UP files Y-up.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const aiScene* scene =
-      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_PreTransformVertices |
-                                  aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+  const unsigned flags = aiProcess_Triangulate | aiProcess_PreTransformVertices |
+                         aiProcess_JoinIdenticalVertices | aiProcess_SortByPType;
+  // An embedded mesh is read from memory; its extension tells assimp the format.
+  const std::string ext = std::filesystem::path(path).extension().string();
+  const std::string hint = ext.empty() ? std::string() : ext.substr(1);
+  const aiScene* scene = builtin
+                             ? importer.ReadFileFromMemory(
+                                   builtin->text.data(), builtin->text.size(), flags, hint.c_str())
+                             : importer.ReadFile(path, flags);
   if (scene == nullptr) {
     return "cannot load mesh '" + path + "': " + importer.GetErrorString();
   }

@@ -18,6 +18,7 @@ class MeshCache {
   explicit MeshCache(std::vector<MeshData>& meshes) : meshes_(&meshes) {}
   // Index into the mesh list, loading the file on first use; -1 with `error` set on failure.
   int get(const std::string& resolved_path, double scale, std::string& error);
+  const std::vector<MeshData>& meshes() const { return *meshes_; }
 
  private:
   std::vector<MeshData>* meshes_;
@@ -25,7 +26,8 @@ class MeshCache {
   std::map<std::pair<std::string, double>, std::string> failed_;
 };
 
-// `relative` joined to `base_dir` unless it is absolute, lexically normalised.
+// `relative` joined to `base_dir` unless it is absolute, lexically normalised. A
+// "<builtin>/..." path (an embedded file) is returned as it is.
 std::string resolve_path(const std::string& base_dir, const std::string& relative);
 
 }  // namespace cmasim::loader

@@ -8,10 +8,6 @@
 #include "loader/yaml_parse.hpp"
 #include "loader/yaml_reader.hpp"
 
-#ifndef CMASIM_MODELS_DIR
-#define CMASIM_MODELS_DIR "models"
-#endif
-
 namespace cmasim::loader {
 namespace {
 
@@ -202,7 +198,7 @@ int ModelRegistry::get(const std::string& name, const SourceLoc& at, Diagnostics
           at, msg + " (shipped models: " + join(names) + "; or give a path to a model .yaml file)");
       return -1;
     }
-    model = load_model_text(found->text, "<builtin>/" + name + ".yaml", CMASIM_MODELS_DIR, name,
+    model = load_model_text(found->text, "<builtin>/" + name + ".yaml", "<builtin>/models", name,
                             *meshes_, diag);
   }
   if (!model) {

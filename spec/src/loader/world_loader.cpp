@@ -18,10 +18,6 @@
 #include "loader/yaml_parse.hpp"
 #include "loader/yaml_reader.hpp"
 
-#ifndef CMASIM_MODELS_DIR
-#define CMASIM_MODELS_DIR "models"
-#endif
-
 namespace cmasim {
 namespace {
 
@@ -319,7 +315,7 @@ std::string_view default_world_text() {
 }
 
 std::string default_world_base_dir() {
-  return std::filesystem::path(CMASIM_MODELS_DIR).parent_path().string();
+  return "<builtin>";  // the embedded files, by their paths in the project
 }
 
 std::unique_ptr<const WorldSpec> load_default_world(const LoadOptions& options, Diagnostics& diag) {

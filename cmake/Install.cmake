@@ -1,0 +1,50 @@
+# `cmake --install build --prefix DIR`: the cmasim executable, every library with its public
+# headers, a CMake package (find_package(cmasim) gives cmasim::spec, cmasim::engine, ...) and a
+# pkg-config file (pkg-config --cflags --libs cmasim). Everything the binary needs at run time
+# is compiled into it (spec/CMakeLists.txt embeds the default world, models and meshes), so the
+# installed binary never reads the source or build tree (tests/install checks it).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+
+# cmasim_install_library(target name): installs `target` as cmasim::<name>, with the headers of
+# the calling folder's include/ directory.
+function(cmasim_install_library target name)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
+  add_library(cmasim::${name} ALIAS ${target})
+  target_include_directories(${target} PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  install(TARGETS ${target} EXPORT cmasimTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  set_property(GLOBAL APPEND PROPERTY CMASIM_INSTALLED_LIBRARIES ${target})
+endfunction()
+
+# Called once at the end of the top-level CMakeLists.txt, when every target exists.
+function(cmasim_install_package)
+  if(TARGET cmasim)
+    install(TARGETS cmasim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+  set(cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/cmasim)
+  install(EXPORT cmasimTargets NAMESPACE cmasim:: DESTINATION ${cmake_dir})
+  configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/cmasimConfig.cmake.in
+                                ${PROJECT_BINARY_DIR}/cmasimConfig.cmake
+                                INSTALL_DESTINATION ${cmake_dir})
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/cmasimConfigVersion.cmake
+                                   COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/cmasimConfig.cmake
+                ${PROJECT_BINARY_DIR}/cmasimConfigVersion.cmake DESTINATION ${cmake_dir})
+
+  # Libraries in link order: each before the ones it uses (they were defined the other way).
+  get_property(installed GLOBAL PROPERTY CMASIM_INSTALLED_LIBRARIES)
+  list(REVERSE installed)
+  set(CMASIM_PC_LIBS "")
+  foreach(t IN LISTS installed)
+    string(APPEND CMASIM_PC_LIBS " -l${t}")
+  endforeach()
+  file(RELATIVE_PATH CMASIM_PC_TO_PREFIX /root/${CMAKE_INSTALL_LIBDIR}/pkgconfig /root)
+  set(CMASIM_PC_REQUIRES "eigen3 bullet-float64 yaml-cpp assimp libcrypto")
+  if(CMASIM_BUILD_RENDER)
+    string(APPEND CMASIM_PC_REQUIRES " osmesa libpng cairo")
+  endif()
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/cmasim.pc.in ${PROJECT_BINARY_DIR}/cmasim.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/cmasim.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endfunction()

@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# The installed cmasim works where it is installed. Installs the build into a temporary prefix,
+# builds a small program against it twice (find_package(cmasim) and pkg-config), then hides the
+# source and build trees (a private mount namespace with an empty tmpfs over each) and runs the
+# installed binary on the default world and both programs. Each must succeed and agree on the
+# trajectory hash. Usage: install_test.sh BUILD_DIR SOURCE_DIR
+set -euo pipefail
+build=$(realpath "$1")
+src=$(realpath "$2")
+tmp=$(mktemp -d /tmp/cmasim-install-test.XXXXXX)
+trap 'rm -rf "$tmp"' EXIT
+fail() {
+  echo "install_test: FAIL: $*" >&2
+  exit 1
+}
+
+cmake --install "$build" --prefix "$tmp/prefix" >"$tmp/install.log"
+prefix="$tmp/prefix"
+[ -x "$prefix/bin/cmasim" ] || fail "no bin/cmasim"
+[ -f "$prefix/include/cmasim/recording/run.hpp" ] || fail "no headers"
+[ -f "$prefix/lib/cmake/cmasim/cmasimConfig.cmake" ] || fail "no CMake package"
+[ -f "$prefix/lib/pkgconfig/cmasim.pc" ] || fail "no pkg-config file"
+
+# A user's program: the default world for 1 s, through run_world, printing the trajectory hash.
+mkdir -p "$tmp/consumer"
+cat >"$tmp/consumer/main.cpp" <<'CPP'
+#include <iostream>
+
+#include "cmasim/recording/run.hpp"
+#include "cmasim/spec/world_loader.hpp"
+
+int main() {
+  cmasim::Diagnostics diag;
+  cmasim::LoadOptions load;
+  load.duration = 1.0;
+  const auto spec = cmasim::load_default_world(load, diag);
+  diag.print(std::cerr);
+  if (!spec) return 2;
+  cmasim::RunOptions options;
+  options.hash_without_files = true;
+  const cmasim::RunResult r = cmasim::run_world(*spec, options);
+  std::cout << r.trajectory_sha256 << '\n';
+  return r.outcome == cmasim::RunOutcome::Completed ? 0 : 1;
+}
+CPP
+cat >"$tmp/consumer/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.25)
+project(consumer LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+find_package(cmasim 0.1 REQUIRED CONFIG)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE cmasim::recording)
+CMAKE
+cmake -S "$tmp/consumer" -B "$tmp/consumer/build" -DCMAKE_PREFIX_PATH="$prefix" \
+  -DCMAKE_BUILD_TYPE=Release >"$tmp/consumer.log" 2>&1 || { cat "$tmp/consumer.log"; fail "find_package(cmasim)"; }
+cmake --build "$tmp/consumer/build" >>"$tmp/consumer.log" 2>&1 || { cat "$tmp/consumer.log"; fail "build against cmasim::recording"; }
+export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"
+flags=$(pkg-config --cflags --libs cmasim) || fail "pkg-config cmasim"
+# shellcheck disable=SC2086
+c++ -std=c++20 -O1 "$tmp/consumer/main.cpp" -o "$tmp/consumer_pc" $flags || fail "build with pkg-config flags: $flags"
+
+# Everything below runs with the source and build trees hidden.
+hide="mount -t tmpfs cmasim-hidden '$src'"
+case "$build/" in "$src"/*) ;; *) hide="$hide && mount -t tmpfs cmasim-hidden '$build'" ;; esac
+hidden() {
+  unshare --mount --propagation private sh -c "$hide && cd '$tmp' && exec \"\$@\"" sh "$@"
+}
+hidden sh -c "[ ! -e '$src/CMakeLists.txt' ]" || fail "could not hide the source tree"
+hidden "$prefix/bin/cmasim" run --duration 1 --out "$tmp/out" >"$tmp/run.log" 2>&1 ||
+  { cat "$tmp/run.log"; fail "installed cmasim run (source and build trees hidden)"; }
+grep -q '"complete": true' "$tmp/out/summary.json" || fail "summary.json not complete"
+[ -s "$tmp/out/trajectory.csv" ] || fail "no trajectory.csv"
+hash=$(sed -n 's/.*"trajectory_sha256": "\([0-9a-f]*\)".*/\1/p' "$tmp/out/summary.json")
+a=$(hidden "$tmp/consumer/build/consumer") || fail "find_package program (trees hidden)"
+b=$(hidden "$tmp/consumer_pc") || fail "pkg-config program (trees hidden)"
+[ -n "$hash" ] && [ "$a" = "$hash" ] && [ "$b" = "$hash" ] ||
+  fail "trajectory hashes differ: cmasim $hash, find_package $a, pkg-config $b"
+echo "install_test: installed binary and both programs ran with the trees hidden ($hash)"
