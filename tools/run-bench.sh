@@ -8,7 +8,12 @@ build=${1:-build-release}
 repeat=${REPEAT:-5}
 echo "== swarm-arena-v1: 20x20x10 m, N crazyflie2 at z = 5 m, M spheres, 240 Hz, 10 s simulated"
 echo "   (best of $repeat alternating runs each; single-threaded simulation)"
-printf '%-12s %14s %10s %14s %10s %8s\n' "N x M" "raw steps/s" "raw RTF" "cmasim steps/s" "cmasim RTF" "ratio"
+echo "   cli: the whole \`cmasim run WORLD --out DIR\` process (start-up, loading, recording, fsync,"
+echo "   paths.png, exit), timed from outside; its ratio is against raw Bullet's tick loop"
+printf '%-12s %14s %10s %14s %10s %8s %9s %9s\n' "N x M" "raw steps/s" "raw RTF" "cmasim steps/s" \
+  "cmasim RTF" "ratio" "cli RTF" "cli ratio"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
 # Each program prints "... : S steps/s, R x real time"; prints "S R" of the best of the runs.
 best() {
   sort -n -k1,1 -r | head -1
@@ -18,15 +23,24 @@ parse() {
 }
 for size in "10 50" "100 200" "1000 1000"; do
   set -- $size
-  raw_runs="" full_runs=""
+  raw_runs="" full_runs="" cli_runs=""
+  world="$tmp/swarm-$1x$2.yaml"
+  "$build/bench/swarm/swarm_cmasim" --yaml "$1" "$2" 10 >"$world"
   for ((k = 0; k < repeat; ++k)); do
     raw_runs+="$("$build/bench/swarm/swarm_raw_bullet" "$1" "$2" | parse)"$'\n'
     full_runs+="$("$build/bench/swarm/swarm_cmasim" "$1" "$2" | parse)"$'\n'
+    t0=$(date +%s.%N)
+    "$build/cli/cmasim" run "$world" --out "$tmp/cli" --force >/dev/null
+    t1=$(date +%s.%N)
+    cli_runs+="$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", 10 / (b - a) }')"$'\n'
   done
   read -r raw_sps raw_rtf <<<"$(best <<<"$raw_runs")"
   read -r full_sps full_rtf <<<"$(best <<<"$full_runs")"
+  cli_rtf=$(best <<<"$cli_runs")
   ratio=$(awk -v a="$full_sps" -v b="$raw_sps" 'BEGIN { printf "%.2f", a / b }')
-  printf '%-12s %14s %10s %14s %10s %8s\n' "$1x$2" "$raw_sps" "$raw_rtf" "$full_sps" "$full_rtf" "$ratio"
+  cli_ratio=$(awk -v a="$cli_rtf" -v b="$raw_rtf" 'BEGIN { printf "%.2f", a / b }')
+  printf '%-12s %14s %10s %14s %10s %8s %9.2f %9s\n' "$1x$2" "$raw_sps" "$raw_rtf" "$full_sps" \
+    "$full_rtf" "$ratio" "$cli_rtf" "$cli_ratio"
 done
 for b in planner/planner_bench render/render_bench; do
   if [[ -x "$build/bench/$b" ]]; then

@@ -1,13 +1,22 @@
 // swarm_cmasim N M [S]: the full cmasim loop (straight planner at 48 Hz, controller and motors
 // at 240 Hz, recording at 60 Hz to files) on swarm-arena-v1. Prints steps per second and the
 // real-time factor of the tick loop (set-up excluded, as for raw Bullet).
+// swarm_cmasim --yaml N M [S]: prints the scene as a world file instead (for timing `cmasim run`).
 #include <cstdio>
 #include <filesystem>
+#include <string_view>
 
 #include "cmasim/recording/run.hpp"
 #include "swarm_scene.hpp"
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string_view(argv[1]) == "--yaml") {
+    int n = 0, m = 0;
+    double duration = 10.0;
+    cmasim::bench::parse_size(argc - 1, argv + 1, n, m, duration);
+    std::fputs(cmasim::bench::swarm_arena_yaml(n, m, duration).c_str(), stdout);
+    return 0;
+  }
   int n = 0, m = 0;
   double duration = 10.0;
   cmasim::bench::parse_size(argc, argv, n, m, duration);

@@ -80,13 +80,26 @@ OutputFile::~OutputFile() {
 void OutputFile::flush() {
   if (size_ == 0) return;
   if (sha_) sha_->update(buffer_.get(), size_);
-  if (fd_ >= 0) write_all(fd_, buffer_.get(), size_, partial_path_);
+  if (fd_ >= 0) write_to_disk(buffer_.get(), size_);
   size_ = 0;
 }
 
 void OutputFile::write_through(std::string_view text) {
   if (sha_) sha_->update(text.data(), text.size());
-  if (fd_ >= 0) write_all(fd_, text.data(), text.size(), partial_path_);
+  if (fd_ >= 0) write_to_disk(text.data(), text.size());
+}
+
+void OutputFile::write_to_disk(const char* data, std::size_t size) {
+  write_all(fd_, data, size, partial_path_);
+  written_ += size;
+  // Start the kernel's write-back of every full MiB now, in the background, so the fsync of
+  // commit() finds little left to write (it was the largest fixed cost of a short run). Only a
+  // hint: a file system that does not support it just writes back later.
+  if (written_ - writeback_from_ >= kWritebackBytes) {
+    ::sync_file_range(fd_, static_cast<off64_t>(writeback_from_),
+                      static_cast<off64_t>(written_ - writeback_from_), SYNC_FILE_RANGE_WRITE);
+    writeback_from_ = written_;
+  }
 }
 
 void OutputFile::commit() {

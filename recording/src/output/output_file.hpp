@@ -4,6 +4,7 @@
 // `<path>` only when the run ended normally, so a truncated file never looks complete.
 // Optionally keeps a SHA-256 of every byte written.
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -65,7 +66,9 @@ class OutputFile {
  private:
   void write_through(std::string_view text);
 
+  void write_to_disk(const char* data, std::size_t size);
   static constexpr std::size_t kFlushBytes = 1 << 16;
+  static constexpr std::uint64_t kWritebackBytes = 1 << 20;
   // Room for one more row of any width after kFlushBytes (end_row needs no bounds check).
   static constexpr std::size_t kCapacity = kFlushBytes + (1 << 16);
   std::string path_;
@@ -75,6 +78,7 @@ class OutputFile {
   std::size_t size_ = 0;
   std::unique_ptr<Sha256> sha_;
   bool committed_ = false;
+  std::uint64_t written_ = 0, writeback_from_ = 0;  // bytes written; write-back started below
 };
 
 }  // namespace cmasim
