@@ -7,3 +7,18 @@ if(TARGET cmasim)
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.installed_binary_runs_alone PROPERTIES TIMEOUT 600)
 endif()
+
+if(TARGET cmasim)
+  # Every option in the binary's --help is documented in docs/cli.md, under its command.
+  add_test(NAME cli.every_option_is_documented
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_docs_test.sh $<TARGET_FILE:cmasim>
+                   ${PROJECT_SOURCE_DIR})
+endif()
+
+if(TARGET cmasim)
+  # docs/output.md lists every file of a run with --frames and every key of its summary.json.
+  add_test(NAME cli.output_files_and_summary_keys_are_documented
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/output_docs_test.sh $<TARGET_FILE:cmasim>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.output_files_and_summary_keys_are_documented PROPERTIES TIMEOUT 300)
+endif()
