@@ -11,12 +11,12 @@
 #include <numbers>
 #include <sstream>
 
-#include "cmasim/recording/run.hpp"
-#include "cmasim/spec/world_loader.hpp"
 #include "cmasim/export/mcap_exporter.hpp"
 #include "cmasim/export/mcap_writer.hpp"
 #include "cmasim/export/scene_file.hpp"
 #include "cmasim/export/tum_exporter.hpp"
+#include "cmasim/recording/run.hpp"
+#include "cmasim/spec/world_loader.hpp"
 #include "cmasim/web/replay.hpp"
 
 namespace cmasim {

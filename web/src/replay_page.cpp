@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cmasim/recording/atomic_file.hpp"
 #include "cmasim/export/base64.hpp"
+#include "cmasim/recording/atomic_file.hpp"
 #include "cmasim/web/replay.hpp"
 #include "replay_template.hpp"
 

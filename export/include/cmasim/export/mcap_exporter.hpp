@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
+#include "cmasim/export/mcap_writer.hpp"
 #include "cmasim/recording/record_sink.hpp"
 #include "cmasim/spec/world_spec.hpp"
-#include "cmasim/export/mcap_writer.hpp"
 
 namespace cmasim::exports {
 
