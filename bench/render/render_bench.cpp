@@ -88,7 +88,7 @@ void BM_RenderAndDepth640x480(benchmark::State& state) {
   const WorldSpec& w = world();
   render::Renderer r(w);
   const SimState s = mid_run_state(w, r);
-  const render::Camera cam = render::follow_camera(w, s, 0, 640.0 / 480.0);
+  const render::Camera cam = render::follow_camera(w, s, 0);
   render::DepthImage depth;
   for (auto _ : state) {
     r.render(s, cam, 640, 480);
