@@ -7,6 +7,7 @@
 
 #include "cmasim/engine/quad_controller.hpp"
 #include "cmasim/planner/planner.hpp"
+#include "cmasim/spec/shape_geometry.hpp"
 #include "physics/bullet_world.hpp"
 
 namespace cmasim {
@@ -29,36 +30,13 @@ const char* to_string(ContactKind kind) {
 
 namespace {
 
-// The planner's view of an obstacle's shape; poses are filled in every planner tick.
-planner::ObstacleState planner_obstacle_shape(const WorldSpec& spec, const ObstacleSpec& o) {
+// The planner's view of an obstacle's shape (its derived geometry); poses are filled in every
+// planner tick.
+planner::ObstacleState planner_obstacle_shape(const ObstacleSpec& o) {
   planner::ObstacleState s;
-  switch (o.shape) {
-    case ShapeKind::Sphere:
-      s.shape = planner::ObstacleShape::Sphere;
-      s.half_extents_O = Vec3::Constant(o.radius);
-      s.bounding_radius = o.radius;
-      break;
-    case ShapeKind::Box:
-      s.shape = planner::ObstacleShape::Box;
-      s.half_extents_O = 0.5 * o.size;
-      s.bounding_radius = s.half_extents_O.norm();
-      break;
-    case ShapeKind::Cylinder:
-      s.shape = planner::ObstacleShape::Cylinder;
-      s.half_extents_O = Vec3(o.radius, o.radius, 0.5 * o.height);
-      s.bounding_radius = std::hypot(o.radius, 0.5 * o.height);
-      break;
-    case ShapeKind::Mesh: {
-      // A mesh reaches the planner as the box about its origin that contains it.
-      const MeshData& m = spec.meshes[o.mesh];
-      s.shape = planner::ObstacleShape::Box;
-      s.half_extents_O = m.aabb_min.cwiseAbs().cwiseMax(m.aabb_max.cwiseAbs());
-      double r = 0.0;
-      for (const Vec3& v : m.vertices) r = std::max(r, v.norm());
-      s.bounding_radius = r;
-      break;
-    }
-  }
+  s.shape = planner_shape(o.shape);
+  s.half_extents_O = o.geometry.half_extents_O;
+  s.bounding_radius = o.geometry.bounding_radius;
   return s;
 }
 
@@ -167,7 +145,7 @@ Simulation::Simulation(const WorldSpec& spec, const SimulationOptions& options)
   }
   I.snapshot_obstacles.reserve(spec.obstacles.size());
   for (const ObstacleSpec& o : spec.obstacles)
-    I.snapshot_obstacles.push_back(planner_obstacle_shape(spec, o));
+    I.snapshot_obstacles.push_back(planner_obstacle_shape(o));
 
   // Contact buffers sized for the worst case we expect; they only grow if exceeded.
   const std::size_t bodies = n_drones + spec.obstacles.size() + 1;

@@ -98,20 +98,7 @@ double InvariantChecker::smallest_half_extent(const WorldSpec& spec, int body) c
         return 0.5 * m.collision_size.minCoeff();
     }
   }
-  const ObstacleSpec& o = spec.obstacles[body - n_drones];
-  switch (o.shape) {
-    case ShapeKind::Sphere:
-      return o.radius;
-    case ShapeKind::Box:
-      return 0.5 * o.size.minCoeff();
-    case ShapeKind::Cylinder:
-      return std::min(o.radius, 0.5 * o.height);
-    case ShapeKind::Mesh: {
-      const MeshData& m = spec.meshes[o.mesh];
-      return 0.5 * (m.aabb_max - m.aabb_min).minCoeff();
-    }
-  }
-  return 0.0;
+  return spec.obstacles[body - n_drones].geometry.smallest_half_extent;
 }
 
 void InvariantChecker::on_start(const Simulation& sim) {

@@ -57,8 +57,8 @@ communities:
       }
       const double r = spec->models[spec->drones[i].model].bounding_radius();
       for (std::size_t j = 0; j < state.obstacles.size(); ++j) {
-        const double d =
-            obstacle_surface_distance(*spec, spec->obstacles[j], state.obstacles[j], p) - r;
+        const ObstacleState& s = state.obstacles[j];
+        const double d = signed_distance_W(spec->obstacles[j], s.p_WO, s.q_WO, p) - r;
         if (d <= range) clear = std::min(clear, d);
       }
       near_drones += std::isfinite(sep);

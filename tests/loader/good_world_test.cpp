@@ -143,6 +143,10 @@ TEST_F(FullWorld, ModelsLoadedOnce) {
   EXPECT_EQ(t.drag, Vec3(0.01, 0.01, 0.02));
   EXPECT_EQ(t.collision, CollisionKind::Box);
   EXPECT_EQ(t.collision_size, Vec3(0.3, 0.4, 0.12));
+  EXPECT_DOUBLE_EQ(t.restitution, 0.25);
+  EXPECT_DOUBLE_EQ(t.friction, 0.75);
+  EXPECT_DOUBLE_EQ(w.models[0].restitution, 0.5);  // the documented defaults
+  EXPECT_DOUBLE_EQ(w.models[0].friction, 0.5);
   ASSERT_GE(t.mesh, 0);
   EXPECT_DOUBLE_EQ(w.meshes[t.mesh].scale, 0.1);
   EXPECT_DOUBLE_EQ(t.gains.kp_velocity_xy, 3.0);

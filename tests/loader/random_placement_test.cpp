@@ -45,32 +45,6 @@ std::unique_ptr<const WorldSpec> load(std::uint64_t seed, const std::string& yam
   return w;
 }
 
-double bounding_radius(const ObstacleSpec& o) {
-  switch (o.shape) {
-    case ShapeKind::Sphere:
-      return o.radius;
-    case ShapeKind::Box:
-      return 0.5 * o.size.norm();
-    case ShapeKind::Cylinder:
-      return std::hypot(o.radius, 0.5 * o.height);
-    default:
-      return 0.0;
-  }
-}
-
-Vec3 half_extents(const ObstacleSpec& o) {
-  switch (o.shape) {
-    case ShapeKind::Sphere:
-      return Vec3::Constant(o.radius);
-    case ShapeKind::Box:
-      return 0.5 * o.size;
-    case ShapeKind::Cylinder:
-      return Vec3(o.radius, o.radius, 0.5 * o.height);
-    default:
-      return Vec3::Zero();
-  }
-}
-
 TEST(RandomPlacement, SameSeedSameWorldBitForBit) {
   const auto a = load(7), b = load(7);
   ASSERT_TRUE(a && b);
@@ -105,19 +79,19 @@ TEST(RandomPlacement, NoOverlapsWithAnythingForManySeeds) {
     for (std::size_t i = 0; i < obs.size(); ++i) {
       const ObstacleSpec& o = obs[i];
       if (!o.from_random) continue;
-      const Vec3 h = half_extents(o);
+      const Vec3 h = o.geometry.half_extents_O;
       // Inside the walls with its whole shape (axis-aligned: random obstacles are not rotated).
       EXPECT_TRUE((o.p_WO - h).minCoeff() >= 0.0) << seed << " " << i;
       EXPECT_TRUE(((o.p_WO + h).array() <= w->arena.size.array()).all()) << seed << " " << i;
       for (std::size_t j = 0; j < obs.size(); ++j) {
         if (j == i) continue;
-        const double gap =
-            (o.p_WO - obs[j].p_WO).norm() - bounding_radius(o) - bounding_radius(obs[j]);
+        const double gap = (o.p_WO - obs[j].p_WO).norm() - o.geometry.bounding_radius -
+                           obs[j].geometry.bounding_radius;
         EXPECT_GE(gap, 0.0) << "seed " << seed << ": obstacles " << i << " and " << j;
       }
       for (const DroneSpec& d : w->drones) {
         const double r = w->models[d.model].bounding_radius();
-        EXPECT_GE((o.p_WO - d.start_W).norm() - bounding_radius(o) - r, 0.25 - 1e-12)
+        EXPECT_GE((o.p_WO - d.start_W).norm() - o.geometry.bounding_radius - r, 0.25 - 1e-12)
             << "seed " << seed << ": obstacle " << i << " too close to a drone start";
       }
     }

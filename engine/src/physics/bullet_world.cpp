@@ -124,9 +124,9 @@ BulletWorld::BulletWorld(const WorldSpec& spec, bool track_static_impulse)
     const DroneSpec& d = spec.drones[i];
     const VehicleModel& m = spec.models[d.model];
     if (!model_shapes[d.model]) model_shapes[d.model] = make_drone_shape(m);
-    btRigidBody* body = add_body(model_shapes[d.model], m.mass, m.inertia_B, d.start_W,
-                                 Quat::Identity(), BodyId::drone(static_cast<int>(i)), true,
-                                 /*restitution=*/0.5, /*friction=*/0.5);
+    btRigidBody* body =
+        add_body(model_shapes[d.model], m.mass, m.inertia_B, d.start_W, Quat::Identity(),
+                 BodyId::drone(static_cast<int>(i)), true, m.restitution, m.friction);
     drones_.push_back(body);
   }
 

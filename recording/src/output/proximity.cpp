@@ -5,55 +5,13 @@
 
 namespace cmasim {
 
-double obstacle_surface_distance(const WorldSpec& spec, const ObstacleSpec& o,
-                                 const ObstacleState& s, const Vec3& p_W) {
-  const Vec3 p_O = s.q_WO.conjugate() * (p_W - s.p_WO);
-  auto box_distance = [](const Vec3& p, const Vec3& half) {
-    const Vec3 q = p.cwiseAbs() - half;
-    return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
-  };
-  switch (o.shape) {
-    case ShapeKind::Sphere:
-      return p_O.norm() - o.radius;
-    case ShapeKind::Box:
-      return box_distance(p_O, 0.5 * o.size);
-    case ShapeKind::Cylinder: {
-      const double dr = std::hypot(p_O.x(), p_O.y()) - o.radius;
-      const double dz = std::abs(p_O.z()) - 0.5 * o.height;
-      return std::hypot(std::max(dr, 0.0), std::max(dz, 0.0)) + std::min(std::max(dr, dz), 0.0);
-    }
-    case ShapeKind::Mesh: {
-      const MeshData& m = spec.meshes[o.mesh];
-      const Vec3 centre = 0.5 * (m.aabb_min + m.aabb_max);
-      return box_distance(p_O - centre, 0.5 * (m.aabb_max - m.aabb_min));
-    }
-  }
-  return 0.0;
-}
-
 Proximity::Proximity(const WorldSpec& spec, double range) : spec_(spec), range_(range) {
   drone_radius_.reserve(spec.drones.size());
   for (const DroneSpec& d : spec.drones)
     drone_radius_.push_back(spec.models[d.model].bounding_radius());
   obstacle_radius_.reserve(spec.obstacles.size());
   for (const ObstacleSpec& o : spec.obstacles) {
-    double r = 0.0;
-    switch (o.shape) {
-      case ShapeKind::Sphere:
-        r = o.radius;
-        break;
-      case ShapeKind::Box:
-        r = 0.5 * o.size.norm();
-        break;
-      case ShapeKind::Cylinder:
-        r = std::hypot(o.radius, 0.5 * o.height);
-        break;
-      case ShapeKind::Mesh: {
-        const MeshData& m = spec.meshes[o.mesh];
-        r = m.aabb_min.cwiseAbs().cwiseMax(m.aabb_max.cwiseAbs()).norm();
-        break;
-      }
-    }
+    const double r = o.geometry.bounding_radius;
     obstacle_radius_.push_back(r);
     max_obstacle_radius_ = std::max(max_obstacle_radius_, r);
   }
@@ -93,8 +51,8 @@ void Proximity::compute(const SimState& state, std::vector<double>& separation,
       // Cheap reject: the obstacle's bounding sphere is out of range.
       const double reach = range_ + drone_radius_[i] + obstacle_radius_[j];
       if ((obstacle_p_W_[j] - p).squaredNorm() > reach * reach) return;
-      const double d = obstacle_surface_distance(spec_, spec_.obstacles[j], state.obstacles[j], p) -
-                       drone_radius_[i];
+      const ObstacleState& s = state.obstacles[j];
+      const double d = signed_distance_W(spec_.obstacles[j], s.p_WO, s.q_WO, p) - drone_radius_[i];
       if (d <= range_) clearance[i] = std::min(clearance[i], d);
     });
   }

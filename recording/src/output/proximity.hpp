@@ -6,14 +6,11 @@
 #include <vector>
 
 #include "cmasim/planner/spatial_hash.hpp"
+#include "cmasim/spec/shape_geometry.hpp"
 #include "cmasim/spec/sim_state.hpp"
 #include "cmasim/spec/world_spec.hpp"
 
 namespace cmasim {
-
-// Distance from point p_W to the surface of obstacle `o` at pose (p_WO, q_WO); negative inside.
-double obstacle_surface_distance(const WorldSpec& spec, const ObstacleSpec& o,
-                                 const ObstacleState& s, const Vec3& p_W);
 
 class Proximity {
  public:

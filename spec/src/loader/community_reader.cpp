@@ -127,8 +127,7 @@ void check_spawns(Reader& r, const std::vector<YAML::Node>& nodes,
   // Fixed obstacles by bounding sphere, so each start is tested exactly against few of them.
   SphereGrid obstacles(0.5);
   for (std::size_t k = 0; k < fixed.size(); ++k)
-    obstacles.add(fixed[k].p_WO, obstacle_bounding_radius(fixed[k], world.meshes),
-                  static_cast<int>(k));
+    obstacles.add(fixed[k].p_WO, fixed[k].geometry.bounding_radius, static_cast<int>(k));
   SphereGrid drones(1.0);
   std::vector<std::pair<int, int>> who;  // grid id -> (community, member)
   std::size_t total = 0;
@@ -177,7 +176,8 @@ void check_spawns(Reader& r, const std::vector<YAML::Node>& nodes,
       if (hit_member < 0) {
         obstacles.any_overlap(start, radius, [&](int index) {
           const int k = obstacles.id(index);
-          if (distance_to_obstacle(fixed[k], world.meshes, start) >= radius) return false;
+          if (signed_distance_W(fixed[k], fixed[k].p_WO, fixed[k].q_WO, start) >= radius)
+            return false;
           hit_member = i;
           hit_obstacle = k;
           return true;

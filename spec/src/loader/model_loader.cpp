@@ -15,7 +15,8 @@ constexpr std::string_view kModelKeys[] = {"name",      "mass", "inertia",   "ar
                                            "kf",        "km",   "max_rpm",   "motor_tau",  "drag",
                                            "collision", "mesh", "controller"};
 constexpr std::string_view kRotorKeys[] = {"position", "spin"};
-constexpr std::string_view kCollisionKeys[] = {"shape", "radius", "height", "size"};
+constexpr std::string_view kCollisionKeys[] = {"shape", "radius",      "height",
+                                               "size",  "restitution", "friction"};
 constexpr std::string_view kCollisionShapes[] = {"cylinder", "sphere", "box"};
 constexpr std::string_view kMeshKeys[] = {"file", "scale"};
 constexpr std::string_view kControllerKeys[] = {"kp_velocity_xy", "kp_velocity_z", "ki_velocity",
@@ -82,6 +83,9 @@ void read_collision(Reader& r, const YAML::Node& node, VehicleModel& m) {
       msg += "; did you mean '" + std::string(*c) + "'?";
     r.error(node["shape"], msg + " (valid: " + join(kCollisionShapes) + ")");
   }
+  // Contact properties of the drone's body (Bullet multiplies them with the other body's).
+  r.opt_number(node, "restitution", m.restitution, in_range(0.0, 1.0));
+  r.opt_number(node, "friction", m.friction, non_negative());
 }
 
 void read_controller(Reader& r, const YAML::Node& node, ControllerGains& g) {

@@ -118,24 +118,6 @@ std::optional<RandomBlock> read_random(Reader& r, const YAML::Node& node) {
 
 }  // namespace
 
-double obstacle_bounding_radius(const ObstacleSpec& o, const std::vector<MeshData>& meshes) {
-  switch (o.shape) {
-    case ShapeKind::Sphere:
-      return o.radius;
-    case ShapeKind::Box:
-      return 0.5 * o.size.norm();
-    case ShapeKind::Cylinder:
-      return std::sqrt(o.radius * o.radius + 0.25 * o.height * o.height);
-    case ShapeKind::Mesh: {
-      if (o.mesh < 0 || o.mesh >= static_cast<int>(meshes.size())) return 0.0;
-      double r2 = 0.0;
-      for (const Vec3& v : meshes[o.mesh].vertices) r2 = std::max(r2, v.squaredNorm());
-      return std::sqrt(r2);
-    }
-  }
-  return 0.0;
-}
-
 std::optional<ObstacleEntry> read_obstacle_entry(Reader& r, const YAML::Node& node,
                                                  const std::string& base_dir, MeshCache& meshes) {
   if (!r.expect_map(node, "an obstacle")) return std::nullopt;
@@ -201,6 +183,7 @@ std::optional<ObstacleEntry> read_obstacle_entry(Reader& r, const YAML::Node& no
   if (o.mass == 0.0 && (!o.v_WO_W.isZero() || !o.w_WO_W.isZero()))
     r.error(node, "a static obstacle (mass 0) cannot have a velocity");
   if (r.diag().error_count() > errors_before) return std::nullopt;
+  o.geometry = derive_shape_geometry(o, meshes.meshes());
   return ObstacleEntry{std::move(o), std::nullopt};
 }
 

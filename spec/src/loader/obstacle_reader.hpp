@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "cmasim/spec/shape_geometry.hpp"
 #include "cmasim/spec/world_spec.hpp"
 #include "loader/mesh_loader.hpp"
 #include "loader/yaml_reader.hpp"
@@ -41,8 +42,5 @@ struct ObstacleEntry {
 // Reads one list element; nullopt if it is in error (reported).
 std::optional<ObstacleEntry> read_obstacle_entry(Reader& r, const YAML::Node& node,
                                                  const std::string& base_dir, MeshCache& meshes);
-
-// Radius of a sphere about p_WO containing the obstacle [m].
-double obstacle_bounding_radius(const ObstacleSpec& o, const std::vector<MeshData>& meshes);
 
 }  // namespace cmasim::loader

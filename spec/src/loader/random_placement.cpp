@@ -20,34 +20,16 @@ Vec3 random_direction(Xoshiro256& rng) {
   }
 }
 
-Vec3 half_extents(const ObstacleSpec& o) {
-  switch (o.shape) {
-    case ShapeKind::Sphere:
-      return Vec3::Constant(o.radius);
-    case ShapeKind::Box:
-      return 0.5 * o.size;
-    case ShapeKind::Cylinder:
-      return Vec3(o.radius, o.radius, 0.5 * o.height);
-    case ShapeKind::Mesh:
-      break;
-  }
-  return Vec3::Zero();
-}
-
 }  // namespace
 
 double max_bounding_radius(const RandomBlock& b) {
-  switch (b.shape) {
-    case ShapeKind::Sphere:
-      return b.radius[1];
-    case ShapeKind::Box:
-      return 0.5 * std::sqrt(3.0) * b.size[1];
-    case ShapeKind::Cylinder:
-      return std::sqrt(b.radius[1] * b.radius[1] + 0.25 * b.height[1] * b.height[1]);
-    case ShapeKind::Mesh:
-      break;
-  }
-  return 0.0;
+  // The largest obstacle the block can draw: every size at the top of its range.
+  ObstacleSpec largest;
+  largest.shape = b.shape;
+  largest.radius = b.radius[1];
+  largest.size = Vec3::Constant(b.size[1]);
+  largest.height = b.height[1];
+  return derive_shape_geometry(largest, {}).bounding_radius;
 }
 
 std::string place_random_block(const RandomBlock& b, int block_ordinal, std::uint64_t world_seed,
@@ -79,8 +61,9 @@ std::string place_random_block(const RandomBlock& b, int block_ordinal, std::uin
     o.friction = b.friction;
     o.from_random = true;
     o.loc = b.loc;
-    const Vec3 h = half_extents(o);
-    const double radius = obstacle_bounding_radius(o, {});
+    o.geometry = derive_shape_geometry(o, {});
+    const Vec3 h = o.geometry.half_extents_O;
+    const double radius = o.geometry.bounding_radius;
     const Vec3 pmin = lo + h, pmax = hi - h;
     if ((pmin.array() > pmax.array()).any()) {
       return "obstacle " + std::to_string(k + 1) + " of " + std::to_string(b.count) +

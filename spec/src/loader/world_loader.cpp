@@ -83,29 +83,11 @@ std::vector<ObstacleEntry> read_obstacles(Reader& r, const YAML::Node& seq,
   return entries;
 }
 
-// Half extents of the obstacle's world-axis bounding box at its initial pose [m].
-Vec3 world_half_extents(const ObstacleSpec& o, const std::vector<MeshData>& meshes) {
-  Vec3 h_O = Vec3::Zero();
-  switch (o.shape) {
-    case ShapeKind::Sphere:
-      return Vec3::Constant(o.radius);
-    case ShapeKind::Box:
-      h_O = 0.5 * o.size;
-      break;
-    case ShapeKind::Cylinder:
-      h_O = Vec3(o.radius, o.radius, 0.5 * o.height);
-      break;
-    case ShapeKind::Mesh:
-      return Vec3::Constant(obstacle_bounding_radius(o, meshes));
-  }
-  return o.q_WO.toRotationMatrix().cwiseAbs() * h_O;
-}
-
 void check_fixed_obstacles(Diagnostics& diag, const std::vector<ObstacleSpec>& fixed,
                            const WorldSpec& w) {
   constexpr double kTouch = 1e-9;  // resting exactly on a wall is fine
   for (const ObstacleSpec& o : fixed) {
-    const Vec3 h = world_half_extents(o, w.meshes);
+    const Vec3 h = world_half_extents(o, o.q_WO);
     if (o.mass == 0.0) {
       // A static obstacle may stand in a wall (e.g. to narrow the arena); wholly outside it
       // can never be touched, which is most likely a mistake.
@@ -148,7 +130,7 @@ void expand_obstacles(Reader& r, std::vector<ObstacleEntry>& entries, WorldSpec&
   }
   SphereGrid occupied(2.0 * cell_radius);
   for (const ObstacleEntry& e : entries)
-    if (e.fixed) occupied.add(e.fixed->p_WO, obstacle_bounding_radius(*e.fixed, w.meshes), -1);
+    if (e.fixed) occupied.add(e.fixed->p_WO, e.fixed->geometry.bounding_radius, -1);
   for (const DroneSpec& d : w.drones)
     occupied.add(d.start_W, w.models[d.model].bounding_radius() + kSpawnClearance, -1);
   w.obstacles.reserve(static_cast<std::size_t>(total));

@@ -13,7 +13,7 @@ km: 1.6e-9
 max_rpm: 10000
 motor_tau: 0.025
 drag: [0.01, 0.01, 0.02]
-collision: {shape: box, size: [0.3, 0.4, 0.12]}
+collision: {shape: box, size: [0.3, 0.4, 0.12], restitution: 0.25, friction: 0.75}
 mesh: {file: tetra.obj, scale: 0.1}
 controller:
   kp_velocity_xy: 3.0
