@@ -8,7 +8,7 @@ target_include_directories(cmasim_render PUBLIC $<BUILD_INTERFACE:${CMAKE_CURREN
 # Cairo draws the 2D pictures (charts, paths plot, frame overlays) anti-aliased, with a real font.
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 target_link_libraries(cmasim_render PUBLIC cmasim_spec PRIVATE PkgConfig::OSMESA PNG::PNG
-                                                                 PkgConfig::CAIRO)
+                                                               PkgConfig::CAIRO)
 # libOSMesa exports the gl* entry points itself; no libGL, no loader.
 target_compile_definitions(cmasim_render PRIVATE GL_GLEXT_PROTOTYPES)
 cmasim_defaults(cmasim_render)
