@@ -12,20 +12,6 @@ nlohmann::json vec(const Vec3& v) {
   return {v.x(), v.y(), v.z()};
 }
 
-const char* shape_name(ShapeKind k) {
-  switch (k) {
-    case ShapeKind::Sphere:
-      return "sphere";
-    case ShapeKind::Box:
-      return "box";
-    case ShapeKind::Cylinder:
-      return "cylinder";
-    case ShapeKind::Mesh:
-      return "mesh";
-  }
-  return "box";
-}
-
 }  // namespace
 
 void write_scene_file(const std::string& out_dir, const WorldSpec& spec) {
@@ -60,7 +46,7 @@ void write_scene_file(const std::string& out_dir, const WorldSpec& spec) {
   j["drones"] = drones;
   json obstacles = json::array();
   for (const ObstacleSpec& o : spec.obstacles) {
-    json e = {{"shape", shape_name(o.shape)}};
+    json e = {{"shape", std::string(shape_name(o.shape))}};
     switch (o.shape) {
       case ShapeKind::Sphere:
         e["radius"] = o.radius;

@@ -48,20 +48,6 @@ std::string where(const SourceLoc& loc) {
   return loc.file + ":" + std::to_string(loc.line) + ":" + std::to_string(loc.column);
 }
 
-const char* shape_name(ShapeKind s) {
-  switch (s) {
-    case ShapeKind::Sphere:
-      return "sphere";
-    case ShapeKind::Box:
-      return "box";
-    case ShapeKind::Cylinder:
-      return "cylinder";
-    case ShapeKind::Mesh:
-      return "mesh";
-  }
-  return "?";
-}
-
 }  // namespace
 
 InvariantChecker::InvariantChecker(const InvariantLimits& limits) : limits_(limits) {}
@@ -81,8 +67,8 @@ std::string InvariantChecker::describe_body(const WorldSpec& spec, int body) con
   }
   const int i = body - n_drones;
   const ObstacleSpec& o = spec.obstacles[i];
-  return "obstacle " + std::to_string(i) + " (" + shape_name(o.shape) + ", " + where(o.loc) +
-         (o.from_random ? ", random block" : "") + ")";
+  return "obstacle " + std::to_string(i) + " (" + std::string(shape_name(o.shape)) + ", " +
+         where(o.loc) + (o.from_random ? ", random block" : "") + ")";
 }
 
 double InvariantChecker::smallest_half_extent(const WorldSpec& spec, int body) const {

@@ -7,9 +7,11 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <span>
 #include <sstream>
 #include <utility>
 
+#include "cmasim/spec/closest_match.hpp"
 #include "cmasim/spec/world_loader.hpp"
 #include "sweep_impl.hpp"
 
@@ -48,30 +50,10 @@ constexpr std::string_view kDroneFields[] = {"reached",        "time_to_goal",  
                                              "min_separation", "min_clearance", "collisions",
                                              "disarmed"};
 
-int edit_distance(std::string_view a, std::string_view b) {
-  std::vector<int> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    int diag = row[0];
-    row[0] = static_cast<int>(i);
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const int up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-std::string did_you_mean(std::string_view word, const std::vector<std::string_view>& candidates) {
-  const int limit = std::max<int>(2, static_cast<int>(word.size()) / 3);
-  std::string_view best;
-  int best_d = limit + 1;
-  for (std::string_view c : candidates) {
-    const int d = edit_distance(word, c);
-    if (d < best_d) best_d = d, best = c;
-  }
-  return best.empty() ? "" : " (did you mean '" + std::string(best) + "'?)";
+// " (did you mean 'X'?)" when a candidate is a likely typo of `word`, else "".
+std::string did_you_mean(std::string_view word, std::span<const std::string_view> candidates) {
+  const auto best = closest_match(word, candidates);
+  return best ? " (did you mean '" + std::string(*best) + "'?)" : "";
 }
 
 std::string describe(const YAML::Node& n) {
@@ -395,7 +377,7 @@ std::unique_ptr<Sweep> Sweep::load(const std::string& spec_path, Diagnostics& di
     if (!seen.insert(key).second) r.error(kv.first, "the key '" + key + "' is given twice");
     if (std::find(std::begin(kSpecKeys), std::end(kSpecKeys), key) == std::end(kSpecKeys))
       r.error(kv.first, "unknown key '" + key + "' in the sweep spec" +
-                            did_you_mean(key, {std::begin(kSpecKeys), std::end(kSpecKeys)}) +
+                            did_you_mean(key, kSpecKeys) +
                             "; the keys are worlds, grid, points, seeds, metrics");
   }
 

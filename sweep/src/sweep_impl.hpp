@@ -7,8 +7,8 @@
 #include "cmasim/spec/diagnostics.hpp"
 #include "cmasim/spec/world_spec.hpp"
 #include "cmasim/spec/world_tree.hpp"
+#include "cmasim/spec/yaml.hpp"
 #include "cmasim/sweep/sweep.hpp"
-#include "yaml.hpp"
 
 namespace cmasim::sweep {
 

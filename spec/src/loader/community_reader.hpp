@@ -1,7 +1,7 @@
 #pragma once
 // `communities:`: read each community, resolve its model and planner, check its spawns, and
 // expand its members into WorldSpec::drones.
-#include "loader/yaml.hpp"
+#include "cmasim/spec/yaml.hpp"
 
 #include <cstdint>
 #include <vector>

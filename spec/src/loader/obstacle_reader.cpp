@@ -13,15 +13,16 @@ constexpr std::string_view kObstacleKeys[] = {
 constexpr std::string_view kRandomKeys[] = {"count",  "shape",       "radius",   "size",
                                             "height", "speed",       "mass",     "gravity",
                                             "region", "restitution", "friction", "seed"};
-constexpr std::string_view kShapes[] = {"sphere", "box", "cylinder", "mesh"};
-constexpr std::string_view kRandomShapes[] = {"sphere", "box", "cylinder"};
+constexpr std::span<const std::string_view> kShapes = kShapeNames;
+// Random blocks draw every shape but meshes (the first three, in ShapeKind order).
+constexpr std::span<const std::string_view> kRandomShapes = kShapes.first(3);
 
 std::optional<ShapeKind> read_shape(Reader& r, const YAML::Node& node,
                                     std::span<const std::string_view> valid) {
   auto s = r.string(node, "shape");
   if (!s) return std::nullopt;
   for (std::size_t i = 0; i < valid.size(); ++i)
-    if (valid[i] == *s) return static_cast<ShapeKind>(i);  // kShapes order matches ShapeKind
+    if (valid[i] == *s) return static_cast<ShapeKind>(i);  // kShapeNames is in ShapeKind order
   std::string msg = "unknown shape '" + *s + "'";
   if (auto c = closest_match(*s, valid)) msg += "; did you mean '" + std::string(*c) + "'?";
   r.error(node, msg + " (valid: " + join(valid) + ")");
@@ -39,16 +40,15 @@ void check_shape_keys(Reader& r, const YAML::Node& map, ShapeKind shape, std::st
                                     {"height", false, false, true, false},
                                     {"file", false, false, false, true},
                                     {"scale", false, false, false, true}};
-  const std::string_view shape_name = kShapes[static_cast<int>(shape)];
   for (const Rule& rule : kRules) {
     const bool ok = shape == ShapeKind::Sphere     ? rule.sphere
                     : shape == ShapeKind::Box      ? rule.box
                     : shape == ShapeKind::Cylinder ? rule.cylinder
                                                    : rule.mesh;
     if (!ok && map[std::string(rule.key)].IsDefined())
-      r.error(r.key_node(map, rule.key), "key '" + std::string(rule.key) +
-                                             "' does not apply to a " + std::string(shape_name) +
-                                             " " + std::string(what));
+      r.error(r.key_node(map, rule.key),
+              "key '" + std::string(rule.key) + "' does not apply to a " +
+                  std::string(shape_name(shape)) + " " + std::string(what));
   }
 }
 

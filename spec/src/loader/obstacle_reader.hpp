@@ -1,7 +1,7 @@
 #pragma once
 // `obstacles:` entries: explicit obstacles, and `random:` blocks (expanded later, once every
 // fixed obstacle and drone start is known).
-#include "loader/yaml.hpp"
+#include "cmasim/spec/yaml.hpp"
 
 #include <array>
 #include <cstdint>

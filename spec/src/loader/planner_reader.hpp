@@ -1,6 +1,6 @@
 #pragma once
 // `planner:` blocks, read generically over planner::planner_params().
-#include "loader/yaml.hpp"
+#include "cmasim/spec/yaml.hpp"
 
 #include "cmasim/planner/config.hpp"
 #include "loader/yaml_reader.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 // `record:` and `render:` blocks.
-#include "loader/yaml.hpp"
+#include "cmasim/spec/yaml.hpp"
 
 #include "cmasim/spec/world_spec.hpp"
 #include "loader/yaml_reader.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 // Reading and parsing files into yaml-cpp documents, with every failure as a diagnostic.
-#include "loader/yaml.hpp"
+#include "cmasim/spec/yaml.hpp"
 
 #include <cstddef>
 #include <optional>

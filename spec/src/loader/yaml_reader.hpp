@@ -1,7 +1,7 @@
 #pragma once
 // Typed, located reads from a yaml-cpp node tree. Every failed read reports an error at the
 // node's file:line:col and returns nullopt, so callers keep going and report everything.
-#include "loader/yaml.hpp"
+#include "cmasim/spec/yaml.hpp"
 
 #include <array>
 #include <cstdint>
@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "cmasim/spec/closest_match.hpp"
 #include "cmasim/spec/diagnostics.hpp"
 #include "cmasim/spec/world_spec.hpp"
 #include "cmasim/spec/world_tree.hpp"
@@ -44,10 +45,6 @@ std::string describe_bound(const Bound& b);
 std::string format_number(double v);
 std::string format_vec3(const Vec3& v);
 
-// Levenshtein distance, and the closest candidate if it is close enough to be a likely typo.
-int edit_distance(std::string_view a, std::string_view b);
-std::optional<std::string_view> closest_match(std::string_view word,
-                                              std::span<const std::string_view> candidates);
 // "a, b, c"
 std::string join(std::span<const std::string_view> words);
 

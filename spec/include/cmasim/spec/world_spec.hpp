@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cmasim/planner/config.hpp"
@@ -50,6 +51,11 @@ struct MeshData {
 };
 
 enum class ShapeKind : std::uint8_t { Sphere, Box, Cylinder, Mesh };
+// The shapes' names as world files spell them, indexed by ShapeKind.
+inline constexpr std::string_view kShapeNames[] = {"sphere", "box", "cylinder", "mesh"};
+constexpr std::string_view shape_name(ShapeKind shape) {
+  return kShapeNames[static_cast<int>(shape)];
+}
 
 // Geometry derived from an obstacle's shape parameters, filled once by the loader
 // (derive_shape_geometry, cmasim/spec/shape_geometry.hpp). All in the obstacle frame O [m].

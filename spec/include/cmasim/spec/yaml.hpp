@@ -1,6 +1,8 @@
 #pragma once
 // yaml-cpp 0.7, with GCC 12's false-positive -Wdangling-pointer in its node headers silenced
 // (the warning fires inside yaml-cpp's own inline code at -O2). Clang has no such warning.
+// For the spec library's loader and for tools that assemble world trees (world_tree.hpp); a
+// target that includes it links yaml-cpp itself (the spec library links it PRIVATE).
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wdangling-pointer"
