@@ -4,6 +4,7 @@
 # shards to it.
 file(GLOB CMASIM_BATCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(cmasim_batch STATIC ${CMASIM_BATCH_SOURCES})
-target_include_directories(cmasim_batch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(cmasim_batch PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(cmasim_batch PUBLIC Threads::Threads)
 cmasim_defaults(cmasim_batch)
+cmasim_install_library(cmasim_batch batch)

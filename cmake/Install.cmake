@@ -1,4 +1,5 @@
-# `cmake --install build --prefix DIR`: the cmasim executable, every library with its public
+# `cmake --install build --prefix DIR`: the cmasim executable, every library (cmasim_<folder>.a of
+# planner, verify, spec, engine, recording, stress, batch, render, export, web, sweep) with its public
 # headers, a CMake package (find_package(cmasim) gives cmasim::spec, cmasim::engine, ...) and a
 # pkg-config file (pkg-config --cflags --libs cmasim). Everything the binary needs at run time
 # is compiled into it (spec/CMakeLists.txt embeds the default world, models and meshes), so the
@@ -43,7 +44,7 @@ function(cmasim_install_package)
   file(RELATIVE_PATH CMASIM_PC_TO_PREFIX /root/${CMAKE_INSTALL_LIBDIR}/pkgconfig /root)
   set(CMASIM_PC_REQUIRES "eigen3 bullet-float64 yaml-cpp assimp libcrypto")
   if(CMASIM_BUILD_RENDER)
-    string(APPEND CMASIM_PC_REQUIRES " osmesa libpng cairo")
+    string(APPEND CMASIM_PC_REQUIRES " osmesa libpng cairo libzstd liblz4 zlib")
   endif()
   configure_file(${PROJECT_SOURCE_DIR}/cmake/cmasim.pc.in ${PROJECT_BINARY_DIR}/cmasim.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/cmasim.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -4,6 +4,8 @@
 #   planner (Eigen only)  <-  verify
 #   planner  <-  spec (WorldSpec, SimState, loader: yaml-cpp, assimp)  <-  render (OSMesa)
 #                spec  <-  engine (Simulation, Bullet, control)  <-  recording  <-  stress  <-  cli
+#   recording, render  <-  export (MCAP, TUM)  <-  web (replay page);  batch (processes, Slurm,
+#   GNU parallel: no world)  <-  sweep (also recording, render, export)  <-  cli
 #
 # In particular render reaches spec and never engine: it reads snapshots and cannot step one.
 
@@ -84,4 +86,15 @@ function(cmasim_check_layers)
   cmasim_forbid_links(cmasim_recording cmasim_render cmasim_stress cmasim_verify)
   cmasim_forbid_links(cmasim_render cmasim_engine cmasim_recording cmasim_stress ${bullet})
   cmasim_forbid_links(cmasim_stress cmasim_render)
+  # The tools on top: no runtime library reaches them (stress may spawn through batch), and
+  # batch/ knows nothing of worlds.
+  foreach(runtime cmasim_planner cmasim_verify cmasim_spec cmasim_engine cmasim_recording
+                  cmasim_render)
+    cmasim_forbid_links(${runtime} cmasim_export cmasim_web cmasim_sweep cmasim_batch)
+  endforeach()
+  cmasim_forbid_links(cmasim_stress cmasim_export cmasim_web cmasim_sweep)
+  cmasim_forbid_links(cmasim_batch cmasim_planner cmasim_verify cmasim_spec cmasim_engine
+                      cmasim_recording cmasim_render cmasim_stress cmasim_export cmasim_web
+                      cmasim_sweep ${bullet})
+  cmasim_forbid_links(cmasim_export cmasim_web cmasim_sweep)
 endfunction()

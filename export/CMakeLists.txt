@@ -7,8 +7,9 @@ pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 find_package(ZLIB REQUIRED)
 file(GLOB CMASIM_EXPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(cmasim_export STATIC ${CMASIM_EXPORT_SOURCES})
-target_include_directories(cmasim_export PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+target_include_directories(cmasim_export PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cmasim_export PUBLIC cmasim_recording
                                     PRIVATE cmasim_render nlohmann_json::nlohmann_json PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB)
 cmasim_defaults(cmasim_export)
+cmasim_install_library(cmasim_export export)

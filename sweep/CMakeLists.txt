@@ -4,11 +4,12 @@
 # spec's values put in) and draws with render/'s chart code.
 file(GLOB CMASIM_SWEEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(cmasim_sweep STATIC ${CMASIM_SWEEP_SOURCES})
-target_include_directories(cmasim_sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+target_include_directories(cmasim_sweep PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cmasim_sweep PUBLIC cmasim_recording cmasim_engine cmasim_batch
                                    PRIVATE cmasim_render cmasim_export yaml-cpp nlohmann_json::nlohmann_json
                                            OpenSSL::Crypto)
 cmasim_defaults(cmasim_sweep)
+cmasim_install_library(cmasim_sweep sweep)
 # GCC 12 reports a false dangling-pointer warning inside yaml-cpp 0.7's inline node code.
 set_source_files_properties(${CMASIM_SWEEP_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-dangling-pointer)

@@ -20,7 +20,8 @@ add_custom_command(
   VERBATIM)
 file(GLOB CMASIM_WEB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(cmasim_web STATIC ${CMASIM_WEB_SOURCES} ${CMASIM_PAGE_CPP})
-target_include_directories(cmasim_web PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+target_include_directories(cmasim_web PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cmasim_web PUBLIC cmasim_recording PRIVATE cmasim_export nlohmann_json::nlohmann_json)
 cmasim_defaults(cmasim_web)
+cmasim_install_library(cmasim_web web)

@@ -18,6 +18,13 @@ cmake --install "$build" --prefix "$tmp/prefix" >"$tmp/install.log"
 prefix="$tmp/prefix"
 [ -x "$prefix/bin/cmasim" ] || fail "no bin/cmasim"
 [ -f "$prefix/include/cmasim/recording/run.hpp" ] || fail "no headers"
+# Every library folder's archive and headers (a folder added without cmasim_install_library fails).
+for lib in planner verify spec engine recording stress batch render export web sweep; do
+  [ -f "$prefix/lib/libcmasim_$lib.a" ] || fail "no lib/libcmasim_$lib.a"
+done
+for h in spec/world_spec.hpp batch/process.hpp export/mcap_exporter.hpp web/replay.hpp sweep/sweep.hpp; do
+  [ -f "$prefix/include/cmasim/$h" ] || fail "no include/cmasim/$h"
+done
 [ -f "$prefix/lib/cmake/cmasim/cmasimConfig.cmake" ] || fail "no CMake package"
 [ -f "$prefix/lib/pkgconfig/cmasim.pc" ] || fail "no pkg-config file"
 
@@ -49,7 +56,8 @@ project(consumer LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 find_package(cmasim 0.1 REQUIRED CONFIG)
 add_executable(consumer main.cpp)
-target_link_libraries(consumer PRIVATE cmasim::recording)
+# sweep and web reach every other library and external dependency: the package must find them all.
+target_link_libraries(consumer PRIVATE cmasim::recording cmasim::sweep cmasim::web)
 CMAKE
 cmake -S "$tmp/consumer" -B "$tmp/consumer/build" -DCMAKE_PREFIX_PATH="$prefix" \
   -DCMAKE_BUILD_TYPE=Release >"$tmp/consumer.log" 2>&1 || { cat "$tmp/consumer.log"; fail "find_package(cmasim)"; }
