@@ -3,6 +3,7 @@
 file(GLOB CMASIM_STRESS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(cmasim_stress STATIC ${CMASIM_STRESS_SOURCES})
 target_include_directories(cmasim_stress PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(cmasim_stress PUBLIC cmasim_recording cmasim_engine nlohmann_json::nlohmann_json)
+target_link_libraries(cmasim_stress PUBLIC cmasim_recording cmasim_engine nlohmann_json::nlohmann_json
+                                    PRIVATE cmasim_batch)
 cmasim_defaults(cmasim_stress)
 cmasim_install_library(cmasim_stress stress)

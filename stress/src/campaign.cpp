@@ -1,7 +1,5 @@
 #include "cmasim/stress/campaign.hpp"
 
-#include <poll.h>
-#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,6 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "cmasim/batch/child_pool.hpp"
 #include "cmasim/recording/atomic_file.hpp"
 #include "cmasim/spec/diagnostics.hpp"
 #include "cmasim/spec/embedded_files.hpp"
@@ -26,15 +25,6 @@ using Clock = std::chrono::steady_clock;  // progress, timeouts and timing only
 using nlohmann::json;
 
 constexpr const char* kSharedMesh = "models/meshes/crate.obj";
-
-// A trial running in a child process, which sends its TrialResult as JSON through a pipe.
-struct Child {
-  pid_t pid = -1;
-  int fd = -1;
-  int index = 0;
-  std::string output;
-  Clock::time_point start;
-};
 
 void write_all(int fd, const std::string& s) {
   std::size_t done = 0;
@@ -63,9 +53,6 @@ std::unique_ptr<const WorldSpec> load_trial(const CampaignOptions& o, int index,
 
 // In the child: run the trial and send the result. Never returns.
 [[noreturn]] void child_main(const CampaignOptions& o, int index, int fd) {
-  // The parent decides about interruption; the child just dies with the default action.
-  ::signal(SIGINT, SIG_DFL);
-  ::signal(SIGTERM, SIG_DFL);
   json message;
   try {
     std::string error;
@@ -89,27 +76,16 @@ std::unique_ptr<const WorldSpec> load_trial(const CampaignOptions& o, int index,
   ::_exit(0);
 }
 
-Child spawn(const CampaignOptions& o, int index) {
-  int fds[2];
-  if (::pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-  std::fflush(nullptr);  // nothing buffered may be written twice
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-  if (pid == 0) {
-    ::close(fds[0]);
-    child_main(o, index, fds[1]);
-  }
-  ::close(fds[1]);
-  return Child{pid, fds[0], index, {}, Clock::now()};
-}
-
 std::string signal_name(int sig) {
   const char* s = ::strsignal(sig);
   return s ? s : "signal " + std::to_string(sig);
 }
 
-// Turns what a finished child left into a TrialResult (a crash if it sent nothing valid).
-TrialResult collect(const CampaignOptions& o, const Child& c, int status, bool timed_out) {
+// A trial runs in a child process (batch::fork_child), which sends its TrialResult as JSON
+// through the pool's pipe. Turns what a finished child left into a TrialResult (a crash if it sent
+// nothing valid).
+TrialResult collect(const CampaignOptions& o, const batch::ForkedChild& c, int status,
+                    bool timed_out) {
   TrialResult r;
   if (!timed_out && WIFEXITED(status) && WEXITSTATUS(status) == 0) {
     try {
@@ -198,13 +174,22 @@ Report run_campaign(const CampaignOptions& o) {
     if (in_shard(i, report.info.shard_index, report.info.shard_count)) todo.push_back(i);
 
   const bool show_progress = o.progress && ::isatty(STDERR_FILENO);
-  std::vector<Child> running;
-  std::size_t next = 0;
   int failed = 0;
-  bool interrupted = false;
   auto last_report = Clock::now();
-  const auto stopping = [&] { return o.stop && o.stop->load(std::memory_order_relaxed); };
-  const auto finish_trial = [&](TrialResult r) {
+  batch::ChildPoolOptions pool;
+  pool.jobs = jobs;
+  pool.timeout_s = o.trial_timeout_s;
+  pool.stop = o.stop;
+  pool.after_poll = [&] {
+    if (show_progress)
+      print_progress(static_cast<int>(report.trials.size()), static_cast<int>(todo.size()), failed,
+                     std::chrono::duration<double>(Clock::now() - wall_start).count());
+  };
+  const auto start = [&o](int index) {
+    return batch::fork_child(index, [&o, index](int fd) { child_main(o, index, fd); });
+  };
+  const auto finished = [&](const batch::ForkedChild& c, int status, bool timed_out) {
+    TrialResult r = collect(o, c, status, timed_out);
     if (!r.passed()) {
       ++failed;
       if (!o.out_dir.empty() && o.info.mode == "generated") write_fail_file(o.out_dir, o, r);
@@ -219,66 +204,7 @@ Report run_campaign(const CampaignOptions& o) {
       last_report = Clock::now();
     }
   };
-
-  while (next < todo.size() || !running.empty()) {
-    if (stopping()) {
-      interrupted = true;
-      for (Child& c : running) ::kill(c.pid, SIGKILL);
-      for (Child& c : running) {
-        ::close(c.fd);
-        ::waitpid(c.pid, nullptr, 0);
-      }
-      running.clear();
-      break;
-    }
-    while (static_cast<int>(running.size()) < jobs && next < todo.size())
-      running.push_back(spawn(o, todo[next++]));
-
-    // Wait for output from any child (or a tick to check the stop flag and timeouts).
-    std::vector<pollfd> fds;
-    for (const Child& c : running) fds.push_back({c.fd, POLLIN, 0});
-    const int ready = ::poll(fds.data(), fds.size(), 200);
-    if (ready < 0 && errno != EINTR)
-      throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
-    // fds[j] belongs to the child that was running[j] when poll() was called; k follows the
-    // children as finished ones are erased. (Reading a child by a finished one's revents would
-    // block on a running child until it ended, and leave the other job slots idle.)
-    for (std::size_t j = 0, k = 0; j < fds.size(); ++j) {
-      Child& c = running[k];
-      bool done = false, timed_out = false;
-      if (ready > 0 && (fds[j].revents & (POLLIN | POLLHUP | POLLERR))) {
-        char buf[1 << 14];
-        const ssize_t n = ::read(c.fd, buf, sizeof buf);
-        if (n > 0) c.output.append(buf, static_cast<std::size_t>(n));
-        if (n == 0 || (n < 0 && errno != EINTR && errno != EAGAIN)) done = true;
-      }
-      if (!done &&
-          std::chrono::duration<double>(Clock::now() - c.start).count() > o.trial_timeout_s) {
-        ::kill(c.pid, SIGKILL);
-        done = timed_out = true;
-      }
-      if (!done) {
-        ++k;
-        continue;
-      }
-      ::close(c.fd);
-      int status = 0;
-      while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
-      }
-      if (stopping() && !timed_out && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
-        // Killed by the user's Ctrl-C along with us: not a finding.
-        running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
-        continue;
-      }
-      TrialResult r = collect(o, c, status, timed_out);
-      running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
-      finish_trial(std::move(r));
-    }
-    fds.clear();
-    if (show_progress)
-      print_progress(static_cast<int>(report.trials.size()), static_cast<int>(todo.size()), failed,
-                     std::chrono::duration<double>(Clock::now() - wall_start).count());
-  }
+  const bool interrupted = !batch::run_child_pool(todo, pool, start, finished);
   if (show_progress) std::fprintf(stderr, "\n");
 
   report.complete = !interrupted && report.trials.size() == todo.size();

@@ -1,8 +1,6 @@
 // Running a sweep's runs, J at a time, each in a child process of its own; resume, shard
 // files and merge.
 #include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cmasim/batch/child_pool.hpp"
 #include "cmasim/export/mcap_exporter.hpp"
 #include "cmasim/export/scene_file.hpp"
 #include "cmasim/export/tum_exporter.hpp"
@@ -93,8 +92,6 @@ Json base_record(const Sweep& sw, int index) {
 }
 
 [[noreturn]] void child_main(const Sweep& sw, int index, const fs::path& dir) {
-  ::signal(SIGINT, SIG_DFL);
-  ::signal(SIGTERM, SIG_DFL);
   const int out =
       ::open((dir / "stdout.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0644);
   const int err =
@@ -151,33 +148,12 @@ Json base_record(const Sweep& sw, int index) {
   ::_exit(code);
 }
 
-struct Child {
-  pid_t pid = -1;
-  int fd = -1;  // closed by the child's exit: POLLHUP
-  int index = 0;
-  Clock::time_point start;
-};
-
-Child spawn_run(const Sweep& sw, int index, const fs::path& dir) {
-  int fds[2];
-  if (::pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-  std::fflush(nullptr);
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-  if (pid == 0) {
-    ::close(fds[0]);
-    child_main(sw, index, dir);
-  }
-  ::close(fds[1]);
-  return Child{pid, fds[0], index, Clock::now()};
-}
-
 std::string signal_name(int sig) {
   const char* s = ::strsignal(sig);
   return s ? s : "signal " + std::to_string(sig);
 }
 
-Json finish_record(const Sweep& sw, const Child& c, int status, bool timed_out,
+Json finish_record(const Sweep& sw, const batch::ForkedChild& c, int status, bool timed_out,
                    const fs::path& dir) {
   Json r = base_record(sw, c.index);
   r["run_wall_time"] = std::chrono::duration<double>(Clock::now() - c.start).count();
@@ -322,7 +298,6 @@ SweepOutcome run_sweep(const Sweep& sw, const SweepOptions& o) {
 
   const int jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
   const bool show = o.progress && ::isatty(STDERR_FILENO);
-  const auto stopping = [&] { return o.stop && o.stop->load(std::memory_order_relaxed); };
   const auto t0 = Clock::now();
   auto last_write = Clock::now();
   int failed = 0;
@@ -339,76 +314,39 @@ SweepOutcome run_sweep(const Sweep& sw, const SweepOptions& o) {
   };
   checkpoint(true);
 
-  std::vector<Child> running;
-  std::size_t next = 0;
-  bool interrupted = false;
-  while (next < todo.size() || !running.empty()) {
-    if (stopping()) {
-      interrupted = true;
-      for (Child& c : running) ::kill(c.pid, SIGKILL);
-      for (Child& c : running) {
-        ::close(c.fd);
-        while (::waitpid(c.pid, nullptr, 0) < 0 && errno == EINTR) {
-        }
-      }
-      running.clear();
-      break;
-    }
-    while (static_cast<int>(running.size()) < jobs && next < todo.size()) {
-      const int i = todo[next++];
-      const fs::path dir = out / "runs" / sw.run(i).hash;
-      std::error_code ec;
-      fs::remove_all(dir, ec);  // what a killed earlier attempt left
-      fs::create_directories(dir);
-      Json cell = base_record(sw, i);
-      for (const char* key : {"status", "error", "derived", "summary", "run_wall_time"})
-        cell.erase(key);
-      cell["spec"] = sw.spec_path();
-      write_file_atomically((dir / "cell.json").string(), cell.dump(2) + "\n");
-      write_file_atomically((dir / "world.yaml").string(), sw.run_world_yaml(i));
-      running.push_back(spawn_run(sw, i, dir));
-    }
-    std::vector<pollfd> fds;
-    for (const Child& c : running) fds.push_back({c.fd, POLLIN, 0});
-    const int ready = ::poll(fds.data(), fds.size(), 200);
-    if (ready < 0 && errno != EINTR)
-      throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
-    for (std::size_t j = 0, at = 0; j < fds.size(); ++j) {
-      Child& c = running[at];
-      bool finished = false, timed_out = false;
-      if (ready > 0 && (fds[j].revents & (POLLIN | POLLHUP | POLLERR))) {
-        char buf[256];
-        const ssize_t got = ::read(c.fd, buf, sizeof buf);
-        finished = got == 0 || (got < 0 && errno != EINTR && errno != EAGAIN);
-      }
-      if (!finished && o.run_timeout_s > 0 &&
-          std::chrono::duration<double>(Clock::now() - c.start).count() > o.run_timeout_s) {
-        ::kill(c.pid, SIGKILL);
-        finished = timed_out = true;
-      }
-      if (!finished) {
-        ++at;
-        continue;
-      }
-      ::close(c.fd);
-      int status = 0;
-      while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
-      }
-      const Child gone = c;
-      running.erase(running.begin() + static_cast<std::ptrdiff_t>(at));
-      // Killed along with us by the user's Ctrl-C: not a result.
-      if (stopping() && !timed_out && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) continue;
-      const fs::path dir = out / "runs" / sw.run(gone.index).hash;
-      Json r = finish_record(sw, gone, status, timed_out, dir);
-      write_file_atomically((dir / "result.json").string(), r.dump(2) + "\n");
-      failed += r["status"] != "ok";
-      done[gone.index] = std::move(r);
-      checkpoint(false);
-    }
+  batch::ChildPoolOptions pool;
+  pool.jobs = jobs;
+  pool.timeout_s = o.run_timeout_s;
+  pool.stop = o.stop;
+  pool.after_poll = [&] {
     if (show)
       print_progress(static_cast<int>(done.size()), outcome.runs, failed,
                      std::chrono::duration<double>(Clock::now() - t0).count());
-  }
+  };
+  // A run's process writes its files into runs/<hash>/ and nothing into the pool's pipe, which
+  // it holds open until it exits.
+  const auto start = [&](int i) {
+    const fs::path dir = out / "runs" / sw.run(i).hash;
+    std::error_code ec;
+    fs::remove_all(dir, ec);  // what a killed earlier attempt left
+    fs::create_directories(dir);
+    Json cell = base_record(sw, i);
+    for (const char* key : {"status", "error", "derived", "summary", "run_wall_time"})
+      cell.erase(key);
+    cell["spec"] = sw.spec_path();
+    write_file_atomically((dir / "cell.json").string(), cell.dump(2) + "\n");
+    write_file_atomically((dir / "world.yaml").string(), sw.run_world_yaml(i));
+    return batch::fork_child(i, [&sw, i, dir](int) { child_main(sw, i, dir); });
+  };
+  const auto finished = [&](const batch::ForkedChild& c, int status, bool timed_out) {
+    const fs::path dir = out / "runs" / sw.run(c.index).hash;
+    Json r = finish_record(sw, c, status, timed_out, dir);
+    write_file_atomically((dir / "result.json").string(), r.dump(2) + "\n");
+    failed += r["status"] != "ok";
+    done[c.index] = std::move(r);
+    checkpoint(false);
+  };
+  const bool interrupted = !batch::run_child_pool(todo, pool, start, finished);
   if (show) std::fprintf(stderr, "\n");
 
   outcome.finished = static_cast<int>(done.size());
