@@ -11,6 +11,13 @@ namespace {
 
 constexpr double kTiny = 1e-12;
 
+// Half the allowance: the shell a vehicle keeps around its body toward another vehicle
+// (surface_guard), toward an obstacle on a collision course with it (braking, evasion), and
+// about an obstacle whose boundary it follows (stall_escape).
+double guard_shell(const PlannerConfig& c) {
+  return 0.5 * c.allowance;
+}
+
 Vec3 unit_or_zero(const Vec3& v) {
   const double n = v.norm();
   return n > kTiny && std::isfinite(n) ? Vec3(v / n) : Vec3::Zero();
@@ -138,7 +145,7 @@ void CmaPlanner::prepare(const Snapshot& s, const CommunityTask& task) {
     }
     const Vec3 end = c + horizon * obs_v_[j];
     const double pad =
-        s.obstacles[j].bounding_radius + r_max_ + 0.5 * config_.allowance + horizon * config_.vmax;
+        s.obstacles[j].bounding_radius + r_max_ + guard_shell(config_) + horizon * config_.vmax;
     threat_lo_[j] = c.cwiseMin(end) - Vec3::Constant(pad);
     threat_hi_[j] = c.cwiseMax(end) + Vec3::Constant(pad);
     threat_sum += 0.5 * (threat_hi_[j] - threat_lo_[j]).maxCoeff();
@@ -181,7 +188,7 @@ void CmaPlanner::add_course_threats(int agent, const Vec3& x, Eval* eval) const 
     const Vec3 w = obs_v_[j] - v_a;
     const double ww = w.squaredNorm();
     const double tau = ww > kTiny ? std::clamp(-dc.dot(w) / ww, 0.0, horizon) : 0.0;
-    const double safe = snap_.obstacles[j].bounding_radius + r_a + 0.5 * config_.allowance;
+    const double safe = snap_.obstacles[j].bounding_radius + r_a + guard_shell(config_);
     if ((dc + tau * w).squaredNorm() < safe * safe) eval->threats[eval->threat_count++] = j;
   });
 }
@@ -203,7 +210,7 @@ Vec3 CmaPlanner::separation_sum(int agent, const Vec3& x, const Vec3& right, con
     const double closing = config_.guard_lag > 0.0 && dist > 0.0
                                ? std::max(0.0, -(v_[agent] - v_[j]).dot(d) / dist)
                                : 0.0;
-    if (eval && dist > 0.0 && gap < 0.5 * allowance + config_.guard_lag * closing)
+    if (eval && dist > 0.0 && gap < guard_shell(config_) + config_.guard_lag * closing)
       eval->add_guard(-d / dist, Vec3::Zero());
     if (config_.soft_flock) {
       // Unit push weighted from 0 at the allowance boundary to 1 at contact.
@@ -360,7 +367,7 @@ Vec3 CmaPlanner::apply_braking(int agent, const Vec3& x, const Vec3& v_plan, con
       const double ww = w.squaredNorm();
       const double tau = ww > kTiny ? std::clamp(-d.dot(w) / ww, 0.0, horizon) : 0.0;
       const double miss = (d + tau * w).norm();
-      const double safe = snap_.obstacles[j].bounding_radius + r_a + 0.5 * config_.allowance;
+      const double safe = snap_.obstacles[j].bounding_radius + r_a + guard_shell(config_);
       worst = std::min(worst, miss - safe);
     }
     return worst;
@@ -425,7 +432,7 @@ Vec3 CmaPlanner::escape_velocity(Member& m, int agent, const Vec3& x, const Vec3
   Eval e;
   int nearest = -1;
   double d_near = std::numeric_limits<double>::infinity();
-  const double shell = r_a + 0.5 * config_.allowance;
+  const double shell = r_a + guard_shell(config_);
   obstacle_hash_.for_each_at(x, [&](int j) {
     const double d = distance_to_shape(snap_.obstacles[j], x, 1.0, planar);
     // evasion: a moving obstacle makes no lasting trap, so only still ones are followed.

@@ -48,20 +48,6 @@ std::string where(const SourceLoc& loc) {
   return loc.file + ":" + std::to_string(loc.line) + ":" + std::to_string(loc.column);
 }
 
-const char* shape_name(ShapeKind s) {
-  switch (s) {
-    case ShapeKind::Sphere:
-      return "sphere";
-    case ShapeKind::Box:
-      return "box";
-    case ShapeKind::Cylinder:
-      return "cylinder";
-    case ShapeKind::Mesh:
-      return "mesh";
-  }
-  return "?";
-}
-
 }  // namespace
 
 InvariantChecker::InvariantChecker(const InvariantLimits& limits) : limits_(limits) {}
@@ -81,8 +67,8 @@ std::string InvariantChecker::describe_body(const WorldSpec& spec, int body) con
   }
   const int i = body - n_drones;
   const ObstacleSpec& o = spec.obstacles[i];
-  return "obstacle " + std::to_string(i) + " (" + shape_name(o.shape) + ", " + where(o.loc) +
-         (o.from_random ? ", random block" : "") + ")";
+  return "obstacle " + std::to_string(i) + " (" + std::string(shape_name(o.shape)) + ", " +
+         where(o.loc) + (o.from_random ? ", random block" : "") + ")";
 }
 
 double InvariantChecker::smallest_half_extent(const WorldSpec& spec, int body) const {
@@ -98,20 +84,7 @@ double InvariantChecker::smallest_half_extent(const WorldSpec& spec, int body) c
         return 0.5 * m.collision_size.minCoeff();
     }
   }
-  const ObstacleSpec& o = spec.obstacles[body - n_drones];
-  switch (o.shape) {
-    case ShapeKind::Sphere:
-      return o.radius;
-    case ShapeKind::Box:
-      return 0.5 * o.size.minCoeff();
-    case ShapeKind::Cylinder:
-      return std::min(o.radius, 0.5 * o.height);
-    case ShapeKind::Mesh: {
-      const MeshData& m = spec.meshes[o.mesh];
-      return 0.5 * (m.aabb_max - m.aabb_min).minCoeff();
-    }
-  }
-  return 0.0;
+  return spec.obstacles[body - n_drones].geometry.smallest_half_extent;
 }
 
 void InvariantChecker::on_start(const Simulation& sim) {
@@ -130,7 +103,6 @@ void InvariantChecker::on_start(const Simulation& sim) {
   conservative_ = conserves_obstacle_energy(spec);
   energy0_ = sim.obstacle_kinetic_energy();
   momentum_expected_ = sim.obstacle_momentum();
-  (void)sim.static_impulse_on_obstacles();  // starts the engine's impulse tracking
   momentum_scale_ = 0.0;
   for (std::size_t i = 0; i < spec.obstacles.size(); ++i)
     momentum_scale_ += spec.obstacles[i].mass * sim.state().obstacles[i].v_WO_W.norm();

@@ -1,12 +1,13 @@
 #pragma once
 // `obstacles:` entries: explicit obstacles, and `random:` blocks (expanded later, once every
 // fixed obstacle and drone start is known).
-#include "loader/yaml.hpp"
+#include "cmasim/spec/yaml.hpp"
 
 #include <array>
 #include <cstdint>
 #include <optional>
 
+#include "cmasim/spec/shape_geometry.hpp"
 #include "cmasim/spec/world_spec.hpp"
 #include "loader/mesh_loader.hpp"
 #include "loader/yaml_reader.hpp"
@@ -41,8 +42,5 @@ struct ObstacleEntry {
 // Reads one list element; nullopt if it is in error (reported).
 std::optional<ObstacleEntry> read_obstacle_entry(Reader& r, const YAML::Node& node,
                                                  const std::string& base_dir, MeshCache& meshes);
-
-// Radius of a sphere about p_WO containing the obstacle [m].
-double obstacle_bounding_radius(const ObstacleSpec& o, const std::vector<MeshData>& meshes);
 
 }  // namespace cmasim::loader

@@ -1,0 +1,24 @@
+# Tests of the installed and documented command line.
+if(TARGET cmasim)
+  # cmake --install into a temporary prefix; the binary and programs built against the package
+  # run with the source and build trees hidden (needs root for the private mount namespace).
+  add_test(NAME cli.installed_binary_runs_alone
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.installed_binary_runs_alone PROPERTIES TIMEOUT 600)
+endif()
+
+if(TARGET cmasim)
+  # Every option in the binary's --help is documented in docs/cli.md, under its command.
+  add_test(NAME cli.every_option_is_documented
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_docs_test.sh $<TARGET_FILE:cmasim>
+                   ${PROJECT_SOURCE_DIR})
+endif()
+
+if(TARGET cmasim)
+  # docs/output.md lists every file of a run with --frames and every key of its summary.json.
+  add_test(NAME cli.output_files_and_summary_keys_are_documented
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/output_docs_test.sh $<TARGET_FILE:cmasim>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.output_files_and_summary_keys_are_documented PROPERTIES TIMEOUT 300)
+endif()
