@@ -14,6 +14,15 @@ option(CMASIM_BUILD_TESTS "Build the tests" ON)
 option(CMASIM_BUILD_BENCH "Build the benchmarks" ON)
 option(CMASIM_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(CMASIM_BUILD_RENDER "Build the renderer and the cmasim executable (needs OSMesa)" ON)
+option(CMASIM_BUILD_PYTHON "Build the Python module (needs pybind11-dev, python3-numpy, render)" ON)
+if(CMASIM_BUILD_PYTHON AND NOT CMASIM_BUILD_RENDER)
+  set(CMASIM_BUILD_PYTHON OFF)
+endif()
+# The Python module is a shared object that links the static libraries: they are compiled as
+# position-independent code (results are the same; only addressing changes).
+if(CMASIM_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CompilerSettings)
@@ -30,7 +39,8 @@ endif()
 
 # Each top-level folder is its own target, so the build enforces the boundaries (checked at the
 # end, cmake/Layers.cmake): planner (Eigen only) <- verify; planner <- spec (WorldSpec, SimState,
-# loader) <- render; spec <- engine (the only Bullet user) <- recording <- stress <- cli.
+# loader) <- render; spec <- engine (the only Bullet user) <- recording <- stress <- cli;
+# python (the cmasim module) beside cli.
 add_subdirectory(planner)
 add_subdirectory(verify)
 add_subdirectory(spec)
@@ -44,6 +54,9 @@ if(CMASIM_BUILD_RENDER)
   add_subdirectory(web)
   add_subdirectory(sweep)
   add_subdirectory(cli)
+endif()
+if(CMASIM_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(CMASIM_BUILD_TESTS)
   enable_testing()

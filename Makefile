@@ -13,7 +13,7 @@ export GALLIUM_DRIVER := llvmpipe
 
 CMAKE_CONFIGURE = cmake -S . -G Ninja -DCMASIM_WERROR=ON
 
-.PHONY: all deps web-deps build run test bench asan-test fuzz format clean
+.PHONY: all deps web-deps build run test bench asan-test fuzz format clean python-install
 
 all: build
 
@@ -39,6 +39,13 @@ run: build
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# The Python module and package into the system Python's site directory under the install
+# prefix (/usr/local/lib/python3.X/dist-packages, which Debian's python3 searches). PREFIX=...
+# installs elsewhere (then add PREFIX/lib/python3.X/dist-packages to PYTHONPATH).
+PREFIX ?= /usr/local
+python-install: build
+	cmake --install $(BUILD) --component python --prefix $(PREFIX)
+
 bench: deps web-deps
 	$(CMAKE_CONFIGURE) -B build-release -DCMAKE_BUILD_TYPE=Release -DCMASIM_BUILD_TESTS=OFF
 	cmake --build build-release -j $(JOBS)
@@ -46,10 +53,12 @@ bench: deps web-deps
 
 # AddressSanitizer + UndefinedBehaviorSanitizer build of everything, and its tests. Warnings are
 # enforced by the normal build; GCC 12 emits false -Wrestrict/-Wdangling-pointer warnings under
-# ASan instrumentation, so they do not fail this one.
+# ASan instrumentation, so they do not fail this one. The Python module is left out: an
+# instrumented module needs the sanitizer runtimes preloaded into the uninstrumented interpreter
+# (tests/python/CMakeLists.txt does that under -DCMASIM_BUILD_PYTHON=ON), not yet proven clean.
 asan-test: deps web-deps
 	$(CMAKE_CONFIGURE) -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMASIM_SANITIZE=ON \
-	  -DCMASIM_WERROR=OFF -DCMASIM_BUILD_BENCH=OFF
+	  -DCMASIM_WERROR=OFF -DCMASIM_BUILD_BENCH=OFF -DCMASIM_BUILD_PYTHON=OFF
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \

@@ -4,16 +4,9 @@
 #include <filesystem>
 #include <iostream>
 
-#include "cmasim/export/mcap_exporter.hpp"
-#include "cmasim/export/scene_file.hpp"
-#include "cmasim/export/tum_exporter.hpp"
-#include "cmasim/recording/run.hpp"
-#include "cmasim/render/frame_recorder.hpp"
-#include "cmasim/render/paths_plot.hpp"
-#include "cmasim/render/png_io.hpp"
-#include "cmasim/render/render_error.hpp"
 #include "commands.hpp"
 #include "interrupt.hpp"
+#include "job/run_job.hpp"
 #include "world_input.hpp"
 
 namespace cmasim::cli {
@@ -72,86 +65,42 @@ void register_run_command(CLI::App& app, int& exit_code) {
       return;
     }
     const std::string out = args->out.empty() ? "out/" + spec->name : args->out;
-    if (holds_results(out, {"summary.json", "trajectory.csv", "trajectory.csv.partial"}) &&
-        !args->force) {
+    if (holds_run_results(out) && !args->force) {
       std::cerr << "cmasim: error: '" << out
                 << "' already holds results; pass --force to overwrite them\n";
       exit_code = kExitBadInput;
       return;
     }
 
-    RunOptions options;
-    options.out_dir = out;
-    options.progress = true;
-
-    // Rendering observes the run; it never changes what is simulated.
-    std::unique_ptr<render::FrameRecorder> frame_recorder;
-    std::unique_ptr<exports::McapExporter> mcap;
-    std::unique_ptr<exports::TumExporter> tum;
-    render::PathRecorder paths;
-    options.observers.push_back(&paths);
+    RunJobOptions job;
+    job.out = out;
+    job.progress = true;
+    job.frames = args->frames;
+    job.video = args->video;
+    job.cameras = args->cameras;
+    job.mcap = args->mcap;
+    if (args->mcap_compression == "none") job.mcap_compression = McapCompressionKind::None;
+    if (args->mcap_compression == "zstd") job.mcap_compression = McapCompressionKind::Zstd;
+    if (args->mcap_compression == "lz4") job.mcap_compression = McapCompressionKind::Lz4;
+    job.tum = args->tum;
+    job.time_stamp = args->time_stamp;
+    const std::atomic<bool>& stop = install_stop_handlers();
+    job.stop = &stop;
+    RunResult r;
     try {
-      std::filesystem::create_directories(out);
-      // What the replay page (cmasim view) needs beside the CSV files: shapes, names, colours.
-      exports::write_scene_file(out, *spec);
-      const std::vector<std::string> cameras =
-          args->cameras.empty() ? std::vector<std::string>{"overview"} : args->cameras;
-      const bool want_mcap = args->mcap || spec->record.mcap;
-      if (want_mcap) {
-        exports::McapExportOptions mo;
-        McapCompressionKind kind = spec->record.mcap_compression;
-        if (args->mcap_compression == "none") kind = McapCompressionKind::None;
-        if (args->mcap_compression == "zstd") kind = McapCompressionKind::Zstd;
-        if (args->mcap_compression == "lz4") kind = McapCompressionKind::Lz4;
-        mo.compression = kind == McapCompressionKind::None  ? exports::McapCompression::None
-                         : kind == McapCompressionKind::Lz4 ? exports::McapCompression::Lz4
-                                                            : exports::McapCompression::Zstd;
-        if (args->frames || args->video) mo.cameras = cameras;
-        mcap = std::make_unique<exports::McapExporter>(*spec, out, mo);
-        options.sinks.push_back(mcap.get());
+      RunJobResult jr = run_job(*spec, job);
+      r = std::move(jr.run);
+      if (!jr.render_error.empty()) {
+        std::cerr << "cmasim: error: rendering failed: " << jr.render_error << '\n';
+        exit_code = kExitFailure;
+        return;
       }
-      if (args->tum || spec->record.tum) {
-        tum = std::make_unique<exports::TumExporter>(*spec, out);
-        options.sinks.push_back(tum.get());
-      }
-      if (args->frames || args->video) {
-        render::FrameRecorderOptions fo;
-        fo.out_dir = out;
-        fo.format = args->video ? render::FrameFormat::Video : render::FrameFormat::Png;
-        fo.cameras = cameras;
-        fo.time_stamp = args->time_stamp;
-        if (mcap) {
-          exports::McapExporter* m = mcap.get();
-          fo.tap = [m](int c, double t, const render::RgbaImage& frame) {
-            m->add_image(c, t, render::encode_png(frame.width, frame.height, frame.rgba.data(), 1));
-          };
-        }
-        frame_recorder = std::make_unique<render::FrameRecorder>(*spec, fo);
-        options.observers.push_back(frame_recorder.get());
-      }
-      const render::FrameRecorder* fr = frame_recorder.get();
-      options.summary_numbers.push_back(
-          {"frames", [fr] { return fr ? static_cast<double>(fr->frame_count()) : 0.0; }});
-      const double fps = spec->render.fps;
-      options.summary_numbers.push_back({"render_fps", [fps] { return fps; }});
-    } catch (const std::exception& e) {
+    } catch (const RunSetupError& e) {
       std::cerr << "cmasim: error: " << e.what() << '\n';
       exit_code = kExitBadInput;
       return;
-    }
-    const std::atomic<bool>& stop = install_stop_handlers();
-    options.stop = &stop;
-    RunResult r;
-    try {
-      r = run_world(*spec, options);
-      render::write_paths_plot(out + "/paths.png", *spec, paths);
     } catch (const std::exception& e) {
       std::cerr << "cmasim: error: " << e.what() << '\n';
-      exit_code = kExitFailure;
-      return;
-    }
-    if (frame_recorder && frame_recorder->failed()) {
-      std::cerr << "cmasim: error: rendering failed: " << frame_recorder->error() << '\n';
       exit_code = kExitFailure;
       return;
     }

@@ -14,7 +14,7 @@ void register_validate_command(CLI::App& app, int& exit_code) {
   cmd->callback([files, &exit_code] {
     int bad = 0;
     for (const std::string& f : *files) {
-      if (load_world_for_cli(f, {})) {
+      if (load_world_for_cli(f, {}, WorldUse::Check)) {
         std::cout << f << ": ok\n";
       } else {
         ++bad;

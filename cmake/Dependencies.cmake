@@ -25,3 +25,10 @@ endif()
 if(CMASIM_BUILD_BENCH)
   find_package(benchmark REQUIRED CONFIG)
 endif()
+# The Python module: Debian's /usr/bin/python3 (the pyenv python3 on PATH cannot see Debian's
+# python3-numpy) and pybind11-dev.
+if(CMASIM_BUILD_PYTHON)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+  find_package(pybind11 2.10 REQUIRED CONFIG)
+endif()

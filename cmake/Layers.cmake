@@ -4,6 +4,7 @@
 #   planner (Eigen only)  <-  verify
 #   planner  <-  spec (WorldSpec, SimState, loader: yaml-cpp, assimp)  <-  render (OSMesa)
 #                spec  <-  engine (Simulation, Bullet, control)  <-  recording  <-  stress  <-  cli
+#   recording, render, export  <-  run_job (what `cmasim run` does)  <-  cli, python (the module)
 #
 # In particular render reaches spec and never engine: it reads snapshots and cannot step one.
 
@@ -84,4 +85,10 @@ function(cmasim_check_layers)
   cmasim_forbid_links(cmasim_recording cmasim_render cmasim_stress cmasim_verify)
   cmasim_forbid_links(cmasim_render cmasim_engine cmasim_recording cmasim_stress ${bullet})
   cmasim_forbid_links(cmasim_stress cmasim_render)
+  # The Python module drives the simulator through the libraries' public APIs, and none of the
+  # command line's other machinery (stress, sweep, batch, web).
+  cmasim_forbid_links(cmasim_python cmasim_stress cmasim_sweep cmasim_batch cmasim_web
+                      cmasim_verify)
+  cmasim_forbid_links(cmasim_run_job cmasim_stress cmasim_sweep cmasim_batch cmasim_web
+                      cmasim_verify)
 endfunction()

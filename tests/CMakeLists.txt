@@ -22,3 +22,8 @@ foreach(area IN LISTS CMASIM_TEST_AREAS)
     add_subdirectory(${area})
   endif()
 endforeach()
+
+# The Python module's tests go with the module (CMASIM_BUILD_PYTHON), whatever the areas.
+if(CMASIM_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -7,7 +7,8 @@ set -euo pipefail
 packages=(cmake ninja-build g++ pkg-config ccache
   libbullet-dev libeigen3-dev libassimp-dev libosmesa6-dev libyaml-cpp-dev nlohmann-json3-dev
   libcli11-dev libpng-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
-  libzstd-dev liblz4-dev libcairo2-dev fonts-dejavu-core)
+  libzstd-dev liblz4-dev libcairo2-dev fonts-dejavu-core
+  pybind11-dev python3-dev python3-numpy)
 # The exports' tests: node runs the independent MCAP reader (web/, npm ci), chromium the replay
 # page. A machine with a nodejs that bundles npm (e.g. NodeSource's) keeps it.
 web_packages=(chromium)

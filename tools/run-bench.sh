@@ -56,5 +56,10 @@ if [[ -x "$cmasim" ]]; then
       a, b, 100 * (b - a) / a, s / 1e6 }'
   rm -rf "$tmp"
 fi
+# The Python module (bench/python/python_bench.py): Python stepping against the C++ loop, and
+# the cost of an external Python planner; Debian's python3, which sees python3-numpy.
+if [[ -f "$build/python/cmasim/__init__.py" ]]; then
+  PYTHONPATH="$build/python" REPEAT="$repeat" /usr/bin/python3 "$(dirname "$0")/../bench/python/python_bench.py"
+fi
 # The local backend of cmasim sweep and cmasim stress: --jobs 2 against --jobs 1.
 "$(dirname "$0")/bench-sweep.sh" "$build"

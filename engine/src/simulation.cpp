@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "cmasim/engine/quad_controller.hpp"
 #include "cmasim/planner/planner.hpp"
+#include "external_setpoints.hpp"
 #include "physics/bullet_world.hpp"
 
 namespace cmasim {
@@ -96,6 +98,8 @@ class Simulation::Impl {
   std::vector<std::uint64_t> touching, touching_before;
   std::vector<SimObserver*> observers;
   bool started = false;
+  std::vector<ExternalSetpoints*> external;  // per community; nullptr for built-in planners
+  ExternalPlanner* external_source = nullptr;
 };
 
 Simulation::Simulation(const WorldSpec& spec) : spec_(spec), impl_(std::make_unique<Impl>(spec)) {
@@ -129,7 +133,14 @@ Simulation::Simulation(const WorldSpec& spec) : spec_(spec), impl_(std::make_uni
   for (std::size_t c = 0; c < spec.communities.size(); ++c) {
     const CommunitySpec& cs = spec.communities[c];
     CommunityRuntime& rt = I.communities[c];
-    rt.planner = planner::make_planner(cs.planner, static_cast<int>(rt.members.size()));
+    if (cs.external_planner) {
+      auto ext = std::make_unique<ExternalSetpoints>(spec, static_cast<int>(c), &I.external_source);
+      I.external.push_back(ext.get());
+      rt.planner = std::move(ext);
+    } else {
+      I.external.push_back(nullptr);
+      rt.planner = planner::make_planner(cs.planner, static_cast<int>(rt.members.size()));
+    }
     rt.planner->prepare(planner::ArenaBounds{Vec3::Zero(), spec.arena.size}, spec.drones.size(),
                         spec.obstacles.size());
     rt.outputs.resize(rt.members.size());
@@ -166,6 +177,27 @@ Simulation::~Simulation() = default;
 
 void Simulation::add_observer(SimObserver* observer) {
   impl_->observers.push_back(observer);
+}
+
+void Simulation::set_external_planner(ExternalPlanner* source) {
+  impl_->external_source = source;
+}
+
+void Simulation::set_external_setpoints(int community, std::span<const Vec3> v_setpoint_W) {
+  if (community < 0 || community >= static_cast<int>(impl_->external.size()) ||
+      impl_->external[community] == nullptr) {
+    throw std::invalid_argument(
+        community >= 0 && community < static_cast<int>(spec_.communities.size())
+            ? "community '" + spec_.communities[community].name +
+                  "' has a built-in planner; only a community with planner: {type: external} "
+                  "takes setpoints"
+            : "no community " + std::to_string(community));
+  }
+  impl_->external[community]->set(v_setpoint_W);
+}
+
+std::int64_t Simulation::next_plan_tick(int community) const {
+  return impl_->communities.at(community).next_plan_tick;
 }
 
 double Simulation::obstacle_kinetic_energy() const {

@@ -42,10 +42,9 @@ void write_scene_file(const std::string& out_dir, const WorldSpec& spec) {
   json communities = json::array();
   for (std::size_t c = 0; c < spec.communities.size(); ++c) {
     const Eigen::Vector3f col = render::community_color(static_cast<int>(c));
-    communities.push_back(
-        {{"name", spec.communities[c].name},
-         {"color", {col.x(), col.y(), col.z()}},
-         {"planner", std::string(planner::to_string(spec.communities[c].planner.type))}});
+    communities.push_back({{"name", spec.communities[c].name},
+                           {"color", {col.x(), col.y(), col.z()}},
+                           {"planner", std::string(planner_name(spec.communities[c]))}});
   }
   j["communities"] = communities;
   json drones = json::array();

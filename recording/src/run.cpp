@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "cmasim/engine/simulation.hpp"
 #include "output/output_file.hpp"
@@ -60,20 +62,19 @@ std::string summary_json(const WorldSpec& spec, const RunResult& r, const RunOpt
   json communities = json::array();
   for (std::size_t c = 0; c < r.communities.size(); ++c) {
     const CommunityResult& cr = r.communities[c];
-    communities.push_back(
-        {{"name", cr.name},
-         {"planner", std::string(planner::to_string(spec.communities[c].planner.type))},
-         {"success", cr.success},
-         {"time_to_goal", cr.success ? json(cr.time_to_goal) : json(nullptr)},
-         {"mean_path_length", cr.mean_path_length},
-         {"path_ratio", cr.path_ratio},
-         {"contacts",
-          {{"drone_obstacle", cr.drone_obstacle_contacts},
-           {"drone_drone", cr.drone_drone_contacts}}},
-         {"min_separation", number_or_null(cr.min_separation)},
-         {"min_clearance", number_or_null(cr.min_clearance)},
-         {"order_parameter", cr.order_parameter},
-         {"stall_events", cr.stall_events}});
+    communities.push_back({{"name", cr.name},
+                           {"planner", std::string(planner_name(spec.communities[c]))},
+                           {"success", cr.success},
+                           {"time_to_goal", cr.success ? json(cr.time_to_goal) : json(nullptr)},
+                           {"mean_path_length", cr.mean_path_length},
+                           {"path_ratio", cr.path_ratio},
+                           {"contacts",
+                            {{"drone_obstacle", cr.drone_obstacle_contacts},
+                             {"drone_drone", cr.drone_drone_contacts}}},
+                           {"min_separation", number_or_null(cr.min_separation)},
+                           {"min_clearance", number_or_null(cr.min_clearance)},
+                           {"order_parameter", cr.order_parameter},
+                           {"stall_events", cr.stall_events}});
   }
   j["communities"] = communities;
   for (const auto& [key, value] : options.summary_numbers) j[key] = value();
@@ -85,7 +86,13 @@ std::string summary_json(const WorldSpec& spec, const RunResult& r, const RunOpt
 RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
   RunResult result;
   const auto wall_start = Clock::now();
+  for (const CommunitySpec& c : spec.communities) {
+    if (c.external_planner && c.count > 0 && options.external_planner == nullptr)
+      throw std::invalid_argument("community '" + c.name +
+                                  "' has an external planner and nothing gives it setpoints");
+  }
   Simulation sim(spec);
+  sim.set_external_planner(options.external_planner);
   RunRecorder recorder(spec, options.out_dir, options.hash_without_files, options.sinks);
   sim.add_observer(&recorder);
   for (SimObserver* o : options.observers) sim.add_observer(o);
@@ -96,13 +103,27 @@ RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
   const auto loop_start = Clock::now();
   auto next_progress = wall_start + std::chrono::seconds(2);
   StepStatus status = StepStatus::Running;
+  // What an external planner (or an inspector) threw: the run ends as an interrupted one,
+  // its outputs are finished, then the exception goes on to the caller.
+  std::exception_ptr thrown;
   while (status == StepStatus::Running) {
     if (options.stop && options.stop->load(std::memory_order_relaxed)) {
       result.outcome = RunOutcome::Interrupted;
       break;
     }
-    status = sim.step();
-    for (SimInspector* i : options.inspectors) i->on_step(sim);
+    try {
+      status = sim.step();
+      for (SimInspector* i : options.inspectors) i->on_step(sim);
+    } catch (const std::exception& e) {
+      thrown = std::current_exception();
+      result.failure = std::string("stopped by an exception: ") + e.what();
+      result.outcome = RunOutcome::Interrupted;
+      break;
+    } catch (...) {
+      thrown = std::current_exception();
+      result.outcome = RunOutcome::Interrupted;
+      break;
+    }
     // Progress line for long runs, on a terminal only; checked every 256 ticks.
     if (show_progress && (sim.state().tick & 255) == 0 && Clock::now() >= next_progress) {
       const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
@@ -129,6 +150,7 @@ RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
   result.wall_time = std::chrono::duration<double>(Clock::now() - wall_start).count();
   if (!options.out_dir.empty())
     write_file_atomically(options.out_dir + "/summary.json", summary_json(spec, result, options));
+  if (thrown) std::rethrow_exception(thrown);
   return result;
 }
 

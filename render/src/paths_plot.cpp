@@ -195,7 +195,7 @@ RgbaImage draw_paths_plot(const WorldSpec& spec, const PathRecorder& paths, int 
   // Title: world, seed, planners, simulated time.
   std::string planners;
   for (const CommunitySpec& c : spec.communities) {
-    const std::string p(planner::to_string(c.planner.type));
+    const std::string p(planner_name(c));
     if (planners.find(p) == std::string::npos) planners += (planners.empty() ? "" : ", ") + p;
   }
   std::string title = spec.name + "  \u00b7  seed " + std::to_string(spec.seed);
@@ -354,8 +354,8 @@ RgbaImage draw_paths_plot(const WorldSpec& spec, const PathRecorder& paths, int 
     cairo_stroke(cr);
     cairo_set_source_rgb(cr, 0.12, 0.12, 0.12);
     const CommunitySpec& cs = spec.communities[c];
-    const std::string label = cs.name + " (" + std::to_string(cs.count) + ", " +
-                              std::string(planner::to_string(cs.planner.type)) + ")";
+    const std::string label =
+        cs.name + " (" + std::to_string(cs.count) + ", " + std::string(planner_name(cs)) + ")";
     cairo_move_to(cr, lx + 2.6 * text, ly + 0.9 * text);
     cairo_show_text(cr, label.c_str());
     ly += row;

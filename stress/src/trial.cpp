@@ -34,8 +34,7 @@ TrialResult run_trial(const WorldSpec& spec, int index, const InvariantLimits& l
   r.world = spec.name;
   r.obstacles = static_cast<int>(spec.obstacles.size());
   r.drones = static_cast<int>(spec.drones.size());
-  for (const CommunitySpec& c : spec.communities)
-    r.planners.emplace_back(planner::to_string(c.planner.type));
+  for (const CommunitySpec& c : spec.communities) r.planners.emplace_back(planner_name(c));
   r.conservative = InvariantChecker::conserves_obstacle_energy(spec);
   r.physics_rate_hz = spec.physics.rate_hz;
   r.duration = spec.duration;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "allocation_hook.hpp"
+#include "cmasim/engine/simulation.hpp"
 #include "cmasim/recording/run.hpp"
 #include "test_worlds.hpp"
 
@@ -72,6 +73,51 @@ record: {rate: 60}
   g_counting = false;
   EXPECT_EQ(r.outcome, RunOutcome::Completed);
   EXPECT_GT(r.collisions[3] + r.collisions[4], 0);  // the obstacles did collide meanwhile
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
+// The setpoint hook of `planner: {type: external}` allocates nothing per tick either: a C++
+// ExternalPlanner (what the Python module plugs in) that writes its own setpoints.
+struct TowardGoal : ExternalPlanner {
+  int calls = 0;
+  void plan(int, const planner::Snapshot& snap, const planner::CommunityTask& task, double,
+            std::span<Vec3> v) override {
+    ++calls;
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      const Vec3 d = task.goals_W[k] - snap.agents[task.members[k]].p_W;
+      v[k] = d.norm() > 1.0 ? Vec3(d.normalized()) : d;
+    }
+  }
+};
+
+TEST(TickLoop, ExternalPlannerAllocatesNothing) {
+  auto spec = test::load_test_world(R"(
+duration: 3
+seed: 5
+arena: {size: [10, 8, 5]}
+obstacles:
+  - {random: {count: 10, shape: sphere, radius: [0.1, 0.3], speed: [1, 3]}}
+communities:
+  - {name: e, model: crazyflie2, count: 4, start: [1, 1, 1], goal: [8, 6, 3], planner: {type: external, rate: 48, vmax: 1}}
+  - {name: s, model: crazyflie2, count: 2, start: [1, 6, 1], goal: [8, 2, 3]}
+record: {rate: 60}
+)");
+  ASSERT_TRUE(spec);
+  CountWindow window;
+  window.from_s = 0.0;
+  window.to_s = 2.5;
+  TowardGoal source;
+  RunOptions options;
+  options.out_dir = (std::filesystem::path(::testing::TempDir()) / "cmasim_alloc_ext").string();
+  std::filesystem::remove_all(options.out_dir);
+  options.observers = {&window};
+  options.external_planner = &source;
+  g_allocations = 0;
+  const RunResult r = run_world(*spec, options);
+  g_counting = false;
+  EXPECT_EQ(r.outcome, RunOutcome::Completed);
+  EXPECT_EQ(source.calls, 3 * 48);
+  EXPECT_GT(r.drones[0].path_length, 2.0);  // the setpoints were flown (1 m/s from hover)
   EXPECT_EQ(g_allocations.load(), 0);
 }
 

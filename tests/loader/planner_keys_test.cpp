@@ -153,5 +153,64 @@ TEST(PlannerKeys, DefaultPlannerIsStraight) {
   EXPECT_DOUBLE_EQ(w->planner.vmax, 3.0);
 }
 
+// `type: external`: setpoints from Python. Only rate and vmax; inherited like any type, and
+// a community naming a built-in type leaves it.
+TEST(PlannerKeys, ExternalPlannerInheritanceAndKeys) {
+  const std::string yaml =
+      "duration: 1\narena: {size: [8, 8, 8]}\n"
+      "planner: {type: external, rate: 24, vmax: 2}\n"
+      "communities:\n"
+      "  - {name: inherit, model: crazyflie2, count: 1, start: [1, 1, 1], goal: [5, 5, 5]}\n"
+      "  - {name: tuned, model: crazyflie2, count: 1, start: [2, 1, 1], goal: [5, 5, 5],"
+      " planner: {vmax: 0.5}}\n"
+      "  - {name: builtin, model: crazyflie2, count: 1, start: [3, 1, 1], goal: [5, 5, 5],"
+      " planner: {type: straight}}\n"
+      "  - {name: restated, model: crazyflie2, count: 1, start: [4, 1, 1], goal: [5, 5, 5],"
+      " planner: {type: external}}\n";
+  Diagnostics diag;
+  const auto w = test::load_text(yaml, diag);
+  ASSERT_NE(w, nullptr) << test::dump(diag);
+  EXPECT_TRUE(w->external_planner);
+  const auto& c = w->communities;
+  EXPECT_TRUE(c[0].external_planner);
+  EXPECT_DOUBLE_EQ(c[0].planner.rate, 24.0);
+  EXPECT_TRUE(c[1].external_planner);
+  EXPECT_DOUBLE_EQ(c[1].planner.vmax, 0.5);
+  EXPECT_DOUBLE_EQ(c[1].planner.rate, 24.0);
+  EXPECT_FALSE(c[2].external_planner);
+  EXPECT_EQ(c[2].planner.type, planner::PlannerType::Straight);
+  EXPECT_DOUBLE_EQ(c[2].planner.vmax, 1.0);  // the straight defaults, not the world's
+  EXPECT_TRUE(c[3].external_planner);
+  EXPECT_DOUBLE_EQ(c[3].planner.vmax, 2.0);  // the same type: the world's config
+  EXPECT_EQ(planner_name(c[0]), "external");
+  EXPECT_EQ(planner_name(c[2]), "straight");
+
+  // A built-in world default and an external community.
+  Diagnostics d2;
+  const auto w2 = test::load_text(
+      "duration: 1\narena: {size: [8, 8, 8]}\nplanner: {type: cma, vmax: 3}\ncommunities:\n"
+      "  - {name: a, model: crazyflie2, count: 1, start: [1, 1, 1], goal: [5, 5, 5],"
+      " planner: {type: external}}\n",
+      d2);
+  ASSERT_NE(w2, nullptr) << test::dump(d2);
+  EXPECT_FALSE(w2->external_planner);
+  EXPECT_TRUE(w2->communities[0].external_planner);
+  EXPECT_DOUBLE_EQ(w2->communities[0].planner.vmax, 1.0);  // external's own defaults
+}
+
+TEST(PlannerKeys, ExternalPlannerRejectsEveryOtherKeyAtOnce) {
+  Diagnostics diag;
+  const auto w = test::load_text(
+      "duration: 1\narena: {size: [4, 4, 4]}\n"
+      "planner: {type: external, allowance: 1, weights: {goal: 2}, vmax: 0}\n",
+      diag);
+  EXPECT_EQ(w, nullptr);
+  ASSERT_EQ(diag.error_count(), 3) << test::dump(diag);
+  EXPECT_NE(diag.all()[0].message.find("'planner.allowance' does not apply to an external"),
+            std::string::npos);
+  EXPECT_NE(diag.all()[1].message.find("'planner.weights.goal' does not apply"), std::string::npos);
+  EXPECT_NE(diag.all()[2].message.find("vmax"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace cmasim

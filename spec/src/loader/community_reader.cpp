@@ -102,9 +102,13 @@ std::vector<YAML::Node> read_communities(Reader& r, const YAML::Node& seq,
       }
     }
     c.planner = world.planner;
+    c.external_planner = world.external_planner;
     c.planner_loc = world_planner_loc;
     if (const YAML::Node p = n["planner"]; p.IsDefined()) {
-      c.planner = read_planner(r, p, world.planner);
+      const PlannerChoice choice =
+          read_planner(r, p, PlannerChoice{world.planner, world.external_planner});
+      c.planner = choice.config;
+      c.external_planner = choice.external;
       c.planner_loc = r.loc(p);
     }
     c.model = -1;

@@ -107,20 +107,30 @@ bool apply(Reader& r, const ParamDesc& p, const YAML::Node& v, planner::PlannerC
 
 }  // namespace
 
-planner::PlannerConfig read_planner(Reader& r, const YAML::Node& block,
-                                    const planner::PlannerConfig& base) {
-  planner::PlannerConfig config = base;
-  if (!r.expect_map(block, "'planner'")) return config;
+PlannerChoice read_planner(Reader& r, const YAML::Node& block, const PlannerChoice& base) {
+  PlannerChoice choice = base;
+  planner::PlannerConfig& config = choice.config;
+  if (!r.expect_map(block, "'planner'")) return choice;
 
+  std::vector<std::string_view> type_names(planner::planner_type_names().begin(),
+                                           planner::planner_type_names().end());
+  type_names.push_back(kExternalPlannerType);
   if (const YAML::Node t = block["type"]; t.IsDefined()) {
     if (auto name = r.string(t, "planner.type")) {
-      if (auto type = planner::planner_type_from_string(*name)) {
-        if (*type != base.type) config = planner::default_planner_config(*type);
+      if (*name == kExternalPlannerType) {
+        if (!base.external) {
+          config = planner::default_planner_config(planner::PlannerType::Straight);
+          choice.external = true;
+        }
+      } else if (auto type = planner::planner_type_from_string(*name)) {
+        if (*type != base.config.type || base.external)
+          config = planner::default_planner_config(*type);
+        choice.external = false;
       } else {
         std::string msg = "unknown planner type '" + *name + "'";
-        if (auto c = closest_match(*name, planner::planner_type_names()))
+        if (auto c = closest_match(*name, type_names))
           msg += "; did you mean '" + std::string(*c) + "'?";
-        r.error(t, msg + " (valid: " + join(planner::planner_type_names()) + ")");
+        r.error(t, msg + " (valid: " + join(type_names) + ")");
       }
     }
   }
@@ -144,6 +154,13 @@ planner::PlannerConfig read_planner(Reader& r, const YAML::Node& block,
   for (const Leaf& leaf : leaves) {
     if (leaf.key == "type") continue;
     const ParamDesc* p = find_param(leaf.key);
+    if (choice.external && p != nullptr && leaf.key != "rate" && leaf.key != "vmax") {
+      r.error(leaf.key_node, "'planner." + leaf.key +
+                                 "' does not apply to an external planner (it takes rate and "
+                                 "vmax alone: the setpoints come from Python)");
+      in_error.insert(leaf.key);
+      continue;
+    }
     if (p == nullptr) {
       if (is_group(leaf.key)) {
         r.error(leaf.value,
@@ -165,11 +182,13 @@ planner::PlannerConfig read_planner(Reader& r, const YAML::Node& block,
     if (in_error.count(problem.key)) continue;  // already reported with its own bound
     const std::string what = problem.key.empty() ? "the planner config" : "planner." + problem.key;
     auto it = written.find(problem.key);
-    r.error(it != written.end() ? it->second : block,
-            "invalid " + std::string(planner::to_string(config.type)) + " planner: " + what + ": " +
-                problem.message);
+    r.error(
+        it != written.end() ? it->second : block,
+        "invalid " +
+            std::string(choice.external ? kExternalPlannerType : planner::to_string(config.type)) +
+            " planner: " + what + ": " + problem.message);
   }
-  return config;
+  return choice;
 }
 
 }  // namespace cmasim::loader

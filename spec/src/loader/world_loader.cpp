@@ -282,7 +282,9 @@ std::unique_ptr<const WorldSpec> load_world_tree(const YAML::Node& root,
     w->planner = planner::default_planner_config(planner::PlannerType::Straight);
     SourceLoc planner_loc = w->loc;
     if (const YAML::Node n = root["planner"]; n.IsDefined()) {
-      w->planner = read_planner(r, n, w->planner);
+      const PlannerChoice choice = read_planner(r, n, PlannerChoice{w->planner, false});
+      w->planner = choice.config;
+      w->external_planner = choice.external;
       planner_loc = r.loc(n);
     }
     if (w->planner.rate > w->physics.rate_hz)

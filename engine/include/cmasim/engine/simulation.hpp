@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "cmasim/engine/external_planner.hpp"
 #include "cmasim/spec/observer.hpp"
 #include "cmasim/spec/sim_state.hpp"
 #include "cmasim/spec/world_spec.hpp"
@@ -46,6 +47,19 @@ class Simulation {
 
   // Runs one tick (see above).
   StepStatus step();
+
+  // External planners (`planner: {type: external}`, cmasim/engine/external_planner.hpp). Their
+  // members start with zero setpoints (hover) and hold the setpoints last committed.
+  // Asked at every planner tick of every external community; nullptr (the default): keep the
+  // setpoints given with set_external_setpoints. Not owned; must outlive its use.
+  void set_external_planner(ExternalPlanner* source);
+  // Setpoints [m/s] for community `community`'s members (in WorldSpec::drones order), committed
+  // at its next planner tick. Throws std::invalid_argument, changing nothing, if the community
+  // is not external, the count is wrong, or a setpoint is not finite or faster than its vmax.
+  void set_external_setpoints(int community, std::span<const Vec3> v_setpoint_W);
+  // The tick at which community `community`'s planner runs next (>= state().tick: it runs at
+  // the start of that tick's step). For stepping exactly one planner period at a time.
+  std::int64_t next_plan_tick(int community) const;
 
   const WorldSpec& spec() const { return spec_; }
   const SimState& state() const { return state_; }

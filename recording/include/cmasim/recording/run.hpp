@@ -16,6 +16,7 @@
 namespace cmasim {
 
 class Simulation;
+class ExternalPlanner;
 
 // Sees the Simulation itself (not just its state) after every step: invariant checkers need
 // contact depths, impulses and energies. Read-only, like an observer.
@@ -35,6 +36,9 @@ struct RunOptions {
   // Extra output formats (MCAP, TUM), fed every recorded frame on the recorder's writer thread
   // and finished with the CSV files. Not owned.
   std::vector<RecordSink*> sinks;
+  // The setpoints of communities with `planner: {type: external}` (Python); required when the
+  // world has one. Not owned.
+  ExternalPlanner* external_planner = nullptr;
   bool progress = false;  // a progress line on stderr for long runs
   // Extra numbers for summary.json (e.g. frames rendered), evaluated when it is written.
   std::vector<std::pair<std::string, std::function<double()>>> summary_numbers;
@@ -85,7 +89,9 @@ struct RunResult {
   std::vector<CommunityResult> communities;
 };
 
-// Runs `spec` to its end. Throws std::runtime_error on I/O failures.
+// Runs `spec` to its end. Throws std::runtime_error on I/O failures, std::invalid_argument for
+// a world with an external planner and no options.external_planner, and whatever the external
+// planner throws (the run then ends like an interrupted one: summary.json says incomplete).
 RunResult run_world(const WorldSpec& spec, const RunOptions& options);
 
 }  // namespace cmasim

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cmasim/planner/config.hpp"
@@ -129,9 +130,15 @@ struct CommunitySpec {
   double tolerance = 0.25;      // a member within this distance of its goal has arrived [m]
   Formation formation = Formation::Grid;
   planner::PlannerConfig planner;  // resolved: the world's default or the community's override
+  // `planner: {type: external}`: the setpoints come from outside the simulator (Python, see
+  // docs/python.md); `planner` then holds its rate and vmax (the rest: straight defaults).
+  bool external_planner = false;
   SourceLoc loc;
   SourceLoc planner_loc;
 };
+
+// The name of a community's planner as world files write it: "external" or the built-in type.
+std::string_view planner_name(const CommunitySpec& community);
 
 // One drone, expanded from its community (members are numbered in community order).
 struct DroneSpec {
@@ -182,6 +189,7 @@ struct WorldSpec {
   std::vector<CommunitySpec> communities;
   std::vector<DroneSpec> drones;   // communities expanded in order
   planner::PlannerConfig planner;  // the default planner
+  bool external_planner = false;   // the default planner is `external` (see CommunitySpec)
   RecordSpec record;
   RenderSpec render;
   SourceLoc loc;  // the document itself

@@ -1,0 +1,37 @@
+# cmasim's Python module: `import cmasim` (docs/python.md). The compiled part, cmasim._core, is
+# pybind11 (Debian's pybind11-dev) against Debian's /usr/bin/python3 and python3-numpy; the
+# package around it (cmasim/*.py) is copied next to it, so PYTHONPATH=<build>/python imports the
+# build tree. `make python-install` (cmake --install --component python) puts both where the
+# system Python finds them.
+# Python3 and pybind11 are found in cmake/Dependencies.cmake.
+file(GLOB CMASIM_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+pybind11_add_module(cmasim_python MODULE ${CMASIM_PYTHON_SOURCES})
+set_target_properties(cmasim_python PROPERTIES OUTPUT_NAME _core
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cmasim)
+target_include_directories(cmasim_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(cmasim_python PRIVATE cmasim_run_job cmasim_recording cmasim_engine
+                                            cmasim_render cmasim_spec cmasim_planner)
+cmasim_defaults(cmasim_python)
+
+# The pure-Python part, copied at build time (edits reach the build tree on the next build).
+file(GLOB CMASIM_PYTHON_PACKAGE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmasim/*.py)
+set(copied "")
+foreach(f IN LISTS CMASIM_PYTHON_PACKAGE)
+  get_filename_component(name ${f} NAME)
+  set(dst ${CMAKE_CURRENT_BINARY_DIR}/cmasim/${name})
+  add_custom_command(OUTPUT ${dst} COMMAND ${CMAKE_COMMAND} -E copy ${f} ${dst} DEPENDS ${f}
+                     VERBATIM)
+  list(APPEND copied ${dst})
+endforeach()
+add_custom_target(cmasim_python_package ALL DEPENDS ${copied})
+add_dependencies(cmasim_python cmasim_python_package)
+
+# Where Debian's Python looks for packages under the install prefix (/usr/local by default:
+# /usr/local/lib/python3.11/dist-packages).
+set(CMASIM_PYTHON_INSTALL_DIR
+    lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages
+    CACHE STRING "Install directory of the cmasim package, relative to the prefix")
+install(TARGETS cmasim_python LIBRARY DESTINATION ${CMASIM_PYTHON_INSTALL_DIR}/cmasim
+        COMPONENT python)
+install(FILES ${CMASIM_PYTHON_PACKAGE} DESTINATION ${CMASIM_PYTHON_INSTALL_DIR}/cmasim
+        COMPONENT python)

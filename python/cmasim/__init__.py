@@ -1,0 +1,87 @@
+"""cmasim: a physics-coupled multi-drone simulator, driven from Python.
+
+Quick start (docs/python.md)::
+
+    import cmasim
+    world = cmasim.load_world("worlds/crossing.yaml", seed=3)
+    sim = cmasim.Simulation(world)
+    while not sim.done:
+        sim.step(10)
+        print(sim.t, sim.drones.position.mean(axis=0))
+
+A community whose world file says ``planner: {type: external}`` takes its velocity setpoints
+from Python: ``sim.set_setpoints(community, v)`` or ``sim.set_planner(fn)``.
+Environments in the Gymnasium and PettingZoo shapes are in ``cmasim.envs``.
+"""
+
+import json as _json
+import os as _os
+
+from ._core import (  # noqa: F401
+    STATUS_NAMES,
+    Simulation,
+    Snapshot,
+    World,
+    WorldError,
+    load_world,
+)
+
+# help() and repr() name them as users import them.
+for _cls in (Simulation, Snapshot, World):
+    _cls.__module__ = "cmasim"
+del _cls
+
+__all__ = [
+    "STATUS_NAMES",
+    "Simulation",
+    "Snapshot",
+    "World",
+    "WorldError",
+    "load_world",
+    "run",
+]
+
+
+def run(world=None, out=None, *, seed=None, duration=None, force=False, frames=False,
+        video=False, cameras=None, mcap=False, mcap_compression=None, tum=False,
+        time_stamp=False, planner=None, progress=False):
+    """Runs a world to its end and writes its results, as ``cmasim run`` does.
+
+    world: a cmasim.World, a path or YAML text (see load_world), or None for the default world.
+    out: the output directory (default ``out/<world name>``); it must not hold an earlier
+        run's results unless force=True.
+    seed, duration: override the world's (the world is loaded again with them).
+    frames / video: PNG frames to out/frames/<camera>/ or out/<camera>.mp4 at render.fps, for
+        cameras (default ["overview"]). mcap, mcap_compression ("none", "zstd", "lz4"), tum:
+        the exports of ``cmasim run --mcap/--tum``. time_stamp: the time on frames.
+    planner: for worlds with ``planner: {type: external}`` communities: a callable
+        planner(snapshot) -> array (n, 3) for all of them, or a dict {community: callable}.
+    progress: a progress line on stderr (on a terminal).
+
+    Returns summary.json as a dict (with "out" added). Ctrl-C raises KeyboardInterrupt after
+    the run stopped cleanly: complete rows, summary.json with "complete": false. An exception
+    of a planner ends the run the same way and then propagates. Raises cmasim.WorldError for a
+    bad world and ValueError for bad arguments.
+    """
+    if not isinstance(world, World):
+        world = load_world(world, seed=seed, duration=duration)
+    elif seed is not None or duration is not None:
+        world = world.reload(seed=seed, duration=duration)
+    if out is None:
+        out = _os.path.join("out", world.name)
+    out = _os.fspath(out)
+    _core_run = _core_module()._run
+    _core_run(world, out, force, frames, video, list(cameras or []), mcap, mcap_compression,
+              tum, time_stamp, progress, planner)
+    with open(_os.path.join(out, "summary.json"), encoding="utf-8") as f:
+        summary = _json.load(f)
+    summary["out"] = out
+    return summary
+
+
+def _core_module():
+    from . import _core
+    return _core
+
+
+from . import envs  # noqa: E402,F401

@@ -1,0 +1,11 @@
+// cmasim._core: the compiled part of `import cmasim` (the package is python/cmasim/).
+#include "bindings.hpp"
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() =
+      "The compiled core of cmasim: world loading, the Simulation and run(). Import `cmasim`, "
+      "not this module.";
+  cmasim::python::bind_world(m);
+  cmasim::python::bind_simulation(m);
+  cmasim::python::bind_run(m);
+}

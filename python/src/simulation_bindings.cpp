@@ -1,0 +1,424 @@
+// cmasim.Simulation: stepping with the GIL released, the state as read-only numpy views into
+// the simulator's own memory, contacts, external planners and rendering.
+#include <pybind11/stl.h>
+
+#include <sstream>
+#include <stdexcept>
+
+#include "bindings.hpp"
+#include "cmasim/engine/simulation.hpp"
+#include "cmasim/render/camera.hpp"
+#include "cmasim/render/frame_recorder.hpp"
+#include "cmasim/render/renderer.hpp"
+#include "external_planner.hpp"
+
+namespace cmasim::python {
+namespace {
+
+// Ticks between two checks for Ctrl-C (PyErr_CheckSignals) while step(n) runs.
+constexpr int kSignalCheckTicks = 1024;
+
+// What the views point into: owned together, kept alive by every view (a capsule holds a
+// shared_ptr to it), so a view outlives its Simulation safely.
+struct Core {
+  explicit Core(std::shared_ptr<const WorldSpec> s) : spec(std::move(s)), sim(*spec) {
+    q_drones.resize(4 * spec->drones.size());
+    q_obstacles.resize(4 * spec->obstacles.size());
+    refresh_quaternions();
+  }
+
+  // SimState keeps quaternions as Eigen stores them (x, y, z, w); the views show them w first,
+  // so these two mirrors are rewritten after each step (4 doubles per body).
+  void refresh_quaternions() {
+    const SimState& st = sim.state();
+    for (std::size_t i = 0; i < st.drones.size(); ++i)
+      put_wxyz(&q_drones[4 * i], st.drones[i].q_WB);
+    for (std::size_t i = 0; i < st.obstacles.size(); ++i)
+      put_wxyz(&q_obstacles[4 * i], st.obstacles[i].q_WO);
+  }
+  static void put_wxyz(double* out, const Quat& q) {
+    out[0] = q.w();
+    out[1] = q.x();
+    out[2] = q.y();
+    out[3] = q.z();
+  }
+
+  std::shared_ptr<const WorldSpec> spec;
+  Simulation sim;
+  std::vector<double> q_drones, q_obstacles;
+  std::unique_ptr<render::Renderer> rgb_renderer, depth_renderer;
+  render::RgbaImage rgba;
+  render::DepthImage depth;
+};
+
+// Refuses a second step/render while one runs (the GIL is released meanwhile, so another
+// Python thread could try).
+class BusyGuard {
+ public:
+  explicit BusyGuard(bool& busy) : busy_(busy) {
+    if (busy_)
+      throw std::runtime_error(
+          "this Simulation is busy (stepping or rendering, in another thread or from a planner "
+          "callback); a Simulation runs one call at a time");
+    busy_ = true;
+  }
+  ~BusyGuard() { busy_ = false; }
+  BusyGuard(const BusyGuard&) = delete;
+  BusyGuard& operator=(const BusyGuard&) = delete;
+
+ private:
+  bool& busy_;
+};
+
+const char* status_name(StepStatus s) {
+  switch (s) {
+    case StepStatus::Running:
+      return "running";
+    case StepStatus::Finished:
+      return "finished";
+    case StepStatus::Diverged:
+      return "diverged";
+  }
+  return "?";
+}
+
+class PySimulation {
+ public:
+  explicit PySimulation(const World& world)
+      : core_(std::make_shared<Core>(world.spec)), world_(world), planner_(world.spec) {
+    core_->sim.set_external_planner(&planner_);
+    Core* core = core_.get();
+    planner_.before_call = [core] { core->refresh_quaternions(); };
+    const std::size_t bodies = world.spec->drones.size() + world.spec->obstacles.size() + 1;
+    contacts_.reserve(8 * bodies);
+    make_views();
+  }
+
+  int step(int n) {
+    if (n < 0) throw py::value_error("step(n): n must be >= 0");
+    if (status_ != StepStatus::Running)
+      throw std::runtime_error(std::string("the simulation is over (") + status_name(status_) +
+                               " at t = " + std::to_string(core_->sim.state().t) +
+                               " s); make a new Simulation to run again");
+    BusyGuard busy(busy_);
+    contacts_.clear();
+    int done = 0;
+    {
+      py::gil_scoped_release release;
+      try {
+        while (done < n) {
+          status_ = core_->sim.step();
+          ++done;
+          const auto& c = core_->sim.state().new_contacts;
+          contacts_.insert(contacts_.end(), c.begin(), c.end());
+          if (status_ != StepStatus::Running) break;
+          if (done % kSignalCheckTicks == 0) {
+            py::gil_scoped_acquire gil;
+            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+          }
+        }
+      } catch (...) {
+        core_->refresh_quaternions();
+        throw;
+      }
+    }
+    core_->refresh_quaternions();
+    return done;
+  }
+
+  void set_setpoints(const py::object& community, const py::object& setpoints) {
+    const int c = community_index(*core_->spec, community);
+    const auto arr =
+        py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(setpoints);
+    const CommunitySpec& cs = core_->spec->communities[c];
+    if (!arr || arr.ndim() != 2 || arr.shape(1) != 3 ||
+        arr.shape(0) != static_cast<py::ssize_t>(cs.count)) {
+      if (!arr) PyErr_Clear();
+      throw py::value_error("set_setpoints: community '" + cs.name + "' needs an array of shape (" +
+                            std::to_string(cs.count) + ", 3), one velocity [m/s] per member");
+    }
+    std::vector<Vec3> v(cs.count);
+    for (int k = 0; k < cs.count; ++k) v[k] = Vec3(arr.at(k, 0), arr.at(k, 1), arr.at(k, 2));
+    try {
+      core_->sim.set_external_setpoints(c, v);
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(e.what());
+    }
+  }
+
+  void set_planner(py::object planner, const py::object& community) {
+    const WorldSpec& spec = *core_->spec;
+    if (!community.is_none()) {
+      planner_.set_callback(community_index(spec, community), std::move(planner));
+      return;
+    }
+    bool any = false;
+    for (int c = 0; c < static_cast<int>(spec.communities.size()); ++c) {
+      if (!spec.communities[c].external_planner) continue;
+      planner_.set_callback(c, planner);
+      any = true;
+    }
+    if (!any)
+      throw py::value_error(
+          "the world has no community with planner: {type: external}; a Python planner needs "
+          "one");
+  }
+
+  py::list contacts() const {
+    py::list out;
+    for (const ContactEvent& e : contacts_) out.append(py::make_tuple(to_string(e.kind), e.a, e.b));
+    return out;
+  }
+
+  py::array render(const py::object& camera, std::optional<int> width, std::optional<int> height,
+                   bool depth) {
+    const WorldSpec& spec = *core_->spec;
+    const int w = width.value_or(spec.render.width), h = height.value_or(spec.render.height);
+    if (w < 1 || h < 1 || w > 8192 || h > 8192)
+      throw py::value_error("width and height must be in [1, 8192]");
+    const render::Camera cam = camera_from(camera, static_cast<double>(w) / h);
+    BusyGuard busy(busy_);
+    {
+      py::gil_scoped_release release;
+      Core& c = *core_;
+      std::unique_ptr<render::Renderer>& r = depth ? c.depth_renderer : c.rgb_renderer;
+      if (!r) {
+        // Colour as `cmasim run --frames` draws it (small drones enlarged to stay visible);
+        // depth at true size, as a depth sensor sees the scene.
+        render::RenderOptions o =
+            depth ? render::RenderOptions{} : render::FrameRecorderOptions::visible_drones();
+        o.trails = false;
+        r = std::make_unique<render::Renderer>(spec, o);
+      }
+      r->render(c.sim.state(), cam, w, h);
+      if (depth)
+        r->read_depth(c.depth);
+      else
+        r->read_color(c.rgba);
+    }
+    if (depth) {
+      py::array_t<float> out({h, w});
+      std::copy(core_->depth.z_m.begin(), core_->depth.z_m.end(), out.mutable_data());
+      return out;
+    }
+    py::array_t<std::uint8_t> out({h, w, 3});
+    std::uint8_t* dst = out.mutable_data();
+    const std::uint8_t* src = core_->rgba.rgba.data();
+    for (std::size_t i = 0, n = static_cast<std::size_t>(w) * h; i < n; ++i) {
+      dst[3 * i] = src[4 * i];
+      dst[3 * i + 1] = src[4 * i + 1];
+      dst[3 * i + 2] = src[4 * i + 2];
+    }
+    return out;
+  }
+
+  const Simulation& sim() const { return core_->sim; }
+  const World& world() const { return world_; }
+  StepStatus status() const { return status_; }
+  const py::object& drones() const { return drones_; }
+  const py::object& obstacles() const { return obstacles_; }
+  std::int64_t next_plan_tick(const py::object& community) const {
+    return core_->sim.next_plan_tick(community_index(*core_->spec, community));
+  }
+
+ private:
+  render::Camera camera_from(const py::object& camera, double aspect) const {
+    const WorldSpec& spec = *core_->spec;
+    if (camera.is_none() || py::isinstance<py::str>(camera)) {
+      const std::string name = camera.is_none() ? "overview" : camera.cast<std::string>();
+      const auto ref = render::find_camera(spec, name);
+      if (!ref) {
+        std::string names;
+        for (const std::string& n : render::camera_names(spec))
+          names += (names.empty() ? "" : ", ") + n;
+        throw py::value_error("unknown camera '" + name + "' (valid: " + names +
+                              ", or a dict {position, look_at, fov})");
+      }
+      return render::make_camera(spec, core_->sim.state(), *ref, aspect);
+    }
+    const py::dict d = camera.cast<py::dict>();
+    const auto vec = [&](const char* key) {
+      if (!d.contains(key)) throw py::value_error(std::string("a camera dict needs '") + key + "'");
+      const auto v = d[key].cast<std::vector<double>>();
+      if (v.size() != 3) throw py::value_error(std::string("camera '") + key + "' needs 3 numbers");
+      return Vec3(v[0], v[1], v[2]);
+    };
+    render::Camera cam;
+    cam.eye_W = vec("position");
+    cam.target_W = vec("look_at");
+    if (d.contains("up")) cam.up_W = vec("up");
+    if (d.contains("fov")) cam.fov_y_deg = d["fov"].cast<double>();
+    if (!(cam.fov_y_deg > 0.0 && cam.fov_y_deg < 180.0))
+      throw py::value_error("camera fov must be in (0, 180) degrees");
+    if ((cam.target_W - cam.eye_W).norm() == 0.0)
+      throw py::value_error("camera position and look_at must differ");
+    return cam;
+  }
+
+  void make_views() {
+    const SimState& st = core_->sim.state();
+    const WorldSpec& spec = *core_->spec;
+    py::object owner = py::capsule(new std::shared_ptr<Core>(core_),
+                                   [](void* p) { delete static_cast<std::shared_ptr<Core>*>(p); });
+    const auto ns = py::module_::import("types").attr("SimpleNamespace");
+    const std::size_t N = st.drones.size(), M = st.obstacles.size();
+
+    // Drones: rows of DroneState, sizeof(DroneState) bytes apart.
+    const py::object dbase = read_only_base(st.drones.data(), N * sizeof(DroneState), owner);
+    const py::object qdbase =
+        read_only_base(core_->q_drones.data(), core_->q_drones.size() * sizeof(double), owner);
+    const DroneState* d0 = N > 0 ? &st.drones[0] : nullptr;
+    const std::size_t S = sizeof(DroneState);
+    std::size_t rotors = 0;
+    for (const DroneSpec& d : spec.drones)
+      rotors = std::max(rotors, spec.models[d.model].rotors.size());
+    std::vector<std::int32_t> community(N);
+    std::vector<double> goal(3 * N);
+    for (std::size_t i = 0; i < N; ++i) {
+      community[i] = spec.drones[i].community;
+      for (int k = 0; k < 3; ++k) goal[3 * i + k] = spec.drones[i].goal_W[k];
+    }
+    const auto fixed = [](auto values, std::size_t cols) {
+      using T = typename decltype(values)::value_type;
+      const std::size_t rows = cols == 0 ? values.size() : values.size() / cols;
+      py::array_t<T> a(cols == 0 ? std::vector<py::ssize_t>{static_cast<py::ssize_t>(rows)}
+                                 : std::vector<py::ssize_t>{static_cast<py::ssize_t>(rows),
+                                                            static_cast<py::ssize_t>(cols)});
+      std::copy(values.begin(), values.end(), a.mutable_data());
+      a.attr("flags").attr("writeable") = false;
+      return a;
+    };
+    drones_ = ns(
+        py::arg("position") = strided_view<double>(d0 ? d0->p_WB.data() : nullptr, N, 3, S, dbase),
+        py::arg("quaternion") =
+            strided_view<double>(core_->q_drones.data(), N, 4, 4 * sizeof(double), qdbase),
+        py::arg("velocity") =
+            strided_view<double>(d0 ? d0->v_WB_W.data() : nullptr, N, 3, S, dbase),
+        py::arg("body_rates") =
+            strided_view<double>(d0 ? d0->w_WB_B.data() : nullptr, N, 3, S, dbase),
+        py::arg("rotor_speed") =
+            strided_view<double>(d0 ? d0->rotor_rpm.data() : nullptr, N, rotors, S, dbase),
+        py::arg("setpoint") =
+            strided_view<double>(d0 ? d0->v_setpoint_W.data() : nullptr, N, 3, S, dbase),
+        py::arg("status") = strided_view<std::uint8_t>(d0 ? &d0->status : nullptr, N, 0, S, dbase),
+        py::arg("reached") = strided_view<bool>(d0 ? &d0->reached : nullptr, N, 0, S, dbase),
+        py::arg("disarmed") = strided_view<bool>(d0 ? &d0->disarmed : nullptr, N, 0, S, dbase),
+        py::arg("community") = fixed(community, 0), py::arg("goal") = fixed(goal, 3));
+
+    const py::object obase = read_only_base(st.obstacles.data(), M * sizeof(ObstacleState), owner);
+    const py::object qobase = read_only_base(core_->q_obstacles.data(),
+                                             core_->q_obstacles.size() * sizeof(double), owner);
+    const ObstacleState* o0 = M > 0 ? &st.obstacles[0] : nullptr;
+    const std::size_t SO = sizeof(ObstacleState);
+    obstacles_ = ns(
+        py::arg("position") = strided_view<double>(o0 ? o0->p_WO.data() : nullptr, M, 3, SO, obase),
+        py::arg("quaternion") =
+            strided_view<double>(core_->q_obstacles.data(), M, 4, 4 * sizeof(double), qobase),
+        py::arg("velocity") =
+            strided_view<double>(o0 ? o0->v_WO_W.data() : nullptr, M, 3, SO, obase),
+        py::arg("angular_velocity") =
+            strided_view<double>(o0 ? o0->w_WO_W.data() : nullptr, M, 3, SO, obase));
+  }
+
+  std::shared_ptr<Core> core_;
+  World world_;
+  PyPlanner planner_;
+  StepStatus status_ = StepStatus::Running;
+  bool busy_ = false;
+  std::vector<ContactEvent> contacts_;  // started during the last step() call
+  py::object drones_, obstacles_;
+};
+
+}  // namespace
+
+void bind_simulation(py::module_& m) {
+  bind_snapshot(m);
+  m.attr("STATUS_NAMES") = py::make_tuple("moving", "arrived", "braking", "stalled", "escaping");
+
+  py::class_<PySimulation>(
+      m, "Simulation",
+      R"(A running world: Simulation(world) builds it at t = 0; step(n) advances it.
+
+The state is in sim.drones and sim.obstacles: read-only numpy arrays that are views into the
+simulator's own memory (no copy per step). A view always shows the newest state: an array held
+across a step() changes under you (it is the same memory); copy it (a.copy()) to keep a value.
+Only `quaternion` is a mirror, rewritten after each step, since the simulator stores x, y, z, w
+and the views show w first.)")
+      .def(py::init<const World&>(), py::arg("world"))
+      .def("step", &PySimulation::step, py::arg("n") = 1,
+           R"(Runs up to n physics ticks (1 / physics rate each), fewer if the run ends (duration
+reached, every drone at its goal, or a NaN: see `status`). Returns the ticks run. The GIL is
+released while stepping; Ctrl-C is noticed within 1024 ticks (KeyboardInterrupt). An exception
+of a Python planner stops the step before anything moved and propagates.)")
+      .def_property_readonly(
+          "t", [](const PySimulation& s) { return s.sim().state().t; }, "simulated time [s]")
+      .def_property_readonly(
+          "tick", [](const PySimulation& s) { return s.sim().state().tick; }, "physics ticks run")
+      .def_property_readonly(
+          "done", [](const PySimulation& s) { return s.status() != StepStatus::Running; },
+          "True once the run is over (finished or diverged); step() then raises")
+      .def_property_readonly(
+          "status", [](const PySimulation& s) { return status_name(s.status()); },
+          "'running', 'finished' (duration reached or every drone at its goal) or 'diverged' "
+          "(a NaN/Inf: see failure)")
+      .def_property_readonly(
+          "failure", [](const PySimulation& s) { return s.sim().failure(); },
+          "why the run diverged (empty otherwise)")
+      .def_property_readonly("world", &PySimulation::world, "the World being run")
+      .def_property_readonly(
+          "drones", &PySimulation::drones,
+          R"(Read-only views, one row per drone (WorldSpec order, communities expanded):
+position (N, 3) [m], quaternion (N, 4) w first (body to world), velocity (N, 3) [m/s, world
+axes], body_rates (N, 3) [rad/s, body axes], rotor_speed (N, R) [rpm] (R: the most rotors of
+any model; a drone with fewer has zeros), setpoint (N, 3) [m/s] (the planner's last), status
+(N,) uint8 (index into cmasim.STATUS_NAMES), reached (N,) bool, disarmed (N,) bool (crashed),
+community (N,) int32 and goal (N, 3) [m].)")
+      .def_property_readonly(
+          "obstacles", &PySimulation::obstacles,
+          "Read-only views, one row per obstacle: position (M, 3) [m], quaternion (M, 4) w "
+          "first, velocity (M, 3) [m/s], angular_velocity (M, 3) [rad/s, world axes].")
+      .def("contacts", &PySimulation::contacts,
+           "The contacts that started during the last step() call (all its ticks), as "
+           "(kind, a, b): kind 'drone-obstacle' (a drone, b obstacle), 'drone-drone', "
+           "'drone-arena' (b = -1), 'obstacle-obstacle' or 'obstacle-arena' (b = -1).")
+      .def("set_setpoints", &PySimulation::set_setpoints, py::arg("community"),
+           py::arg("setpoints"),
+           R"(Velocity setpoints [m/s] for an external community's members (array (n, 3), members
+in drone order), committed at its next planner tick and held until replaced. community: index
+or name. Raises ValueError, changing nothing, for a built-in community, a wrong shape, a
+non-finite value or a speed above the community's vmax.)")
+      .def("set_planner", &PySimulation::set_planner, py::arg("planner"),
+           py::arg("community") = py::none(),
+           R"(Registers planner(snapshot) -> array (n, 3), called at every planner tick of the
+external community (or of every external community if community is None) with a
+cmasim.Snapshot; its setpoints are checked like set_setpoints'. None unregisters (the members
+then hold their last setpoints). An exception it raises propagates out of step().)")
+      .def("next_plan_tick", &PySimulation::next_plan_tick, py::arg("community"),
+           "The tick at whose start the community's planner runs next (>= tick).")
+      .def(
+          "render",
+          [](PySimulation& s, const py::object& camera, std::optional<int> w,
+             std::optional<int> h) { return s.render(camera, w, h, false); },
+          py::arg("camera") = "overview", py::arg("width") = py::none(),
+          py::arg("height") = py::none(),
+          R"(The scene now as an RGB image, (height, width, 3) uint8, rows top-down (OSMesa,
+off-screen). camera: 'overview', 'top', 'follow', 'follow:<community>', a camera of the world
+file, or a dict {position, look_at, fov (deg, vertical), up}. Size defaults to render.width and
+render.height of the world.)")
+      .def(
+          "depth",
+          [](PySimulation& s, const py::object& camera, std::optional<int> w,
+             std::optional<int> h) { return s.render(camera, w, h, true); },
+          py::arg("camera") = "overview", py::arg("width") = py::none(),
+          py::arg("height") = py::none(),
+          "Z-depth along the camera's optical axis [m], (height, width) float32, 0 where "
+          "nothing was hit; drones at their true size. Cameras as for render().")
+      .def("__repr__", [](const PySimulation& s) {
+        std::ostringstream o;
+        o << "<cmasim.Simulation '" << s.world().spec->name << "' t=" << s.sim().state().t << " s, "
+          << status_name(s.status()) << ">";
+        return o.str();
+      });
+}
+
+}  // namespace cmasim::python
