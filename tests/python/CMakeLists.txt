@@ -35,3 +35,11 @@ foreach(f IN LISTS CMASIM_PYTHON_EXAMPLES)
   set_tests_properties(python.example.${name} PROPERTIES ENVIRONMENT "${CMASIM_PYTHON_TEST_ENV}"
                        TIMEOUT 300)
 endforeach()
+
+# make python-install's path: install the component into a scratch prefix and import it there.
+add_test(NAME python.install
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR}
+                 -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-check
+                 -DPYTHON=${Python3_EXECUTABLE} -DSITE=${CMASIM_PYTHON_INSTALL_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
+set_tests_properties(python.install PROPERTIES TIMEOUT 120 ENVIRONMENT "GALLIUM_DRIVER=llvmpipe")

@@ -33,8 +33,8 @@ def small_world(planner="{type: straight, rate: 48, vmax: 1.0}"):
 
 EXTERNAL = "{type: external, rate: 48, vmax: 1.0}"
 
-# Drones that take minutes to arrive: a run of this world ends at its duration, not earlier.
-SLOW = small_world("{type: straight, rate: 48, vmax: 0.05}")
+# Drones that take hours to arrive (5.5 m at 1 mm/s): a run ends at its duration, not earlier.
+SLOW = small_world("{type: straight, rate: 48, vmax: 0.001}")
 
 # Two spheres 3 m apart closing at 2 m/s: one obstacle-obstacle contact at t = 1.5 s.
 HEAD_ON = """\

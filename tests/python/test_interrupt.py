@@ -24,10 +24,13 @@ class CtrlC(unittest.TestCase):
         world = cmasim.load_world(SLOW, duration=3600)  # an hour: minutes of wall time
         timer = sigint_after(1.0)
         start = time.monotonic()
-        with self.assertRaises(KeyboardInterrupt):
-            cmasim.run(world, out=out)
+        try:
+            with self.assertRaises(KeyboardInterrupt):
+                cmasim.run(world, out=out)
+        finally:
+            timer.cancel()  # a run that ended by itself must not leave a SIGINT for later
+            timer.join()
         elapsed = time.monotonic() - start
-        timer.join()
         self.assertLess(elapsed, 30)
         with open(os.path.join(out, "summary.json"), encoding="utf-8") as f:
             summary = json.load(f)
@@ -46,9 +49,12 @@ class CtrlC(unittest.TestCase):
     def test_ctrl_c_in_a_long_step(self):
         sim = cmasim.Simulation(cmasim.load_world(SLOW, duration=3600))
         timer = sigint_after(0.5)
-        with self.assertRaises(KeyboardInterrupt):
-            sim.step(3600 * 240)
-        timer.join()
+        try:
+            with self.assertRaises(KeyboardInterrupt):
+                sim.step(3600 * 240)
+        finally:
+            timer.cancel()
+            timer.join()
         self.assertGreater(sim.tick, 0)
         self.assertLess(sim.tick, 3600 * 240)
         self.assertEqual(sim.step(5), 5)  # still usable
