@@ -4,6 +4,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -28,15 +29,18 @@ struct World {
 // Loads a world again from the same source with other options. Raises cmasim.WorldError.
 World reload(const World& world, const LoadOptions& options);
 
+// `cols` of a view with one number per row: shape (count,) instead of (count, cols).
+inline constexpr std::size_t kVector = std::numeric_limits<std::size_t>::max();
+
 // A read-only numpy view of `count` rows of `cols` elements of type T, the first at `first`,
-// rows `row_stride` bytes apart (cols > 0: shape (count, cols); cols == 0: shape (count,)).
+// rows `row_stride` bytes apart: shape (count, cols), or (count,) for cols == kVector.
 // `base` keeps the memory alive; it must itself be a read-only array (see read_only_base).
 template <typename T>
 py::array strided_view(const void* first, std::size_t count, std::size_t cols,
                        std::size_t row_stride, const py::object& base) {
   static const T dummy{};  // numpy wants a pointer even for an empty array
   const void* p = count > 0 ? first : &dummy;
-  if (cols == 0)
+  if (cols == kVector)
     return py::array(py::dtype::of<T>(), {count}, {row_stride}, static_cast<const T*>(p), base);
   return py::array(py::dtype::of<T>(), {count, cols}, {row_stride, sizeof(T)},
                    static_cast<const T*>(p), base);

@@ -26,7 +26,7 @@ namespace {
 
 template <typename T>
 py::array view(std::vector<T>& v, std::size_t rows, std::size_t cols, const py::object& base) {
-  return strided_view<T>(v.data(), rows, cols, (cols == 0 ? 1 : cols) * sizeof(T), base);
+  return strided_view<T>(v.data(), rows, cols, (cols == kVector ? 1 : cols) * sizeof(T), base);
 }
 
 void put3(std::vector<double>& out, std::size_t i, const Vec3& v) {
@@ -125,20 +125,20 @@ py::object& PyPlanner::snapshot_for(int community, const planner::Snapshot& snap
   s.community_name = cs.name;
   s.vmax = cs.planner.vmax;
   s.tolerance = task.tolerance;
-  s.members = ro(mb.ids, n, 0);
+  s.members = ro(mb.ids, n, kVector);
   s.position = ro(mb.position, n, 3);
   s.velocity = ro(mb.velocity, n, 3);
   s.goal = ro(mb.goal, n, 3);
   s.drones_position = ro(b.drones_position, N, 3);
   s.drones_velocity = ro(b.drones_velocity, N, 3);
-  s.drones_radius = ro(b.drones_radius, N, 0);
-  s.drones_community = ro(b.drones_community, N, 0);
+  s.drones_radius = ro(b.drones_radius, N, kVector);
+  s.drones_community = ro(b.drones_community, N, kVector);
   s.obstacles_position = ro(b.obstacles_position, M, 3);
   s.obstacles_velocity = ro(b.obstacles_velocity, M, 3);
   s.obstacles_quaternion = ro(b.obstacles_quaternion, M, 4);
   s.obstacles_half_extents = ro(b.obstacles_half_extents, M, 3);
-  s.obstacles_bounding_radius = ro(b.obstacles_bounding_radius, M, 0);
-  s.obstacles_shape = ro(b.obstacles_shape, M, 0);
+  s.obstacles_bounding_radius = ro(b.obstacles_bounding_radius, M, kVector);
+  s.obstacles_shape = ro(b.obstacles_shape, M, kVector);
   s.arena_min = py::make_tuple(snap.arena.min_W.x(), snap.arena.min_W.y(), snap.arena.min_W.z());
   s.arena_max = py::make_tuple(snap.arena.max_W.x(), snap.arena.max_W.y(), snap.arena.max_W.z());
   obj = py::cast(std::move(s));
@@ -148,7 +148,8 @@ py::object& PyPlanner::snapshot_for(int community, const planner::Snapshot& snap
 void PyPlanner::plan(int community, const planner::Snapshot& snap,
                      const planner::CommunityTask& task, double dt, std::span<Vec3> v) {
   py::gil_scoped_acquire gil;
-  const py::object& callback = callbacks_.at(community);
+  // A copy (a reference held): the callback may replace itself with set_planner meanwhile.
+  const py::object callback = callbacks_.at(community);
   if (callback.is_none()) return;  // hold what set_setpoints gave
   if (before_call) before_call();
 

@@ -280,10 +280,10 @@ class PySimulation {
     }
     const auto fixed = [](auto values, std::size_t cols) {
       using T = typename decltype(values)::value_type;
-      const std::size_t rows = cols == 0 ? values.size() : values.size() / cols;
-      py::array_t<T> a(cols == 0 ? std::vector<py::ssize_t>{static_cast<py::ssize_t>(rows)}
-                                 : std::vector<py::ssize_t>{static_cast<py::ssize_t>(rows),
-                                                            static_cast<py::ssize_t>(cols)});
+      const std::size_t rows = cols == kVector ? values.size() : values.size() / cols;
+      py::array_t<T> a(cols == kVector ? std::vector<py::ssize_t>{static_cast<py::ssize_t>(rows)}
+                                       : std::vector<py::ssize_t>{static_cast<py::ssize_t>(rows),
+                                                                  static_cast<py::ssize_t>(cols)});
       std::copy(values.begin(), values.end(), a.mutable_data());
       a.attr("flags").attr("writeable") = false;
       return a;
@@ -300,10 +300,12 @@ class PySimulation {
             strided_view<double>(d0 ? d0->rotor_rpm.data() : nullptr, N, rotors, S, dbase),
         py::arg("setpoint") =
             strided_view<double>(d0 ? d0->v_setpoint_W.data() : nullptr, N, 3, S, dbase),
-        py::arg("status") = strided_view<std::uint8_t>(d0 ? &d0->status : nullptr, N, 0, S, dbase),
-        py::arg("reached") = strided_view<bool>(d0 ? &d0->reached : nullptr, N, 0, S, dbase),
-        py::arg("disarmed") = strided_view<bool>(d0 ? &d0->disarmed : nullptr, N, 0, S, dbase),
-        py::arg("community") = fixed(community, 0), py::arg("goal") = fixed(goal, 3));
+        py::arg("status") =
+            strided_view<std::uint8_t>(d0 ? &d0->status : nullptr, N, kVector, S, dbase),
+        py::arg("reached") = strided_view<bool>(d0 ? &d0->reached : nullptr, N, kVector, S, dbase),
+        py::arg("disarmed") =
+            strided_view<bool>(d0 ? &d0->disarmed : nullptr, N, kVector, S, dbase),
+        py::arg("community") = fixed(community, kVector), py::arg("goal") = fixed(goal, 3));
 
     const py::object obase = read_only_base(st.obstacles.data(), M * sizeof(ObstacleState), owner);
     const py::object qobase = read_only_base(core_->q_obstacles.data(),

@@ -108,6 +108,13 @@ class Views(unittest.TestCase):
         gc.collect()
         np.testing.assert_array_equal(p, expect)
 
+    def test_a_world_without_drones(self):
+        sim = cmasim.Simulation(cmasim.load_world(HEAD_ON))
+        d = sim.drones
+        self.assertEqual((d.position.shape, d.quaternion.shape, d.rotor_speed.shape,
+                          d.status.shape), ((0, 3), (0, 4), (0, 0), (0,)))
+        self.assertEqual(sim.obstacles.position.shape, (2, 3))
+
     def test_status_names(self):
         self.assertEqual(cmasim.STATUS_NAMES[self.sim.drones.status[0]], "moving")
 

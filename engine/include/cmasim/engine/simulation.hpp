@@ -6,6 +6,8 @@
 //   2. plan    - if a planner tick is due (every 1 / planner.rate), build ONE snapshot of all
 //                drones and obstacles, let every community's planner compute all its members'
 //                setpoints from it, then commit them all (results do not depend on drone order);
+//                a community with `planner: {type: external}` asks the ExternalPlanner hook
+//                instead (cmasim/engine/external_planner.hpp);
 //   3. control - the cascaded controller turns each setpoint into rotor speed commands;
 //                motors follow with a first-order lag, clamped to [0, max_rpm];
 //   4. physics - apply each rotor's thrust at its hub, the yaw reaction torques and drag, then
