@@ -1,6 +1,8 @@
 """Worlds and helpers the Python tests share."""
 
+import atexit
 import os
+import shutil
 import tempfile
 
 SOURCE_DIR = os.environ.get("CMASIM_SOURCE_DIR",
@@ -48,7 +50,10 @@ obstacles:
 
 
 def scratch_dir(name):
-    return tempfile.mkdtemp(prefix=f"python-{name}-")
+    """A fresh directory, removed when the test process ends."""
+    path = tempfile.mkdtemp(prefix=f"python-{name}-")
+    atexit.register(shutil.rmtree, path, True)
+    return path
 
 
 def straight_planner(braking_distance=1.0):
