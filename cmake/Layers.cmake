@@ -6,6 +6,7 @@
 #                spec  <-  engine (Simulation, Bullet, control)  <-  recording  <-  stress  <-  cli
 #   recording, render  <-  export (MCAP, TUM)  <-  web (replay page);  batch (processes, Slurm,
 #   GNU parallel: no world)  <-  sweep (also recording, render, export)  <-  cli
+#   recording, render, export  <-  run_job (what `cmasim run` does)  <-  cli, python (the module)
 #
 # In particular render reaches spec and never engine: it reads snapshots and cannot step one.
 
@@ -97,4 +98,10 @@ function(cmasim_check_layers)
                       cmasim_recording cmasim_render cmasim_stress cmasim_export cmasim_web
                       cmasim_sweep ${bullet})
   cmasim_forbid_links(cmasim_export cmasim_web cmasim_sweep)
+  # The Python module drives the simulator through the libraries' public APIs, and none of the
+  # command line's other machinery (stress, sweep, batch, web).
+  cmasim_forbid_links(cmasim_python cmasim_stress cmasim_sweep cmasim_batch cmasim_web
+                      cmasim_verify)
+  cmasim_forbid_links(cmasim_run_job cmasim_stress cmasim_sweep cmasim_batch cmasim_web
+                      cmasim_verify)
 endfunction()

@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "cmasim/engine/simulation.hpp"
 #include "output/output_file.hpp"
@@ -74,7 +76,7 @@ std::string summary_json(const WorldSpec& spec, const RunResult& r, const RunOpt
     const CommunityResult& cr = r.communities[c];
     communities.push_back(
         {{"name", cr.name},
-         {"planner", std::string(planner::to_string(spec.communities[c].planner.type))},
+         {"planner", std::string(planner_name(spec.communities[c]))},
          {"success", cr.success},
          {"time_to_goal", cr.success ? json(cr.time_to_goal) : json(nullptr)},
          {"mean_path_length", cr.mean_path_length},
@@ -102,7 +104,13 @@ std::string summary_json(const WorldSpec& spec, const RunResult& r, const RunOpt
 RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
   RunResult result;
   const auto wall_start = Clock::now();
+  for (const CommunitySpec& c : spec.communities) {
+    if (c.external_planner && c.count > 0 && options.external_planner == nullptr)
+      throw std::invalid_argument("community '" + c.name +
+                                  "' has an external planner and nothing gives it setpoints");
+  }
   Simulation sim(spec, options.simulation);
+  sim.set_external_planner(options.external_planner);
   RunRecorder recorder(spec, options.out_dir, options.hash_without_files, options.sinks);
   sim.add_observer(&recorder);
   for (SimObserver* o : options.observers) sim.add_observer(o);
@@ -113,25 +121,34 @@ RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
   const auto loop_start = Clock::now();
   auto next_progress = wall_start + std::chrono::seconds(2);
   StepStatus status = StepStatus::Running;
-  try {
-    while (status == StepStatus::Running) {
-      if (options.stop && options.stop->load(std::memory_order_relaxed)) {
-        result.outcome = RunOutcome::Interrupted;
-        break;
-      }
+  // What an external planner (or an inspector) threw: the run ends as an interrupted one,
+  // its outputs are finished, then the exception goes on to the caller.
+  std::exception_ptr thrown;
+  while (status == StepStatus::Running) {
+    if (options.stop && options.stop->load(std::memory_order_relaxed)) {
+      result.outcome = RunOutcome::Interrupted;
+      break;
+    }
+    try {
       status = sim.step();
       for (SimInspector* i : options.inspectors) i->on_step(sim);
-      // Progress line for long runs, on a terminal only; checked every 256 ticks.
-      if (show_progress && (sim.state().tick & 255) == 0 && Clock::now() >= next_progress) {
-        const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
-        std::fprintf(stderr, "\r%s: t = %.1f / %.0f s  (%.1fx real time) ", spec.name.c_str(),
-                     sim.state().t, spec.duration, sim.state().t / wall);
-        next_progress = Clock::now() + std::chrono::milliseconds(500);
-      }
+    } catch (const std::exception& e) {
+      thrown = std::current_exception();
+      result.failure = std::string("stopped by an exception: ") + e.what();
+      result.outcome = RunOutcome::Interrupted;
+      break;
+    } catch (...) {
+      thrown = std::current_exception();
+      result.outcome = RunOutcome::Interrupted;
+      break;
     }
-  } catch (...) {
-    sim.finish(false);  // observers close what they hold (videos) before the error goes up
-    throw;
+    // Progress line for long runs, on a terminal only; checked every 256 ticks.
+    if (show_progress && (sim.state().tick & 255) == 0 && Clock::now() >= next_progress) {
+      const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+      std::fprintf(stderr, "\r%s: t = %.1f / %.0f s  (%.1fx real time) ", spec.name.c_str(),
+                   sim.state().t, spec.duration, sim.state().t / wall);
+      next_progress = Clock::now() + std::chrono::milliseconds(500);
+    }
   }
   result.loop_wall_time = std::chrono::duration<double>(Clock::now() - loop_start).count();
   if (show_progress) std::fprintf(stderr, "\n");
@@ -141,7 +158,7 @@ RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
   }
 
   const bool complete = result.outcome == RunOutcome::Completed;
-  sim.finish(complete);
+  sim.finish(complete);  // observers (the recorder among them) close what they hold
   recorder.finish();
   recorder.fill(result, sim.state());
   result.sim_time = sim.state().t;
@@ -150,6 +167,7 @@ RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
   result.wall_time = std::chrono::duration<double>(Clock::now() - wall_start).count();
   if (!options.out_dir.empty())
     write_file_atomically(options.out_dir + "/summary.json", summary_json(spec, result, options));
+  if (thrown) std::rethrow_exception(thrown);
   return result;
 }
 
