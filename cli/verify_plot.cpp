@@ -5,8 +5,6 @@
 #include <cstdio>
 #include <iterator>
 
-#include "cmasim/render/bitmap_font.hpp"
-
 namespace cmasim::cli {
 namespace {
 
@@ -16,20 +14,12 @@ using render::LineStyle;
 using render::Marker;
 using render::Rgba;
 
-constexpr Rgba kInk{30, 30, 30, 255};
-constexpr Rgba kWhite{255, 255, 255, 255};
+using render::kInk;
 constexpr Rgba kGrown{200, 200, 200, 255};
 constexpr Rgba kSquare{90, 90, 90, 255};
 constexpr Rgba kStart{0, 170, 0, 255};
 constexpr Rgba kGoal{220, 0, 0, 255};
-constexpr int kTitleScale = 2;
-
-render::RgbaImage blank(int width, int height) {
-  render::RgbaImage img;
-  img.resize(width, height);
-  for (std::size_t i = 0; i < img.rgba.size(); ++i) img.rgba[i] = 255;
-  return img;
-}
+constexpr double kText = 13.0, kTitle = 16.0;  // font sizes [px]
 
 std::string name(v::Method m) {
   return std::string(v::to_string(m));
@@ -55,7 +45,7 @@ struct Points {
   std::vector<double> x, mean, lo, hi;
 };
 
-void draw_counts_chart(render::RgbaImage& img, const render::PixelBox& box, std::string title,
+void draw_counts_chart(render::Canvas& canvas, const render::PixelBox& box, std::string title,
                        std::string y_label, const std::vector<Points>& series) {
   std::vector<std::vector<double>> values;
   double x_lo = INFINITY, x_hi = -INFINITY;
@@ -73,8 +63,9 @@ void draw_counts_chart(render::RgbaImage& img, const render::PixelBox& box, std:
   spec.x_hi = x_hi + 0.4;
   y_range(values, spec.y_lo, spec.y_hi);
   spec.integer_x = true;
-  spec.title_scale = kTitleScale;
-  render::Chart chart(img, box, spec);
+  spec.text_px = kText;
+  spec.title_px = kTitle;
+  render::Chart chart(canvas, box, spec);
   const double spread = 0.04;
   for (std::size_t k = 0; k < series.size(); ++k) {
     const Points& p = series[k];
@@ -109,10 +100,10 @@ LineStyle method_style(v::Method m) {
 }
 
 render::RgbaImage verify_figure(const std::vector<v::Summary>& summaries, std::string_view title) {
-  constexpr int kWidth = 1400, kHeight = 600, kChartW = 590, kTop = 34;
-  render::RgbaImage img = blank(kWidth, kHeight);
-  render::draw_text(img, (kWidth - render::text_width(title, kTitleScale)) / 2, 8, title, kInk,
-                    kTitleScale);
+  constexpr int kWidth = 1400, kHeight = 600, kChartW = 590, kTop = 40;
+  render::Canvas canvas(kWidth, kHeight);
+  canvas.text(kWidth / 2.0, 10.0, render::fit_text(title, kWidth - 20.0, 1.2 * kTitle, true),
+              {1.2 * kTitle, kInk, true, render::HAlign::Center, render::VAlign::Top});
   std::vector<Points> lengths, deviations;
   std::vector<LegendEntry> legend;
   for (const v::Method m : v::kAllMethods) {
@@ -137,13 +128,13 @@ render::RgbaImage verify_figure(const std::vector<v::Summary>& summaries, std::s
     legend.push_back(
         {name(m) + (m == v::Method::AStar ? " (reference, 0%)" : ""), method_style(m)});
   }
-  draw_counts_chart(img, {0, kTop, kChartW, kHeight - kTop}, "path length (mean, min..max)",
+  draw_counts_chart(canvas, {0, kTop, kChartW, kHeight - kTop}, "path length (mean, min..max)",
                     "path length [cm]", lengths);
-  draw_counts_chart(img, {kChartW, kTop, kChartW, kHeight - kTop},
+  draw_counts_chart(canvas, {kChartW, kTop, kChartW, kHeight - kTop},
                     "deviation from A* (mean, min..max)", "deviation from A* [%]", deviations);
-  render::draw_text(img, 2 * kChartW + 10, kTop + 40, "planner", kInk, 1);
-  render::draw_legend(img, 2 * kChartW + 10, kTop + 54, legend, 1, kInk);
-  return img;
+  canvas.text(2 * kChartW + 10, kTop + 40, "planner", {kText, kInk, true});
+  render::draw_legend(canvas, 2 * kChartW + 10, kTop + 60, legend, kText, kInk);
+  return canvas.image();
 }
 
 render::RgbaImage field_figure(const std::vector<FieldPanel>& panels, const v::ProtocolOptions& o,
@@ -169,37 +160,34 @@ render::RgbaImage field_figure(const std::vector<FieldPanel>& panels, const v::P
     l.spec.y_lo = lo.y();
     l.spec.y_hi = hi.y();
     l.spec.equal_aspect = true;
-    l.spec.title_scale = kTitleScale;
+    l.spec.text_px = kText;
+    l.spec.title_px = kTitle;
     const render::ChartMargins m = render::chart_margins(l.spec);
     const double plot_w = width - m.left - m.right - 1;
     l.chart_h = m.top + m.bottom + 2 +
                 static_cast<int>(std::ceil(plot_w * (hi.y() - lo.y()) / (hi.x() - lo.x())));
     for (const v::Method m : methods) {
       const v::MethodResult& r = p.result->get(m);
-      char buf[96];
-      if (r.reached) {
-        std::snprintf(buf, sizeof buf, "%-14s %8.2f cm", name(m).c_str(), r.length);
-      } else {
-        std::snprintf(buf, sizeof buf, "%-14s did not arrive", name(m).c_str());
-      }
+      char buf[32] = "did not arrive";
+      if (r.reached) std::snprintf(buf, sizeof buf, "%.2f cm", r.length);
       LineStyle style = method_style(m);
       style.marker = Marker::None;  // as drawn: a marker per CMA tick would hide the line
-      l.legend.push_back({buf, style});
+      l.legend.push_back({name(m), style, buf});
     }
     l.legend.push_back({"start", {kStart, 0, 0.0, Marker::Disc, 4}});
     l.legend.push_back({"goal", {kGoal, 0, 0.0, Marker::Disc, 4}});
     l.legend.push_back({"obstacle", {kSquare, 0, 0.0, Marker::Square, 4}});
     l.legend.push_back({"grown by the clearance", {kGrown, 0, 0.0, Marker::Square, 4}});
-    height += l.chart_h + render::legend_size(l.legend).height + 16;
+    height += l.chart_h + render::legend_size(l.legend, kText).height + 16;
     layouts.push_back(std::move(l));
   }
-  render::RgbaImage img = blank(width, std::max(1, height));
+  render::Canvas canvas(width, std::max(1, height));
   int y = 0;
   std::size_t k = 0;
   for (const FieldPanel& p : panels) {
     if (p.result == nullptr) continue;
     const Layout& l = layouts[k++];
-    render::Chart chart(img, {0, y, width, l.chart_h}, l.spec);
+    render::Chart chart(canvas, {0, y, width, l.chart_h}, l.spec);
     for (const planner::grid2d::ConvexPolygon& g : v::grown_obstacles(p.result->instance, o))
       chart.polygon(g.vertices_F, kGrown);
     for (const v::Square& s : p.result->instance.squares) {
@@ -214,10 +202,10 @@ render::RgbaImage field_figure(const std::vector<FieldPanel>& panels, const v::P
     chart.marker(p.result->instance.start_F, {kStart, 0, 0.0, Marker::Disc, 5});
     chart.marker(p.result->instance.goal_F, {kGoal, 0, 0.0, Marker::Disc, 5});
     chart.frame();
-    render::draw_legend(img, chart.plot_box().x, y + l.chart_h, l.legend, 1, kInk);
-    y += l.chart_h + render::legend_size(l.legend).height + 16;
+    render::draw_legend(canvas, chart.plot_box().x, y + l.chart_h, l.legend, kText, kInk);
+    y += l.chart_h + render::legend_size(l.legend, kText).height + 16;
   }
-  return img;
+  return canvas.image();
 }
 
 }  // namespace cmasim::cli

@@ -6,9 +6,12 @@
 #include <cairo.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "cmasim/render/image.hpp"
@@ -47,6 +50,51 @@ class CairoCanvas {
     cairo_select_font_face(cr_, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
                            bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_font_size(cr_, size_px);
+  }
+  void color(const std::array<std::uint8_t, 4>& rgba) {
+    cairo_set_source_rgba(cr_, rgba[0] / 255.0, rgba[1] / 255.0, rgba[2] / 255.0, rgba[3] / 255.0);
+  }
+  // Draws `text` at the current point. Cairo stops drawing for good on invalid UTF-8, and names
+  // come from user files: invalid bytes are shown as U+FFFD.
+  void show_text(std::string_view text) {
+    const std::string t = valid_utf8(text);
+    cairo_show_text(cr_, t.c_str());
+  }
+  cairo_text_extents_t extents(std::string_view text) {
+    const std::string t = valid_utf8(text);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr_, t.c_str(), &e);
+    return e;
+  }
+  // `text` with every byte sequence that is not UTF-8 (or is a NUL) replaced by U+FFFD.
+  static std::string valid_utf8(std::string_view in) {
+    std::string out;
+    out.reserve(in.size());
+    for (std::size_t i = 0; i < in.size();) {
+      const auto b = static_cast<unsigned char>(in[i]);
+      const int n = b < 0x80 ? 1 : (b >> 5) == 6 ? 2 : (b >> 4) == 14 ? 3 : (b >> 3) == 30 ? 4 : 0;
+      bool ok = n > 0 && b != 0 && i + n <= in.size();
+      std::uint32_t cp = n == 1 ? b : n == 2 ? (b & 31u) : n == 3 ? (b & 15u) : (b & 7u);
+      for (int k = 1; ok && k < n; ++k) {
+        const auto c = static_cast<unsigned char>(in[i + k]);
+        ok = (c >> 6) == 2;
+        cp = (cp << 6) | (c & 63u);
+      }
+      // Overlong forms, surrogates and code points beyond U+10FFFF are not UTF-8 either.
+      if (ok && n > 1)
+        ok = cp >= (n == 2   ? 0x80u
+                    : n == 3 ? 0x800u
+                             : 0x10000u) &&
+             cp <= 0x10FFFF && !(cp >= 0xD800 && cp <= 0xDFFF);
+      if (ok) {
+        out.append(in.substr(i, static_cast<std::size_t>(n)));
+        i += static_cast<std::size_t>(n);
+      } else {
+        out += "\xEF\xBF\xBD";
+        ++i;
+      }
+    }
+    return out;
   }
   // Copies the drawing back into the image (un-premultiplied RGBA).
   void finish() {

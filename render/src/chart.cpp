@@ -1,4 +1,4 @@
-// 2D charts on the software raster: layout, ticks, clipping and dashes.
+// 2D charts drawn with Cairo: layout, ticks, clipping and dashes.
 #include "cmasim/render/chart.hpp"
 
 #include <algorithm>
@@ -6,13 +6,16 @@
 #include <cstdio>
 #include <numbers>
 
-#include "cmasim/render/bitmap_font.hpp"
-#include "raster.hpp"
+#include "cairo_canvas.hpp"
 
 namespace cmasim::render {
 namespace {
 
 constexpr int kMaxTicks = 200;  // bounds the tick loops whatever the range
+
+// Data is clipped exactly by Cairo; these bound what reaches it first (Cairo's fixed-point
+// coordinates overflow beyond ~8 million pixels): a margin far outside any canvas.
+constexpr double kFar = 1e5;
 
 // Continuous clip rectangle in pixel coordinates.
 struct Clip {
@@ -72,69 +75,6 @@ std::vector<Eigen::Vector2d> clip_polygon(std::vector<Eigen::Vector2d> poly, con
   return poly;
 }
 
-// A segment in pixels, clipped, dashed from `phase` (pixels along the line so far).
-void draw_segment(RgbaImage& img, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                  const LineStyle& s, const Clip& clip, double& phase) {
-  if (!a.allFinite() || !b.allFinite()) return;
-  const double length = (b - a).norm();
-  double t0 = 0.0, t1 = 1.0;
-  if (s.thickness_px > 0 && clip_segment(a, b, clip, t0, t1)) {
-    const auto at = [&](double dist) { return a + (b - a) * (dist / std::max(length, 1e-12)); };
-    const auto draw = [&](const Eigen::Vector2d& p, const Eigen::Vector2d& q) {
-      raster::line(img, p.x(), p.y(), q.x(), q.y(), s.color, s.thickness_px);
-    };
-    if (s.dash_px <= 0.0) {
-      draw(a + t0 * (b - a), a + t1 * (b - a));
-    } else {
-      const double dash = std::max(1.0, s.dash_px), period = 2.0 * dash, end = t1 * length;
-      for (double d = t0 * length; d < end;) {
-        const double in_period = std::fmod(phase + d, period);
-        if (in_period < dash) {
-          const double e = std::min(end, d + dash - in_period);
-          draw(at(d), at(e));
-          d = e + 1e-9;
-        } else {
-          d += period - in_period;
-        }
-      }
-    }
-  }
-  phase += length;
-}
-
-void draw_marker(RgbaImage& img, const Eigen::Vector2d& c, const LineStyle& s) {
-  if (!c.allFinite()) return;
-  const double r = s.marker_radius_px;
-  const auto disc = [&](double radius, const Rgba& color) {
-    std::vector<Eigen::Vector2d> poly;
-    for (int i = 0; i < 24; ++i) {
-      const double a = 2.0 * std::numbers::pi * i / 24;
-      poly.emplace_back(c.x() + radius * std::cos(a), c.y() + radius * std::sin(a));
-    }
-    raster::fill_polygon(img, poly, color);
-  };
-  const int x = static_cast<int>(std::floor(c.x())), y = static_cast<int>(std::floor(c.y()));
-  const int ri = s.marker_radius_px;
-  switch (s.marker) {
-    case Marker::None:
-      break;
-    case Marker::Disc:
-      disc(r + 0.5, s.color);
-      break;
-    case Marker::Circle:
-      disc(r + 0.5, s.color);
-      disc(r - 1.0, {255, 255, 255, 255});  // hollow: a white centre
-      break;
-    case Marker::Square:
-      raster::fill_rect(img, x - ri, y - ri, x + ri, y + ri, s.color);
-      break;
-    case Marker::Cross:
-      raster::line(img, c.x() - r, c.y() - r, c.x() + r, c.y() + r, s.color, 2);
-      raster::line(img, c.x() - r, c.y() + r, c.x() + r, c.y() - r, s.color, 2);
-      break;
-  }
-}
-
 // Ticks k * step inside [lo, hi].
 template <typename F>
 void for_each_tick(double lo, double hi, double step, F&& f) {
@@ -153,11 +93,15 @@ void sanitize(double& lo, double& hi) {
   if (hi - lo < 1e-12 * std::max(1.0, std::abs(lo))) lo -= 0.5, hi += 0.5;
 }
 
+double font_size(double px) {
+  return std::isfinite(px) ? std::clamp(px, 4.0, 200.0) : 12.0;
+}
+
 ChartSpec sanitized(ChartSpec s) {
   sanitize(s.x_lo, s.x_hi);
   sanitize(s.y_lo, s.y_hi);
-  s.text_scale = std::clamp(s.text_scale, 1, 8);
-  s.title_scale = std::clamp(s.title_scale, 1, 8);
+  s.text_px = font_size(s.text_px);
+  s.title_px = font_size(s.title_px);
   return s;
 }
 
@@ -169,8 +113,111 @@ Steps steps(const ChartSpec& s) {
   return st;
 }
 
-int tick_length(const ChartSpec& s) {
-  return 4 * s.text_scale;
+double tick_length(const ChartSpec& s) {
+  return std::round(0.4 * s.text_px);
+}
+
+// The x ticks: (x, label) for each, numbers or the categories.
+template <typename F>
+void for_each_x_tick(const ChartSpec& s, double step, F&& f) {
+  if (s.x_categories.empty()) {
+    for_each_tick(s.x_lo, s.x_hi, step, [&](double v) { f(v, tick_label(v, step)); });
+    return;
+  }
+  for (std::size_t i = 0; i < s.x_categories.size() && i < static_cast<std::size_t>(kMaxTicks);
+       ++i) {
+    const double v = static_cast<double>(i + 1);
+    if (v >= s.x_lo && v <= s.x_hi) f(v, s.x_categories[i]);
+  }
+}
+
+void set_line(cairo_t* cr, double width, double dash) {
+  cairo_set_line_width(cr, width);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  // Round caps join short segments smoothly; dashes keep square ends so their gaps stay open.
+  cairo_set_line_cap(cr, dash > 0.0 ? CAIRO_LINE_CAP_BUTT : CAIRO_LINE_CAP_ROUND);
+}
+
+void draw_marker(CairoCanvas& cc, const Eigen::Vector2d& c, const LineStyle& s) {
+  if (!c.allFinite() || s.marker == Marker::None) return;
+  cairo_t* cr = cc.cr();
+  const double r = std::clamp(s.marker_radius_px, 0.5, 100.0);
+  cairo_new_path(cr);
+  cc.color(s.color);
+  switch (s.marker) {
+    case Marker::None:
+      break;
+    case Marker::Disc:
+      cairo_arc(cr, c.x(), c.y(), r + 0.5, 0.0, 2.0 * std::numbers::pi);
+      cairo_fill(cr);
+      break;
+    case Marker::Circle:  // hollow: a white centre inside a ring
+      cairo_arc(cr, c.x(), c.y(), r, 0.0, 2.0 * std::numbers::pi);
+      cc.color(kWhite);
+      cairo_fill_preserve(cr);
+      cc.color(s.color);
+      cairo_set_line_width(cr, 1.5);
+      cairo_stroke(cr);
+      break;
+    case Marker::Square:  // 2r + 1 pixels a side, on whole pixels when c is a pixel centre
+      cairo_rectangle(cr, c.x() - r - 0.5, c.y() - r - 0.5, 2.0 * r + 1.0, 2.0 * r + 1.0);
+      cairo_fill(cr);
+      break;
+    case Marker::Cross:
+      cairo_move_to(cr, c.x() - r, c.y() - r);
+      cairo_line_to(cr, c.x() + r, c.y() + r);
+      cairo_move_to(cr, c.x() - r, c.y() + r);
+      cairo_line_to(cr, c.x() + r, c.y() - r);
+      cairo_set_line_width(cr, 2.0);
+      cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+      cairo_stroke(cr);
+      break;
+  }
+}
+
+// A polyline in canvas coordinates: segments with a non-finite end are left out, the dash phase
+// runs on along the whole line (across gaps too), as one path per unbroken run.
+void draw_polyline(CairoCanvas& cc, const std::vector<Eigen::Vector2d>& px, bool closed,
+                   const LineStyle& s, const Clip& bound) {
+  if (!(s.thickness_px > 0.0) || px.size() < 2) return;
+  cairo_t* cr = cc.cr();
+  const double dash = s.dash_px > 0.0 ? std::max(1.0, s.dash_px) : 0.0;
+  set_line(cr, std::min(s.thickness_px, 100.0), dash);
+  cc.color(s.color);
+  cairo_new_path(cr);
+  bool open = false;
+  const auto stroke = [&] {
+    if (open) cairo_stroke(cr);
+    open = false;
+  };
+  double phase = 0.0;
+  const auto segment = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    if (!a.allFinite() || !b.allFinite()) return stroke();
+    const double length = (b - a).norm();
+    double t0 = 0.0, t1 = 1.0;
+    if (clip_segment(a, b, bound, t0, t1)) {
+      if (!open || t0 > 0.0) {
+        stroke();
+        if (dash > 0.0) {
+          const double pattern[2] = {dash, dash};
+          cairo_set_dash(cr, pattern, 2, std::fmod(phase + t0 * length, 2.0 * dash));
+        }
+        const Eigen::Vector2d p = a + t0 * (b - a);
+        cairo_move_to(cr, p.x(), p.y());
+        open = true;
+      }
+      const Eigen::Vector2d q = a + t1 * (b - a);
+      cairo_line_to(cr, q.x(), q.y());
+      if (t1 < 1.0) stroke();
+    } else {
+      stroke();
+    }
+    phase += length;
+  };
+  for (std::size_t i = 1; i < px.size(); ++i) segment(px[i - 1], px[i]);
+  if (closed && px.size() > 2) segment(px.back(), px.front());
+  stroke();
+  cairo_set_dash(cr, nullptr, 0, 0.0);
 }
 
 }  // namespace
@@ -206,56 +253,78 @@ void round_out_to_ticks(double& lo, double& hi, int max_intervals) {
 
 ChartMargins chart_margins(const ChartSpec& spec) {
   const ChartSpec s = sanitized(spec);
-  const int th = kGlyphHeight * s.text_scale;
+  const double t = s.text_px, th = line_height(t), tl = tick_length(s);
   const Steps st = steps(s);
-  int label_w = 0;
-  for_each_tick(s.y_lo, s.y_hi, st.y, [&](double v) {
-    label_w = std::max(label_w, text_width(tick_label(v, st.y), s.text_scale));
-  });
-  int last_x_w = 0;
-  for_each_tick(s.x_lo, s.x_hi, st.x,
-                [&](double v) { last_x_w = text_width(tick_label(v, st.x), s.text_scale); });
+  double label_w = 0.0;
+  for_each_tick(s.y_lo, s.y_hi, st.y,
+                [&](double v) { label_w = std::max(label_w, text_width(tick_label(v, st.y), t)); });
+  double last_x_w = 0.0;
+  if (s.x_categories.empty())
+    for_each_x_tick(s, st.x, [&](double, const std::string& l) { last_x_w = text_width(l, t); });
+  const double title = s.title.empty() ? 0.0 : 0.4 * t + line_height(s.title_px);
+  const double y_label = s.y_label.empty() ? 0.0 : th + 0.6 * t;
+  const double x_label = s.x_label.empty() ? 0.0 : 0.3 * t + th;
   ChartMargins m;
-  m.top = (s.title.empty() ? 6 : 8 + kGlyphHeight * s.title_scale + 8) + th + 6;
-  m.left = 8 + label_w + tick_length(s) + 4;
-  m.bottom = tick_length(s) + 4 + th + 8 + th + 6;
-  m.right = std::max(12 * s.text_scale, last_x_w / 2 + 4);
+  m.top = static_cast<int>(std::ceil(title + y_label + 0.6 * t));
+  m.left = std::max(s.min_left_px, static_cast<int>(std::ceil(0.5 * t + label_w + 0.3 * t + tl)));
+  m.bottom = static_cast<int>(std::ceil(tl + 0.2 * t + th + x_label + 0.4 * t));
+  m.right = static_cast<int>(std::ceil(std::max(t, last_x_w / 2 + 0.3 * t)));
   return m;
 }
 
-PixelBox legend_size(const std::vector<LegendEntry>& entries, int text_scale) {
-  const int s = std::clamp(text_scale, 1, 8);
-  int w = 0;
-  for (const LegendEntry& e : entries) w = std::max(w, text_width(e.text, s));
-  return {0, 0, 4 + 22 * s + 6 + w + 6, 4 + static_cast<int>(entries.size()) * 12 * s + 2};
+namespace {
+struct LegendLayout {
+  double pad, row, sample, gap, text_w, value_w, width, height;
+};
+LegendLayout legend_layout(const std::vector<LegendEntry>& entries, double t) {
+  LegendLayout l{0.5 * t, 1.45 * t, 2.2 * t, 0.5 * t, 0.0, 0.0, 0.0, 0.0};
+  for (const LegendEntry& e : entries) {
+    l.text_w = std::max(l.text_w, text_width(e.text, t));
+    if (!e.value.empty()) l.value_w = std::max(l.value_w, text_width(e.value, t));
+  }
+  l.width = l.pad + l.sample + l.gap + l.text_w + (l.value_w > 0.0 ? t + l.value_w : 0.0) + l.pad;
+  l.height = 2.0 * (0.2 * t) + static_cast<double>(entries.size()) * l.row;
+  return l;
+}
+}  // namespace
+
+PixelBox legend_size(const std::vector<LegendEntry>& entries, double text_px) {
+  const LegendLayout l = legend_layout(entries, font_size(text_px));
+  return {0, 0, static_cast<int>(std::ceil(l.width)), static_cast<int>(std::ceil(l.height))};
 }
 
-void draw_legend(RgbaImage& img, int x, int y, const std::vector<LegendEntry>& entries,
-                 int text_scale, const Rgba& ink) {
+void draw_legend(Canvas& canvas, int x, int y, const std::vector<LegendEntry>& entries,
+                 double text_px, const Rgba& ink) {
   if (entries.empty()) return;
-  const int s = std::clamp(text_scale, 1, 8);
-  const PixelBox size = legend_size(entries, s);
-  raster::fill_rect(img, x, y, x + size.width - 1, y + size.height - 1, {255, 255, 255, 255});
-  raster::polygon_outline(img,
-                          {{x, y},
-                           {x + size.width - 1, y},
-                           {x + size.width - 1, y + size.height - 1},
-                           {x, y + size.height - 1}},
-                          {150, 150, 150, 255});
-  const Clip all{-1e9, -1e9, 1e9, 1e9};
+  const double t = font_size(text_px);
+  const LegendLayout l = legend_layout(entries, t);
+  const PixelBox size = legend_size(entries, t);
+  CairoCanvas& cc = canvas.cairo();
+  cairo_t* cr = cc.cr();
+  canvas.fill_rect(x, y, size.width, size.height, kWhite);
+  cairo_rectangle(cr, x + 0.5, y + 0.5, size.width - 1.0, size.height - 1.0);
+  cc.color({150, 150, 150, 255});
+  cairo_set_line_width(cr, 1.0);
+  cairo_stroke(cr);
+  const Clip all{-kFar, -kFar, kFar, kFar};
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const LegendEntry& e = entries[i];
-    const int row_y = y + 4 + static_cast<int>(i) * 12 * s;
-    const double mid = row_y + 6.0 * s - 1.0;
-    double phase = 0.0;
-    draw_segment(img, {x + 4.0, mid}, {x + 4.0 + 22 * s, mid}, e.style, all, phase);
-    draw_marker(img, {x + 4.0 + 11 * s, mid}, e.style);
-    draw_text(img, x + 4 + 22 * s + 6, row_y + (12 * s - kGlyphHeight * s) / 2 - 1, e.text, ink, s);
+    const double mid = y + 0.2 * t + (static_cast<double>(i) + 0.5) * l.row;
+    const double x0 = x + l.pad;
+    draw_polyline(cc, {{x0, mid}, {x0 + l.sample, mid}}, false, e.style, all);
+    draw_marker(cc, {x0 + 0.5 * l.sample, mid}, e.style);
+    const TextStyle text{t, ink, false, HAlign::Left, VAlign::Middle};
+    canvas.text(x0 + l.sample + l.gap, mid, e.text, text);
+    if (!e.value.empty()) {
+      TextStyle right = text;
+      right.h = HAlign::Right;
+      canvas.text(x + l.width - l.pad, mid, e.value, right);
+    }
   }
 }
 
-Chart::Chart(RgbaImage& image, const PixelBox& box, const ChartSpec& spec)
-    : img_(image), spec_(sanitized(spec)) {
+Chart::Chart(Canvas& canvas, const PixelBox& box, const ChartSpec& spec)
+    : canvas_(canvas), spec_(sanitized(spec)) {
   const ChartSpec& s = spec_;
   const ChartMargins m = chart_margins(s);
   const double avail_w = std::max(1, box.width - m.left - m.right - 1);
@@ -267,63 +336,99 @@ Chart::Chart(RgbaImage& image, const PixelBox& box, const ChartSpec& spec)
   const int pw = std::max(1, static_cast<int>(std::lround(xs * ppx_)));
   const int ph = std::max(1, static_cast<int>(std::lround(ys * ppy_)));
   plot_ = {box.x + m.left, box.y + m.top, pw + 1, ph + 1};
-  const int x0 = plot_.x, y0 = plot_.y, x1 = x0 + pw, y1 = y0 + ph;
-  const int th = kGlyphHeight * s.text_scale, tl = tick_length(s);
-  raster::fill_rect(img_, x0, y0, x1, y1, s.background);
+  const int x0 = plot_.x, y0 = plot_.y, y1 = y0 + ph;
+  const double t = s.text_px, th = line_height(t), tl = tick_length(s);
+  canvas_.fill_rect(x0, y0, pw + 1, ph + 1, s.background);
 
+  CairoCanvas& cc = canvas_.cairo();
+  cairo_t* cr = cc.cr();
+  // Grid and ticks: 1 px lines through pixel centres, so they stay crisp.
+  const auto crisp = [](double v) { return std::floor(v) + 0.5; };
   const Steps st = steps(s);
-  for_each_tick(s.x_lo, s.x_hi, st.x, [&](double v) {
-    const int x = static_cast<int>(std::floor(to_px({v, s.y_lo}).x()));
-    raster::fill_rect(img_, x, y0, x, y1, s.grid);
-    raster::fill_rect(img_, x, y1 + 1, x, y1 + tl, s.ink);
-    const std::string label = tick_label(v, st.x);
-    draw_text(img_, x - text_width(label, s.text_scale) / 2, y1 + tl + 4, label, s.ink,
-              s.text_scale);
+  cairo_set_line_width(cr, 1.0);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+  for_each_x_tick(s, st.x, [&](double v, const std::string&) {
+    const double x = crisp(to_px({v, s.y_lo}).x());
+    cairo_move_to(cr, x, y0 + 1.0);
+    cairo_line_to(cr, x, y1);
   });
   for_each_tick(s.y_lo, s.y_hi, st.y, [&](double v) {
-    const int y = static_cast<int>(std::floor(to_px({s.x_lo, v}).y()));
-    raster::fill_rect(img_, x0, y, x1, y, s.grid);
-    raster::fill_rect(img_, x0 - tl, y, x0 - 1, y, s.ink);
-    const std::string label = tick_label(v, st.y);
-    draw_text(img_, x0 - tl - 4 - text_width(label, s.text_scale), y - th / 2, label, s.ink,
-              s.text_scale);
+    const double y = crisp(to_px({s.x_lo, v}).y());
+    cairo_move_to(cr, x0 + 1.0, y);
+    cairo_line_to(cr, x0 + pw, y);
+  });
+  cc.color(s.grid);
+  cairo_stroke(cr);
+  for_each_x_tick(s, st.x, [&](double v, const std::string&) {
+    const double x = crisp(to_px({v, s.y_lo}).x());
+    cairo_move_to(cr, x, y1 + 1.0);
+    cairo_line_to(cr, x, y1 + 1.0 + tl);
+  });
+  for_each_tick(s.y_lo, s.y_hi, st.y, [&](double v) {
+    const double y = crisp(to_px({s.x_lo, v}).y());
+    cairo_move_to(cr, x0, y);
+    cairo_line_to(cr, x0 - tl, y);
+  });
+  cc.color(s.ink);
+  cairo_stroke(cr);
+
+  TextStyle text{t, s.ink, false, HAlign::Center, VAlign::Top};
+  const double slot = s.x_categories.empty() ? 1e9 : std::max(0.0, ppx_ - 0.4 * t);
+  const double x_labels_y = y1 + 1.0 + tl + 0.2 * t;
+  for_each_x_tick(s, st.x, [&](double v, const std::string& label) {
+    canvas_.text(to_px({v, s.y_lo}).x(), x_labels_y, fit_text(label, slot, t), text);
+  });
+  text.h = HAlign::Right;
+  text.v = VAlign::Middle;
+  for_each_tick(s.y_lo, s.y_hi, st.y, [&](double v) {
+    canvas_.text(x0 - tl - 0.3 * t, to_px({s.x_lo, v}).y(), tick_label(v, st.y), text);
   });
   frame();
-  draw_text(img_, x0 + (pw - text_width(s.x_label, s.text_scale)) / 2, y1 + tl + 4 + th + 8,
-            s.x_label, s.ink, s.text_scale);
-  draw_text(img_, box.x + 6, y0 - 6 - th, s.y_label, s.ink, s.text_scale);
+  text.v = VAlign::Top;
+  if (!s.x_label.empty()) {
+    text.h = HAlign::Center;
+    canvas_.text(x0 + 0.5 * pw, x_labels_y + th + 0.3 * t, s.x_label, text);
+  }
+  if (!s.y_label.empty()) {
+    text.h = HAlign::Left;
+    canvas_.text(box.x + 0.5 * t, y0 - 0.6 * t - th, s.y_label, text);
+  }
   if (!s.title.empty()) {
-    draw_text(img_, x0 + (pw - text_width(s.title, s.title_scale)) / 2, box.y + 8, s.title, s.ink,
-              s.title_scale);
+    const TextStyle title{s.title_px, s.ink, true, HAlign::Center, VAlign::Top};
+    canvas_.text(x0 + 0.5 * pw, box.y + 0.4 * t, s.title, title);
   }
 }
 
 Eigen::Vector2d Chart::to_px(const Eigen::Vector2d& p) const {
-  return {plot_.x + (p.x() - spec_.x_lo) * ppx_,
-          plot_.y + plot_.height - 1 - (p.y() - spec_.y_lo) * ppy_};
+  return {plot_.x + 0.5 + (p.x() - spec_.x_lo) * ppx_,
+          plot_.y + plot_.height - 0.5 - (p.y() - spec_.y_lo) * ppy_};
 }
 
 void Chart::frame() {
-  const int x0 = plot_.x, y0 = plot_.y, x1 = x0 + plot_.width - 1, y1 = y0 + plot_.height - 1;
-  raster::fill_rect(img_, x0, y0, x1, y0, spec_.ink);
-  raster::fill_rect(img_, x0, y1, x1, y1, spec_.ink);
-  raster::fill_rect(img_, x0, y0, x0, y1, spec_.ink);
-  raster::fill_rect(img_, x1, y0, x1, y1, spec_.ink);
+  cairo_t* cr = canvas_.cairo().cr();
+  cairo_rectangle(cr, plot_.x + 0.5, plot_.y + 0.5, plot_.width - 1.0, plot_.height - 1.0);
+  canvas_.cairo().color(spec_.ink);
+  cairo_set_line_width(cr, 1.0);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
+  cairo_stroke(cr);
 }
 
-void Chart::segment(Eigen::Vector2d a, Eigen::Vector2d b, const LineStyle& style, double& phase) {
-  // Inside the frame, with room for the square brush (raster::line floors its coordinates).
-  const int lo = -(style.thickness_px - 1) / 2, hi = style.thickness_px / 2;
-  const Clip clip{plot_.x + 1.0 - lo, plot_.y + 1.0 - lo, plot_.x + plot_.width - 1.0 - hi - 1e-6,
-                  plot_.y + plot_.height - 1.0 - hi - 1e-6};
-  draw_segment(img_, a, b, style, clip, phase);
+void Chart::clip_to_inside() {
+  cairo_t* cr = canvas_.cairo().cr();
+  cairo_save(cr);
+  cairo_new_path(cr);
+  cairo_rectangle(cr, plot_.x + 1.0, plot_.y + 1.0, plot_.width - 2.0, plot_.height - 2.0);
+  cairo_clip(cr);
 }
 
 void Chart::polyline(const std::vector<Eigen::Vector2d>& pts, const LineStyle& style, bool closed) {
-  double phase = 0.0;
-  for (std::size_t i = 1; i < pts.size(); ++i)
-    segment(to_px(pts[i - 1]), to_px(pts[i]), style, phase);
-  if (closed && pts.size() > 2) segment(to_px(pts.back()), to_px(pts.front()), style, phase);
+  std::vector<Eigen::Vector2d> px;
+  px.reserve(pts.size());
+  for (const Eigen::Vector2d& p : pts) px.push_back(to_px(p));
+  clip_to_inside();
+  draw_polyline(canvas_.cairo(), px, closed, style,
+                {plot_.x - kFar, plot_.y - kFar, plot_.x + kFar, plot_.y + kFar});
+  cairo_restore(canvas_.cairo().cr());
   if (style.marker != Marker::None)
     for (const Eigen::Vector2d& p : pts) marker(p, style);
 }
@@ -335,10 +440,17 @@ void Chart::polygon(const std::vector<Eigen::Vector2d>& pts, const Rgba& fill) {
     if (!p.allFinite()) return;
     px.push_back(to_px(p));
   }
-  // Pixel centres strictly inside the frame.
-  const Clip inner{plot_.x + 1.0, plot_.y + 1.0, plot_.x + plot_.width - 1.0,
-                   plot_.y + plot_.height - 1.0};
-  raster::fill_polygon(img_, clip_polygon(std::move(px), inner), fill);
+  px =
+      clip_polygon(std::move(px), {plot_.x - kFar, plot_.y - kFar, plot_.x + kFar, plot_.y + kFar});
+  if (px.size() < 3) return;
+  cairo_t* cr = canvas_.cairo().cr();
+  clip_to_inside();
+  cairo_move_to(cr, px[0].x(), px[0].y());
+  for (std::size_t i = 1; i < px.size(); ++i) cairo_line_to(cr, px[i].x(), px[i].y());
+  cairo_close_path(cr);
+  canvas_.cairo().color(fill);
+  cairo_fill(cr);
+  cairo_restore(cr);
 }
 
 void Chart::marker(const Eigen::Vector2d& p, const LineStyle& style) {
@@ -346,20 +458,35 @@ void Chart::marker(const Eigen::Vector2d& p, const LineStyle& style) {
   if (!(c.x() >= plot_.x && c.x() < plot_.x + plot_.width && c.y() >= plot_.y &&
         c.y() < plot_.y + plot_.height))
     return;
-  draw_marker(img_, c, style);
+  clip_to_inside();
+  draw_marker(canvas_.cairo(), c, style);
+  cairo_restore(canvas_.cairo().cr());
 }
 
-void Chart::error_bar(double x, double lo, double hi, const Rgba& color, int whisker_px) {
-  const LineStyle s{color, 1};
+void Chart::error_bar(double x, double lo, double hi, const Rgba& color, double whisker_px) {
   const Eigen::Vector2d a = to_px({x, lo}), b = to_px({x, hi});
-  double phase = 0.0;
-  segment(a, b, s, phase);
-  for (const Eigen::Vector2d& e : {a, b})
-    segment(e - Eigen::Vector2d(whisker_px, 0), e + Eigen::Vector2d(whisker_px, 0), s, phase);
+  if (!a.allFinite() || !b.allFinite()) return;
+  const Eigen::Vector2d w(std::clamp(whisker_px, 0.0, 100.0), 0.0);
+  const Clip bound{plot_.x - kFar, plot_.y - kFar, plot_.x + kFar, plot_.y + kFar};
+  const LineStyle s{color, 1.0};
+  clip_to_inside();
+  using V = Eigen::Vector2d;
+  for (const std::vector<V>& bar : {std::vector<V>{a, b}, {a - w, a + w}, {b - w, b + w}})
+    draw_polyline(canvas_.cairo(), bar, false, s, bound);
+  cairo_restore(canvas_.cairo().cr());
 }
 
-void Chart::legend(const std::vector<LegendEntry>& entries) {
-  draw_legend(img_, plot_.x + 6, plot_.y + 6, entries, spec_.text_scale, spec_.ink);
+void Chart::legend(const std::vector<LegendEntry>& entries, double fx, double fy) {
+  const double inset = std::round(0.5 * spec_.text_px);
+  const PixelBox size = legend_size(entries, spec_.text_px);
+  const double room_x = std::max(0.0, plot_.width - 2.0 * inset - size.width);
+  const double room_y = std::max(0.0, plot_.height - 2.0 * inset - size.height);
+  const auto at = [](double f, double room) {
+    return std::lround((std::isfinite(f) ? std::clamp(f, 0.0, 1.0) : 0.0) * room);
+  };
+  draw_legend(canvas_, plot_.x + static_cast<int>(inset + at(fx, room_x)),
+              plot_.y + static_cast<int>(inset + at(fy, room_y)), entries, spec_.text_px,
+              spec_.ink);
 }
 
 }  // namespace cmasim::render

@@ -8,7 +8,6 @@
 #include "cmasim/render/chart.hpp"
 #include "cmasim/render/png_io.hpp"
 #include "cmasim/render/renderer.hpp"
-#include "raster.hpp"
 
 namespace cmasim::render {
 namespace {
@@ -52,10 +51,9 @@ double accel_top(const FlightTrace& s) {
 RgbaImage draw_flight_plot(const WorldSpec& spec, const FlightTrace& trace, int width, int height) {
   width = std::clamp(width, 200, 8192);
   height = std::clamp(height, 240, 8192);
-  RgbaImage img;
-  img.resize(width, height);
-  raster::fill(img, {255, 255, 255, 255});
-  const int text = std::max(1, std::min(width, height) / 500);
+  Canvas canvas(width, height);
+  // 12 px labels at the default 1000 x 900, scaled with the picture.
+  const double text = std::max(9.0, 12.0 * std::min(width / 1000.0, height / 900.0));
   const int nd =
       std::min(static_cast<int>(trace.drones.size()), static_cast<int>(spec.drones.size()));
 
@@ -79,11 +77,21 @@ RgbaImage draw_flight_plot(const WorldSpec& spec, const FlightTrace& trace, int 
   };
   const Panel panels[3] = {
       {Field::Speed, "speed [m/s]", 0.0, 1.1 * v_hi},
-      {Field::Accel, "|a| [m/s^2]", 0.0, accel_top(trace)},
+      {Field::Accel, "|a| [m/s\u00b2]", 0.0, accel_top(trace)},
       {Field::Clearance, "obstacle clearance [m]", c_lo, trace.clearance_range},
   };
   const int panel_h = height / 3;
+  // One left margin for all three, so that their time axes line up.
+  int left = 0;
+  for (const Panel& pn : panels) {
+    ChartSpec cs;
+    cs.y_lo = pn.lo;
+    cs.y_hi = pn.hi;
+    cs.text_px = text;
+    left = std::max(left, chart_margins(cs).left);
+  }
   const Rgba grey{110, 110, 110, 255};
+  const double lw = std::max(1.0, text / 10.0), dash = 0.6 * text;
   for (int k = 0; k < 3; ++k) {
     const Panel& pn = panels[k];
     ChartSpec cs;
@@ -94,16 +102,17 @@ RgbaImage draw_flight_plot(const WorldSpec& spec, const FlightTrace& trace, int 
     cs.x_hi = t_end;
     cs.y_lo = pn.lo;
     cs.y_hi = pn.hi;
-    cs.text_scale = text;
-    cs.title_scale = 2 * text;
-    Chart chart(img, {0, k * panel_h, width, panel_h}, cs);
+    cs.text_px = text;
+    cs.title_px = 1.35 * text;
+    cs.min_left_px = left;
+    Chart chart(canvas, {0, k * panel_h, width, panel_h}, cs);
     std::vector<Eigen::Vector2d> line;
     for (int d = 0; d < nd; ++d) {
       const Rgba color =
           to_color(community_color(spec.drones[static_cast<std::size_t>(d)].community));
       line.clear();
       auto flush = [&] {
-        if (line.size() >= 2) chart.polyline(line, {color, 1});
+        if (line.size() >= 2) chart.polyline(line, {color, lw});
         line.clear();
       };
       for (const FlightPoint& p : trace.drones[static_cast<std::size_t>(d)]) {
@@ -119,19 +128,19 @@ RgbaImage draw_flight_plot(const WorldSpec& spec, const FlightTrace& trace, int 
       flush();
     }
     if (pn.field == Field::Speed && vmax > 0.0)
-      chart.polyline({{0.0, vmax}, {t_end, vmax}}, {grey, 1, 6.0});
-    if (pn.field == Field::Clearance) chart.polyline({{0.0, 0.0}, {t_end, 0.0}}, {grey, 1, 6.0});
+      chart.polyline({{0.0, vmax}, {t_end, vmax}}, {grey, lw, dash});
+    if (pn.field == Field::Clearance) chart.polyline({{0.0, 0.0}, {t_end, 0.0}}, {grey, lw, dash});
     chart.frame();
     if (k == 0) {
       std::vector<LegendEntry> legend;
       for (std::size_t c = 0; c < spec.communities.size() && c < 12; ++c)
         legend.push_back(
-            {spec.communities[c].name, {to_color(community_color(static_cast<int>(c))), 2}});
-      legend.push_back({"vmax", {grey, 1, 6.0}});
-      chart.legend(legend);
+            {spec.communities[c].name, {to_color(community_color(static_cast<int>(c))), 2.0 * lw}});
+      legend.push_back({"vmax", {grey, lw, dash}});
+      chart.legend(legend, 0.5, 1.0);  // bottom centre: speeds are high but at the ends
     }
   }
-  return img;
+  return canvas.image();
 }
 
 void write_flight_plot(const std::string& path, const WorldSpec& spec, const FlightTrace& trace,

@@ -11,12 +11,34 @@
 #include "cmasim/render/png_io.hpp"
 #include "cmasim/render/render_error.hpp"
 #include "cmasim/render/renderer.hpp"
-#include "raster.hpp"
 
 namespace cmasim::render {
 namespace {
 
 constexpr std::size_t kMaxPointsTotal = 4'000'000;  // ~96 MB of Vec3 at most
+
+// Convex hull (monotone chain), counter-clockwise, no repeated first point.
+std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> pts) {
+  std::sort(pts.begin(), pts.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  if (pts.size() < 3) return pts;
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> h(2 * pts.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
+    h[k++] = pts[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
 
 // Points whose convex hull is the obstacle's footprint in the xy plane at pose (p, q).
 std::vector<Eigen::Vector2d> footprint(const WorldSpec& spec, const ObstacleSpec& o, const Vec3& p,
@@ -61,7 +83,7 @@ std::vector<Eigen::Vector2d> footprint(const WorldSpec& spec, const ObstacleSpec
     const Vec3 w = p + R * l;
     out.emplace_back(w.x(), w.y());
   }
-  return raster::convex_hull(std::move(out));
+  return convex_hull(std::move(out));
 }
 
 struct Rgb {
@@ -204,7 +226,7 @@ RgbaImage draw_paths_plot(const WorldSpec& spec, const PathRecorder& paths, int 
   canvas.font(title_size, true);
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   cairo_move_to(cr, left, 1.6 * title_size);
-  cairo_show_text(cr, title.c_str());
+  canvas.show_text(title);
   canvas.font(text, false);
   cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
   const std::string sub = std::to_string(spec.drones.size()) + " drones, " +
@@ -357,7 +379,7 @@ RgbaImage draw_paths_plot(const WorldSpec& spec, const PathRecorder& paths, int 
     const std::string label = cs.name + " (" + std::to_string(cs.count) + ", " +
                               std::string(planner::to_string(cs.planner.type)) + ")";
     cairo_move_to(cr, lx + 2.6 * text, ly + 0.9 * text);
-    cairo_show_text(cr, label.c_str());
+    canvas.show_text(label);
     ly += row;
   }
   ly += 0.5 * row;
@@ -365,7 +387,7 @@ RgbaImage draw_paths_plot(const WorldSpec& spec, const PathRecorder& paths, int 
     draw(lx, ly);
     cairo_set_source_rgb(cr, 0.12, 0.12, 0.12);
     cairo_move_to(cr, lx + 2.6 * text, ly + 0.9 * text);
-    cairo_show_text(cr, label);
+    canvas.show_text(label);
     ly += row;
   };
   mark_row("start / goal", [&](double x, double y) {

@@ -5,7 +5,6 @@
 #include <map>
 #include <set>
 
-#include "cmasim/render/bitmap_font.hpp"
 #include "cmasim/render/chart.hpp"
 #include "cmasim/render/png_io.hpp"
 #include "records.hpp"
@@ -18,8 +17,7 @@ constexpr int kPanelW = 420, kPanelH = 300;
 constexpr Rgba kBox{70, 110, 190, 255};
 constexpr Rgba kFill{205, 218, 242, 255};
 constexpr Rgba kMedian{200, 40, 40, 255};
-constexpr Rgba kWhite{255, 255, 255, 255};
-constexpr Rgba kInk{30, 30, 30, 255};
+constexpr double kText = 12.0, kTitle = 14.0;  // font sizes [px]
 
 double value_of(const Json& r, const std::string& m) {
   if (r["status"] != "ok") return NAN;
@@ -59,20 +57,8 @@ double quantile(const std::vector<double>& v, double q) {
   return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
 }
 
-void fill(render::RgbaImage& img, int x0, int y0, int x1, int y1, const Rgba& c) {
-  for (int y = std::max(0, y0); y <= std::min(img.height - 1, y1); ++y)
-    for (int x = std::max(0, x0); x <= std::min(img.width - 1, x1); ++x)
-      std::copy(c.begin(), c.end(), img.at(x, y));
-}
-
-std::string fit(std::string s, int width_px) {
-  const int max_chars = std::max(1, width_px / render::kGlyphAdvance);
-  if (static_cast<int>(s.size()) > max_chars) s = s.substr(0, std::max(1, max_chars - 1)) + "~";
-  return s;
-}
-
 // One panel: the metric's distribution for each value of one dimension.
-void panel(render::RgbaImage& img, const render::PixelBox& box, const std::string& metric,
+void panel(render::Canvas& canvas, const render::PixelBox& box, const std::string& metric,
            const std::string& dim, const std::vector<std::string>& categories,
            const std::vector<std::vector<double>>& data) {
   double lo = INFINITY, hi = -INFINITY;
@@ -87,27 +73,15 @@ void panel(render::RgbaImage& img, const render::PixelBox& box, const std::strin
   render::ChartSpec s;
   s.title = metric;
   s.x_label = dim;
-  s.y_label = metric;
   s.x_lo = 0.5;
   s.x_hi = static_cast<double>(categories.size()) + 0.5;
   s.y_lo = lo;
   s.y_hi = hi;
-  s.integer_x = true;
-  s.title_scale = 1;
-  render::Chart chart(img, box, s);
+  s.x_categories = categories;
+  s.text_px = kText;
+  s.title_px = kTitle;
+  render::Chart chart(canvas, box, s);
   const render::PixelBox& pb = chart.plot_box();
-  // The chart's numeric x tick labels give way to the category names.
-  const render::ChartMargins m = render::chart_margins(s);
-  const int th = render::kGlyphHeight * s.text_scale;
-  const int tl = m.bottom - 2 * th - 18;
-  const int y1 = pb.y + pb.height - 1;
-  fill(img, box.x, y1 + tl + 2, box.x + box.width - 1, y1 + tl + 5 + th, kWhite);
-  const int slot = static_cast<int>(chart.pixels_per_x());
-  for (std::size_t i = 0; i < categories.size(); ++i) {
-    const std::string label = fit(categories[i], slot - 2);
-    const int x = static_cast<int>(chart.to_px({static_cast<double>(i + 1), lo}).x());
-    render::draw_text(img, x - render::text_width(label, 1) / 2, y1 + tl + 4, label, kInk, 1);
-  }
   for (std::size_t i = 0; i < data.size(); ++i) {
     std::vector<double> v = data[i];
     if (v.empty()) continue;
@@ -121,7 +95,7 @@ void panel(render::RgbaImage& img, const render::PixelBox& box, const std::strin
     }
     const double x = static_cast<double>(i + 1), w = 0.3;
     chart.polygon({{x - w, q1}, {x + w, q1}, {x + w, q3}, {x - w, q3}}, kFill);
-    render::LineStyle line{kBox, 1};
+    render::LineStyle line{kBox, 1.2};
     chart.polyline({{x - w, q1}, {x + w, q1}, {x + w, q3}, {x - w, q3}}, line, true);
     chart.polyline({{x, q3}, {x, whi}}, line);
     chart.polyline({{x, q1}, {x, wlo}}, line);
@@ -130,14 +104,13 @@ void panel(render::RgbaImage& img, const render::PixelBox& box, const std::strin
     chart.polyline({{x - w, med}, {x + w, med}}, render::LineStyle{kMedian, 2});
     render::LineStyle dot{kBox, 1};
     dot.marker = render::Marker::Circle;
-    dot.marker_radius_px = 2;
+    dot.marker_radius_px = 2.5;
     for (double o : v)
       if (o < wlo || o > whi) chart.marker({x, o}, dot);
   }
   if (empty) {
-    const std::string note = "no finished run has this figure";
-    render::draw_text(img, pb.x + (pb.width - render::text_width(note, 1)) / 2,
-                      pb.y + pb.height / 2, note, kInk, 1);
+    canvas.text(pb.x + 0.5 * pb.width, pb.y + 0.5 * pb.height, "no finished run has this figure",
+                {kText, render::kInk, false, render::HAlign::Center, render::VAlign::Middle});
   }
   chart.frame();
 }
@@ -175,9 +148,7 @@ void write_box_plots(const std::string& path, const TableInfo& info,
     dims.push_back(all);
   }
   const int cols = static_cast<int>(dims.size()), rows = static_cast<int>(info.metrics.size());
-  render::RgbaImage img;
-  img.resize(cols * kPanelW, std::max(1, rows) * kPanelH);
-  std::fill(img.rgba.begin(), img.rgba.end(), 255);
+  render::Canvas canvas(cols * kPanelW, std::max(1, rows) * kPanelH);
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
       const Dim& d = dims[c];
@@ -186,11 +157,11 @@ void write_box_plots(const std::string& path, const TableInfo& info,
         const double v = value_of(records[i], info.metrics[r]);
         if (std::isfinite(v)) data[d.of_record[i]].push_back(v);
       }
-      panel(img, {c * kPanelW, r * kPanelH, kPanelW, kPanelH}, info.metrics[r], d.name,
+      panel(canvas, {c * kPanelW, r * kPanelH, kPanelW, kPanelH}, info.metrics[r], d.name,
             d.categories, data);
     }
   }
-  render::write_png(path, img, 6);
+  render::write_png(path, canvas.image(), 6);
 }
 
 }  // namespace cmasim::sweep

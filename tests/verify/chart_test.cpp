@@ -1,22 +1,16 @@
-// The renderer's 2D chart (render/chart.hpp) that verify.png, example.png and figure4.png use:
-// ticks, the data-to-pixel mapping, clipping, dashes, legends and the font's new glyphs.
+// The renderer's 2D chart (render/chart.hpp, drawn with Cairo) that flight.png, verify.png,
+// example.png, figure4.png and sweep.png use: ticks, the data-to-pixel mapping, clipping, lines
+// along their projection, dashes, markers, legends, and the canvas's text.
 #include "cmasim/render/chart.hpp"
 
 #include <gtest/gtest.h>
 
-#include "cmasim/render/bitmap_font.hpp"
+#include <cmath>
 
 namespace cmasim::render {
 namespace {
 
 constexpr Rgba kRed{255, 0, 0, 255}, kBlue{0, 0, 255, 255};
-
-RgbaImage white(int w, int h) {
-  RgbaImage img;
-  img.resize(w, h);
-  std::fill(img.rgba.begin(), img.rgba.end(), std::uint8_t{255});
-  return img;
-}
 
 bool is(const RgbaImage& img, int x, int y, const Rgba& c) {
   const std::uint8_t* p = img.at(x, y);
@@ -30,6 +24,35 @@ int count(const RgbaImage& img, const Rgba& c) {
   return n;
 }
 
+// Any trace of red (pure or blended over white, grey or blue): red well above green.
+bool reddish(const RgbaImage& img, int x, int y) {
+  const std::uint8_t* p = img.at(x, y);
+  return p[0] > p[1] + 40;
+}
+// Text and frame ink (dark grey), or anti-aliased edges of it.
+bool dark(const RgbaImage& img, int x, int y) {
+  const std::uint8_t* p = img.at(x, y);
+  return p[0] < 140 && p[1] < 140 && p[2] < 140;
+}
+int count_dark(const RgbaImage& img, int x0, int y0, int x1, int y1) {  // [x0, x1) x [y0, y1)
+  int n = 0;
+  for (int y = std::max(0, y0); y < std::min(img.height, y1); ++y)
+    for (int x = std::max(0, x0); x < std::min(img.width, x1); ++x) n += dark(img, x, y);
+  return n;
+}
+bool white_px(const RgbaImage& img, int x, int y) {
+  return is(img, x, y, kWhite);
+}
+
+// Distance from the point to the segment a..b.
+double distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                           const Eigen::Vector2d& b) {
+  const Eigen::Vector2d d = b - a;
+  const double t = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+  return (p - (a + t * d)).norm();
+}
+
+// The interior: strictly inside the 1 px frame.
 bool inside(const PixelBox& b, int x, int y) {
   return x > b.x && y > b.y && x < b.x + b.width - 1 && y < b.y + b.height - 1;
 }
@@ -65,39 +88,50 @@ TEST(ChartTicks, StepsAreOneTwoOrFiveTimesAPowerOfTen) {
 }
 
 TEST(Chart, MapsTheDataRangeOntoTheFrame) {
-  RgbaImage img = white(320, 200);
+  Canvas cv(320, 200);
   const ChartSpec s = spec_0_10_by_0_5();
-  const Chart c(img, {0, 0, 320, 200}, s);
+  const Chart c(cv, {0, 0, 320, 200}, s);
+  const RgbaImage img = cv.image();
   const PixelBox b = c.plot_box();
   const ChartMargins m = chart_margins(s);
   EXPECT_EQ(b.x, m.left);
   EXPECT_EQ(b.y, m.top);
   EXPECT_NEAR(b.width, 320 - m.left - m.right, 1);
   EXPECT_NEAR(b.height, 200 - m.top - m.bottom, 1);
-  // Corners of the data range are the frame's corner pixels; y grows upwards.
-  EXPECT_DOUBLE_EQ(c.to_px({0, 0}).x(), b.x);
-  EXPECT_DOUBLE_EQ(c.to_px({0, 0}).y(), b.y + b.height - 1);
-  EXPECT_NEAR(c.to_px({10, 5}).x(), b.x + b.width - 1, 0.5);
-  EXPECT_NEAR(c.to_px({10, 5}).y(), b.y, 0.5);
-  // The frame is unbroken ink; the tick labels "0" sit below the origin and left of it.
+  // Corners of the data range are the centres of the frame's corner pixels; y grows upwards.
+  EXPECT_DOUBLE_EQ(c.to_px({0, 0}).x(), b.x + 0.5);
+  EXPECT_DOUBLE_EQ(c.to_px({0, 0}).y(), b.y + b.height - 0.5);
+  EXPECT_NEAR(c.to_px({10, 5}).x(), b.x + b.width - 0.5, 0.5);
+  EXPECT_NEAR(c.to_px({10, 5}).y(), b.y + 0.5, 0.5);
+  // The frame is an unbroken 1 px line of ink on whole pixels (crisp, not smeared).
   for (int x = b.x; x < b.x + b.width; ++x) {
     EXPECT_TRUE(is(img, x, b.y, s.ink)) << x;
     EXPECT_TRUE(is(img, x, b.y + b.height - 1, s.ink)) << x;
+    EXPECT_FALSE(is(img, x, b.y - 1, s.ink)) << x;
   }
-  int below = 0, left = 0;
-  for (int y = b.y + b.height + 4; y < b.y + b.height + 20; ++y)
-    for (int x = b.x - 4; x <= b.x + 4; ++x) below += is(img, x, y, s.ink);
-  for (int y = b.y + b.height - 6; y < b.y + b.height + 4; ++y)
-    for (int x = 0; x < b.x - 4; ++x) left += is(img, x, y, s.ink);
-  EXPECT_GT(below, 5);
-  EXPECT_GT(left, 5);
+  for (int y = b.y; y < b.y + b.height; ++y) EXPECT_TRUE(is(img, b.x, y, s.ink)) << y;
+  // Tick labels: "0" below the origin and left of it, "10" below the right end, "5" left of
+  // the top; nothing between the x labels' rows where no tick is.
+  const int below = b.y + b.height + 2, label_h = 16;
+  EXPECT_GT(count_dark(img, b.x - 5, below, b.x + 6, below + label_h), 8);
+  EXPECT_GT(count_dark(img, b.x + b.width - 9, below, b.x + b.width + 8, below + label_h), 12);
+  EXPECT_GT(count_dark(img, 0, b.y + b.height - 8, b.x - 2, b.y + b.height + 8), 8);
+  EXPECT_GT(count_dark(img, 0, b.y - 7, b.x - 2, b.y + 8), 8);
+  const double x1 = c.to_px({1, 0}).x();  // halfway between the ticks at 0 and 2
+  EXPECT_EQ(count_dark(img, static_cast<int>(x1) - 2, below + 4, static_cast<int>(x1) + 3,
+                       below + label_h),
+            0);
+  // The axis labels: "x [cm]" centred under the plot, "y [cm]" above the y axis.
+  EXPECT_GT(count_dark(img, b.x + b.width / 2 - 15, below + label_h, b.x + b.width / 2 + 15, 200),
+            20);
+  EXPECT_GT(count_dark(img, 0, 0, b.x + 40, b.y - 2), 20);
 }
 
 TEST(Chart, EqualAspectUsesOneScaleForBothAxes) {
-  RgbaImage img = white(600, 600);
+  Canvas cv(600, 600);
   ChartSpec s = spec_0_10_by_0_5();
   s.equal_aspect = true;
-  const Chart c(img, {0, 0, 600, 600}, s);
+  const Chart c(cv, {0, 0, 600, 600}, s);
   EXPECT_DOUBLE_EQ(c.pixels_per_x(), c.pixels_per_y());
   // 10 x 5 units: the frame is twice as wide as high (the width limits the scale).
   EXPECT_NEAR((c.plot_box().width - 1) / 10.0, (c.plot_box().height - 1) / 5.0, 0.11);
@@ -105,98 +139,251 @@ TEST(Chart, EqualAspectUsesOneScaleForBothAxes) {
 }
 
 TEST(Chart, LinesAndPolygonsStayInsideTheFrame) {
-  RgbaImage img = white(320, 200);
-  Chart c(img, {0, 0, 320, 200}, spec_0_10_by_0_5());
+  Canvas cv(320, 200);
+  Chart c(cv, {0, 0, 320, 200}, spec_0_10_by_0_5());
   const PixelBox b = c.plot_box();
   c.polyline({{-5, 2.5}, {15, 2.5}, {5, 20}}, {kRed, 3});  // runs far outside on every side
   c.polygon({{-100, -100}, {100, -100}, {100, 100}, {-100, 100}}, kBlue);
   c.polyline({{-5, 1.0}, {15, 1.0}}, {kRed, 3});
-  int red_outside = 0, blue_outside = 0, blue_inside = 0, interior = 0;
+  const RgbaImage img = cv.image();
+  const double line_y = c.to_px({0, 1.0}).y();
+  int red_outside = 0, blue_outside = 0, interior = 0, blue_inside = 0, off_line = 0;
   for (int y = 0; y < img.height; ++y) {
     for (int x = 0; x < img.width; ++x) {
       const bool in = inside(b, x, y);
       interior += in;
-      red_outside += !in && is(img, x, y, kRed);
-      blue_outside += !in && is(img, x, y, kBlue);
+      red_outside += !in && reddish(img, x, y);
+      blue_outside += !in && img.at(x, y)[2] > img.at(x, y)[0] + 40;
       blue_inside += in && is(img, x, y, kBlue);
+      // Red only where the 3 px line at y = 1 covers part of the pixel (|dy| < 1.5 + 0.5).
+      off_line += in && reddish(img, x, y) && std::abs(y + 0.5 - line_y) >= 2.0;
     }
   }
   EXPECT_EQ(red_outside, 0);
   EXPECT_EQ(blue_outside, 0);
-  // The polygon covers the whole interior except the 3-pixel line drawn over it (y = 1).
-  const int line_pixels = count(img, kRed);
-  EXPECT_EQ(blue_inside + line_pixels, interior);
-  EXPECT_EQ(line_pixels, 3 * (b.width - 2));
+  EXPECT_EQ(off_line, 0);
+  // Every column of the interior has the line's full colour in at least 2 rows (3 px wide) and
+  // the polygon's elsewhere: the polygon covers the interior, the rows off the line exactly.
+  for (int x = b.x + 1; x < b.x + b.width - 1; ++x) {
+    int red = 0;
+    for (int y = b.y + 1; y < b.y + b.height - 1; ++y) red += is(img, x, y, kRed);
+    EXPECT_GE(red, 2) << x;
+    EXPECT_LE(red, 3) << x;
+  }
+  EXPECT_GE(blue_inside, interior - 5 * (b.width - 2));
 }
 
-TEST(Chart, DashesContinueAcrossShortSegments) {
-  RgbaImage img = white(400, 120);
-  ChartSpec s = spec_0_10_by_0_5();
-  Chart c(img, {0, 0, 400, 120}, s);
+TEST(Chart, APolylinesPixelsLieAlongItsProjection) {
+  Canvas cv(400, 300);
+  Chart c(cv, {0, 0, 400, 300}, spec_0_10_by_0_5());
+  const std::vector<Eigen::Vector2d> pts = {{1, 1}, {4, 4}, {9, 0.5}};
+  c.polyline(pts, {kRed, 2});
+  const RgbaImage img = cv.image();
+  const Eigen::Vector2d a = c.to_px(pts[0]), m = c.to_px(pts[1]), e = c.to_px(pts[2]);
+  int red = 0, strays = 0;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      if (!reddish(img, x, y)) continue;
+      ++red;
+      const Eigen::Vector2d p(x + 0.5, y + 0.5);
+      // Half the width, plus half a pixel diagonal for partly covered pixels.
+      strays += std::min(distance_to_segment(p, a, m), distance_to_segment(p, m, e)) > 1.0 + 0.75;
+    }
+  }
+  EXPECT_EQ(strays, 0);
+  // And the line is there all along: the pixel under every point of it is red.
+  for (double t = 0.0; t <= 1.0; t += 0.01) {
+    for (const auto& [p, q] : {std::pair{a, m}, std::pair{m, e}}) {
+      const Eigen::Vector2d s = p + t * (q - p);
+      EXPECT_TRUE(reddish(img, static_cast<int>(s.x()), static_cast<int>(s.y()))) << s.transpose();
+    }
+  }
+  EXPECT_GT(red, 2 * static_cast<int>((m - a).norm() + (e - m).norm()) * 9 / 10);
+}
+
+TEST(Chart, NonFiniteAndFarPointsBreakOrClipTheLine) {
+  Canvas cv(400, 200);
+  Chart c(cv, {0, 0, 400, 200}, spec_0_10_by_0_5());
+  // A gap at the NaN; a segment to 1e15 (far beyond Cairo's fixed-point range) keeps its
+  // visible part.
+  c.polyline({{1, 1.5}, {3, 1.5}, {NAN, 1.5}, {6, 1.5}, {8, 1.5}}, {kRed, 2});
+  c.polyline({{1, 4}, {1e15, 4}}, {kBlue, 2});
+  const RgbaImage img = cv.image();
+  const auto at = [&](double x, double y) {
+    const Eigen::Vector2d p = c.to_px({x, y});
+    return img.at(static_cast<int>(p.x()), static_cast<int>(p.y()));
+  };
+  EXPECT_GT(at(2, 1.5)[0], at(2, 1.5)[1] + 100);
+  EXPECT_GT(at(7, 1.5)[0], at(7, 1.5)[1] + 100);
+  EXPECT_EQ(at(4.5, 1.5)[1], 255);  // nothing between 3 and 6
+  for (double x = 1.5; x < 10; x += 0.5) EXPECT_GT(at(x, 4)[2], at(x, 4)[0] + 100) << x;
+}
+
+TEST(Chart, DashesHaveGapsAndContinueAcrossShortSegments) {
+  Canvas cv(400, 120);
+  Chart c(cv, {0, 0, 400, 120}, spec_0_10_by_0_5());
   // 200 segments much shorter than a dash: the dash phase must carry over from one to the next.
   std::vector<Eigen::Vector2d> pts;
   for (int i = 0; i <= 200; ++i) pts.emplace_back(0.05 * i, 2.5);
-  c.polyline(pts, {kRed, 1, 8.0});
+  c.polyline(pts, {kRed, 2, 8.0});
+  const RgbaImage img = cv.image();
+  // A 2 px line covers the row it is centred in completely.
   const int row = static_cast<int>(std::floor(c.to_px({0, 2.5}).y()));
-  std::vector<int> runs;  // lengths of the drawn runs along the row
-  int on = 0, total = 0;
-  for (int x = 0; x < img.width; ++x) {
-    if (is(img, x, row, kRed)) {
+  std::vector<int> runs, gaps;  // lengths of the drawn (full red) runs and the white gaps
+  int on = 0, off = 0, total = 0;
+  const PixelBox b = c.plot_box();
+  for (int x = b.x + 1; x < b.x + b.width - 1; ++x) {
+    const bool red = img.at(x, row)[0] > 200 && img.at(x, row)[1] < 128;
+    const bool gap = !reddish(img, x, row);  // white, or a grid line crossing
+    total += red;
+    if (red) {
       ++on;
-      ++total;
     } else if (on > 0) {
       runs.push_back(on);
       on = 0;
     }
+    if (gap) {
+      ++off;
+    } else if (off > 0) {
+      gaps.push_back(off);
+      off = 0;
+    }
   }
-  if (on > 0) runs.push_back(on);
-  const double span_px = c.plot_box().width - 2;
+  const double span_px = b.width - 2;
   ASSERT_GE(runs.size(), 5u);
-  // A dash of 8 px covers the pixels from its start to its end, inclusive: 9 of every 16.
-  for (std::size_t i = 1; i + 1 < runs.size(); ++i) EXPECT_NEAR(runs[i], 9, 1) << i;
-  EXPECT_NEAR(total, 9.0 / 16.0 * span_px, 0.03 * span_px);
+  ASSERT_GE(gaps.size(), 5u);
+  // 8 px dashes and 8 px gaps; an edge pixel shared with a gap is a blend (a dash in neither
+  // count, in the gap's when it is faint).
+  for (std::size_t i = 1; i + 1 < runs.size(); ++i) EXPECT_NEAR(runs[i], 8, 1) << i;
+  for (std::size_t i = 1; i + 1 < gaps.size(); ++i) EXPECT_NEAR(gaps[i], 8, 1) << i;
+  EXPECT_NEAR(total, 0.5 * span_px, 0.08 * span_px);
 }
 
 TEST(Chart, MarkersOutsideThePlotAreSkipped) {
-  RgbaImage img = white(320, 200);
-  Chart c(img, {0, 0, 320, 200}, spec_0_10_by_0_5());
+  Canvas cv(320, 200);
+  Chart c(cv, {0, 0, 320, 200}, spec_0_10_by_0_5());
   c.marker({20, 2}, {kRed, 0, 0.0, Marker::Disc, 4});
-  EXPECT_EQ(count(img, kRed), 0);
-  c.marker({5, 2.5}, {kRed, 0, 0.0, Marker::Square, 2});  // a 5 x 5 square
+  int red = 0;
+  RgbaImage img = cv.image();
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) red += reddish(img, x, y);
+  EXPECT_EQ(red, 0);
+  // A square of radius 2 centred on a pixel centre: exactly 5 x 5 whole pixels, no blends.
+  const PixelBox b = c.plot_box();
+  const Eigen::Vector2d p(40.0 / c.pixels_per_x(), 30.0 / c.pixels_per_y());
+  const Eigen::Vector2d px = c.to_px(p);
+  EXPECT_DOUBLE_EQ(px.x(), b.x + 40.5);
+  c.marker(p, {kRed, 0, 0.0, Marker::Square, 2});
+  img = cv.image();
+  red = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) red += reddish(img, x, y);
   EXPECT_EQ(count(img, kRed), 25);
-  const Eigen::Vector2d p = c.to_px({5, 2.5});
-  EXPECT_TRUE(is(img, static_cast<int>(p.x()), static_cast<int>(p.y()), kRed));
+  EXPECT_EQ(red, 25);
+  EXPECT_TRUE(is(img, b.x + 40, static_cast<int>(px.y()), kRed));
+  EXPECT_TRUE(is(img, b.x + 38, static_cast<int>(px.y()) - 2, kRed));
+  EXPECT_FALSE(is(img, b.x + 37, static_cast<int>(px.y()), kRed));
 }
 
-TEST(Legend, RowsHaveTheSampleAndTheText) {
-  const std::vector<LegendEntry> e = {{"a", {kRed, 2}}, {"bbb", {kBlue, 2, 0.0, Marker::Disc}}};
-  const PixelBox size = legend_size(e, 1);
-  EXPECT_EQ(size.width, 4 + 22 + 6 + text_width("bbb", 1) + 6);
-  EXPECT_EQ(size.height, 4 + 2 * 12 + 2);
-  RgbaImage img = white(100, 60);
-  draw_legend(img, 10, 10, e, 1);
-  EXPECT_TRUE(is(img, 10 + 6, 10 + 4 + 5, kRed));         // row 0 sample, left end
-  EXPECT_TRUE(is(img, 10 + 15, 10 + 4 + 12 + 5, kBlue));  // row 1 sample (marker centre)
+TEST(Chart, CategoryAxisNamesItsTicksAndShortensLongNames) {
+  Canvas cv(300, 200);
+  ChartSpec s = spec_0_10_by_0_5();
+  s.x_lo = 0.5;
+  s.x_hi = 3.5;
+  s.x_categories = {"cma", "a very long category name indeed", "x"};
+  const Chart c(cv, {0, 0, 300, 200}, s);
+  const RgbaImage img = cv.image();
+  const PixelBox b = c.plot_box();
+  const int below = b.y + b.height + 2;
+  const double slot = c.pixels_per_x();
+  for (int k = 1; k <= 3; ++k) {
+    const int x = static_cast<int>(c.to_px({static_cast<double>(k), 0}).x());
+    EXPECT_GT(count_dark(img, x - 6, below, x + 7, below + 16), 6) << k;
+  }
+  // The long name stays inside its own slot: nothing dark in the gaps between the slots'
+  // label rows beyond half a slot from each tick.
+  const int x2 = static_cast<int>(c.to_px({2, 0}).x());
+  EXPECT_EQ(count_dark(img, x2 - static_cast<int>(slot / 2), below,
+                       x2 - static_cast<int>(slot / 2) + 2, below + 14),
+            0);
+  EXPECT_EQ(count_dark(img, x2 + static_cast<int>(slot / 2) - 1, below,
+                       x2 + static_cast<int>(slot / 2) + 1, below + 14),
+            0);
+  const std::string fitted = fit_text(s.x_categories[1], slot - 0.4 * s.text_px, s.text_px);
+  EXPECT_LT(fitted.size(), s.x_categories[1].size());
+  EXPECT_EQ(fitted.substr(fitted.size() - 3), "\u2026");
 }
 
-TEST(BitmapFont, DrawsPrintableAsciiAndKeepsTheOldGlyphs) {
-  RgbaImage img = white(40, 10);
-  draw_text(img, 0, 0, "A1x", kRed, 1);
-  // 'A' row 0 is 0x0E (columns 1..3), row 4 is 0x1F (all five).
-  EXPECT_FALSE(is(img, 0, 0, kRed));
-  for (int col = 1; col <= 3; ++col) EXPECT_TRUE(is(img, col, 0, kRed));
-  for (int col = 0; col < 5; ++col) EXPECT_TRUE(is(img, col, 4, kRed));
-  // '1' (0x04, 0x0C, 0x04, ..., 0x0E) at x = 6: column 2 set in every row.
-  for (int row = 0; row < 7; ++row) EXPECT_TRUE(is(img, 6 + 2, row, kRed)) << row;
-  // 'x' (0, 0, 0x11, ...) at x = 12: nothing in rows 0-1, both outer columns in row 2.
-  EXPECT_FALSE(is(img, 12, 1, kRed));
-  EXPECT_TRUE(is(img, 12, 2, kRed));
-  EXPECT_TRUE(is(img, 16, 2, kRed));
-  // A character outside ' '..'~' draws as a box (0x1F top row).
-  RgbaImage box = white(6, 8);
-  draw_text(box, 0, 0, "\x01", kRed, 1);
-  for (int col = 0; col < 5; ++col) EXPECT_TRUE(is(box, col, 0, kRed));
-  EXPECT_FALSE(is(box, 2, 3, kRed));
+TEST(Legend, RowsHaveTheSampleAndTheTextInsideTheBox) {
+  const std::vector<LegendEntry> e = {{"a", {kRed, 2}},
+                                      {"bbbbbbbb", {kBlue, 2, 0.0, Marker::Disc}, "12.50 cm"}};
+  const PixelBox size = legend_size(e, 12.0);
+  const PixelBox wider = legend_size({{"a", {kRed, 2}}, {"bbbbbbbbbbbbbbbb", {kBlue, 2}}}, 12.0);
+  EXPECT_GT(wider.width, size.width - text_width("12.50 cm", 12.0) + 20);
+  EXPECT_GT(legend_size(e, 24.0).height, 1.8 * size.height);  // scales with the text
+  Canvas cv(300, 100);
+  draw_legend(cv, 10, 10, e, 12.0);
+  const RgbaImage img = cv.image();
+  // Nothing outside the box; its border is grey all round.
+  int outside = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const bool in = x >= 10 && y >= 10 && x < 10 + size.width && y < 10 + size.height;
+      outside += !in && !white_px(img, x, y);
+    }
+  EXPECT_EQ(outside, 0);
+  for (int x = 10; x < 10 + size.width; ++x) {
+    EXPECT_TRUE(is(img, x, 10, {150, 150, 150, 255})) << x;
+    EXPECT_TRUE(is(img, x, 10 + size.height - 1, {150, 150, 150, 255})) << x;
+  }
+  // Row 0's sample is red at the left, row 1's marker blue in the sample's middle.
+  const int row0 = 10 + size.height / 4, row1 = 10 + 3 * size.height / 4;
+  EXPECT_TRUE(reddish(img, 10 + 9, row0));
+  const std::uint8_t* m = img.at(10 + 6 + 13, row1);
+  EXPECT_GT(m[2], m[0] + 100);
+  // Each row's text is drawn right of its sample; the value column ends at the right edge.
+  const int text_x = 10 + 6 + 27 + 6;
+  EXPECT_GT(count_dark(img, text_x, 11, text_x + 10, 10 + size.height / 2), 5);
+  EXPECT_GT(count_dark(img, text_x, 10 + size.height / 2, text_x + 60, 10 + size.height - 1), 30);
+  const int right = 10 + size.width - 1;
+  EXPECT_GT(count_dark(img, right - 12, 10 + size.height / 2, right - 2, 10 + size.height - 1), 5);
+  EXPECT_EQ(count_dark(img, right - 5, 11, right - 1, 10 + size.height / 2), 0);  // row 0 has none
+}
+
+TEST(CanvasText, IsAlignedAsAskedAndMeasuredAsDrawn) {
+  Canvas cv(300, 60);
+  const TextStyle centred{20.0, kInk, false, HAlign::Center, VAlign::Middle};
+  cv.text(150, 30, "0123456789", centred);
+  const RgbaImage img = cv.image();
+  int x_lo = 1000, x_hi = -1, y_lo = 1000, y_hi = -1;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x)
+      if (dark(img, x, y)) {
+        x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x);
+        y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
+      }
+  const double w = text_width("0123456789", 20.0);
+  // DejaVu Sans digits: 0.636 em each, advances rounded to whole pixels (hinted metrics).
+  EXPECT_NEAR(w, 10 * 0.636 * 20.0, 5.0);
+  EXPECT_NEAR(x_hi + 1 - x_lo, w, 4.0);    // less the side bearings
+  EXPECT_NEAR(0.5 * (x_lo + x_hi + 1), 150.0, 1.5);
+  EXPECT_NEAR(0.5 * (y_lo + y_hi + 1), 30.0, 1.5);  // digits centred on y
+  EXPECT_NEAR(y_hi + 1 - y_lo, 0.729 * 20.0, 2.0);  // their height: DejaVu's cap height
+  EXPECT_GT(line_height(20.0), 20.0);
+  EXPECT_LT(line_height(20.0), 25.0);
+}
+
+TEST(CanvasText, InvalidUtf8IsShownAndDrawingGoesOn) {
+  Canvas cv(100, 40);
+  cv.text(5, 5, "a\xff\xc0z", {14.0});  // Cairo would stop drawing for good on these bytes
+  cv.fill_rect(60, 10, 10, 10, kRed);
+  const RgbaImage img = cv.image();
+  EXPECT_TRUE(is(img, 65, 15, kRed));
+  EXPECT_GT(count_dark(img, 0, 0, 55, 40), 20);
+  EXPECT_NEAR(text_width("a\xff\xc0z", 14.0), text_width("a\uFFFD\uFFFDz", 14.0), 1e-9);
+  EXPECT_EQ(fit_text("short", 100.0, 12.0), "short");
+  EXPECT_LE(text_width(fit_text("a rather long label", 40.0, 12.0), 12.0), 40.0);
+  EXPECT_EQ(fit_text("abc", 0.5, 12.0), "");
 }
 
 }  // namespace
