@@ -273,11 +273,22 @@ ChartMargins chart_margins(const ChartSpec& spec) {
 }
 
 namespace {
+constexpr double kSample = 2.2, kGap = 0.5, kRowSpacing = 1.2;  // in em
+
+// One legend entry from x: the line sample with its marker, then the text, centred on y.
+void draw_entry(Canvas& canvas, double x, double y, const LegendEntry& e, double t,
+                const Rgba& ink) {
+  CairoCanvas& cc = canvas.cairo();
+  draw_polyline(cc, {{x, y}, {x + kSample * t, y}}, false, e.style, {-kFar, -kFar, kFar, kFar});
+  draw_marker(cc, {x + 0.5 * kSample * t, y}, e.style);
+  canvas.text(x + (kSample + kGap) * t, y, e.text, {t, ink, false, HAlign::Left, VAlign::Middle});
+}
+
 struct LegendLayout {
   double pad, row, sample, gap, text_w, value_w, width, height;
 };
 LegendLayout legend_layout(const std::vector<LegendEntry>& entries, double t) {
-  LegendLayout l{0.5 * t, 1.45 * t, 2.2 * t, 0.5 * t, 0.0, 0.0, 0.0, 0.0};
+  LegendLayout l{0.5 * t, 1.45 * t, kSample * t, kGap * t, 0.0, 0.0, 0.0, 0.0};
   for (const LegendEntry& e : entries) {
     l.text_w = std::max(l.text_w, text_width(e.text, t));
     if (!e.value.empty()) l.value_w = std::max(l.value_w, text_width(e.value, t));
@@ -306,20 +317,31 @@ void draw_legend(Canvas& canvas, int x, int y, const std::vector<LegendEntry>& e
   cc.color({150, 150, 150, 255});
   cairo_set_line_width(cr, 1.0);
   cairo_stroke(cr);
-  const Clip all{-kFar, -kFar, kFar, kFar};
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const LegendEntry& e = entries[i];
     const double mid = y + 0.2 * t + (static_cast<double>(i) + 0.5) * l.row;
-    const double x0 = x + l.pad;
-    draw_polyline(cc, {{x0, mid}, {x0 + l.sample, mid}}, false, e.style, all);
-    draw_marker(cc, {x0 + 0.5 * l.sample, mid}, e.style);
-    const TextStyle text{t, ink, false, HAlign::Left, VAlign::Middle};
-    canvas.text(x0 + l.sample + l.gap, mid, e.text, text);
+    draw_entry(canvas, x + l.pad, mid, e, t, ink);
     if (!e.value.empty()) {
-      TextStyle right = text;
-      right.h = HAlign::Right;
-      canvas.text(x + l.width - l.pad, mid, e.value, right);
+      canvas.text(x + l.width - l.pad, mid, e.value,
+                  {t, ink, false, HAlign::Right, VAlign::Middle});
     }
+  }
+}
+
+double legend_row_width(const std::vector<LegendEntry>& entries, double text_px) {
+  const double t = font_size(text_px);
+  double w = 0.0;
+  for (const LegendEntry& e : entries)
+    w += (w > 0.0 ? kRowSpacing * t : 0.0) + kSample * t + kGap * t + text_width(e.text, t);
+  return w;
+}
+
+void draw_legend_row(Canvas& canvas, double x, double y, const std::vector<LegendEntry>& entries,
+                     double text_px, const Rgba& ink) {
+  const double t = font_size(text_px);
+  for (const LegendEntry& e : entries) {
+    draw_entry(canvas, x, y, e, t, ink);
+    x += kSample * t + kGap * t + text_width(e.text, t) + kRowSpacing * t;
   }
 }
 

@@ -137,7 +137,13 @@ RgbaImage draw_flight_plot(const WorldSpec& spec, const FlightTrace& trace, int 
         legend.push_back(
             {spec.communities[c].name, {to_color(community_color(static_cast<int>(c))), 2.0 * lw}});
       legend.push_back({"vmax", {grey, lw, dash}});
-      chart.legend(legend, 0.5, 1.0);  // bottom centre: speeds are high but at the ends
+      // In the title's row, right-aligned, when it fits beside the title; else in the chart.
+      const double row = legend_row_width(legend, text);
+      if (row + 0.5 * text <= 0.5 * (width - text_width(cs.title, cs.title_px, true)) - 2 * text)
+        draw_legend_row(canvas, width - 0.5 * text - row, 0.4 * text + 0.6 * cs.title_px, legend,
+                        text);
+      else
+        chart.legend(legend, 0.5, 1.0);  // bottom centre: speeds are high but at the ends
     }
   }
   return canvas.image();

@@ -350,6 +350,29 @@ TEST(Legend, RowsHaveTheSampleAndTheTextInsideTheBox) {
   EXPECT_EQ(count_dark(img, right - 5, 11, right - 1, 10 + size.height / 2), 0);  // row 0 has none
 }
 
+TEST(Legend, ARowDrawsItsEntriesSideBySideWithinItsWidth) {
+  const std::vector<LegendEntry> e = {{"alpha", {kRed, 2}}, {"beta", {kBlue, 2}}};
+  const double w = legend_row_width(e, 12.0);
+  EXPECT_NEAR(w, legend_row_width({e[0]}, 12.0) + 1.2 * 12.0 + legend_row_width({e[1]}, 12.0),
+              1e-9);
+  Canvas cv(300, 40);
+  draw_legend_row(cv, 20, 20, e, 12.0);
+  const RgbaImage img = cv.image();
+  int x_lo = 1000, x_hi = -1, red_hi = -1, blue_lo = 1000;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      if (white_px(img, x, y)) continue;
+      x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x);
+      if (reddish(img, x, y)) red_hi = std::max(red_hi, x);
+      if (img.at(x, y)[2] > img.at(x, y)[0] + 40) blue_lo = std::min(blue_lo, x);
+    }
+  EXPECT_GE(x_lo, 19);
+  EXPECT_LE(x_hi, 20 + w + 1);
+  EXPECT_GT(x_hi, 20 + w - 6);      // the last text ends near the row's end
+  EXPECT_LT(red_hi, blue_lo - 30);  // alpha's sample, its text, then beta's sample
+  EXPECT_GT(count_dark(img, red_hi + 3, 10, blue_lo - 3, 30), 20);
+}
+
 TEST(CanvasText, IsAlignedAsAskedAndMeasuredAsDrawn) {
   Canvas cv(300, 60);
   const TextStyle centred{20.0, kInk, false, HAlign::Center, VAlign::Middle};
@@ -365,7 +388,7 @@ TEST(CanvasText, IsAlignedAsAskedAndMeasuredAsDrawn) {
   const double w = text_width("0123456789", 20.0);
   // DejaVu Sans digits: 0.636 em each, advances rounded to whole pixels (hinted metrics).
   EXPECT_NEAR(w, 10 * 0.636 * 20.0, 5.0);
-  EXPECT_NEAR(x_hi + 1 - x_lo, w, 4.0);    // less the side bearings
+  EXPECT_NEAR(x_hi + 1 - x_lo, w, 4.0);  // less the side bearings
   EXPECT_NEAR(0.5 * (x_lo + x_hi + 1), 150.0, 1.5);
   EXPECT_NEAR(0.5 * (y_lo + y_hi + 1), 30.0, 1.5);  // digits centred on y
   EXPECT_NEAR(y_hi + 1 - y_lo, 0.729 * 20.0, 2.0);  // their height: DejaVu's cap height

@@ -71,6 +71,12 @@ PixelBox legend_size(const std::vector<LegendEntry>& entries, double text_px = 1
 void draw_legend(Canvas& canvas, int x, int y, const std::vector<LegendEntry>& entries,
                  double text_px = 12.0, const Rgba& ink = kInk);
 
+// The entries in one row, without a box (e.g. beside a title): the row's width, and the row
+// drawn from x with its middle at y.
+double legend_row_width(const std::vector<LegendEntry>& entries, double text_px = 12.0);
+void draw_legend_row(Canvas& canvas, double x, double y, const std::vector<LegendEntry>& entries,
+                     double text_px = 12.0, const Rgba& ink = kInk);
+
 class Chart {
  public:
   // Draws the plot's background, grid, ticks, labels, title and frame inside `box`. With
