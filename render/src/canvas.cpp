@@ -56,7 +56,7 @@ std::string fit_text(std::string_view text, double max_width_px, double size_px,
 }
 
 Canvas::Canvas(int width, int height, const Rgba& background) {
-  image_.resize(std::clamp(width, 1, 16384), std::clamp(height, 1, 16384));
+  image_.resize(std::clamp(width, 1, 32767), std::clamp(height, 1, 32767));  // Cairo's limit
   for (std::size_t i = 0; i < image_.rgba.size(); i += 4)
     std::copy(background.begin(), background.end(), image_.rgba.begin() + i);
   cairo_ = std::make_unique<CairoCanvas>(image_);

@@ -43,7 +43,7 @@ class CairoCanvas;  // render/src/cairo_canvas.hpp
 
 class Canvas {
  public:
-  // A width x height image (clamped to 1..16384) filled with `background`.
+  // A width x height image (each clamped to 1..32767, Cairo's limit) filled with `background`.
   Canvas(int width, int height, const Rgba& background = kWhite);
   ~Canvas();
   Canvas(const Canvas&) = delete;
