@@ -14,6 +14,12 @@ Vec3 to_local(const ObstacleState& o, const Vec3& p_W, bool planar) {
   return o.q_WO.conjugate() * d_W;
 }
 
+// A cylinder's radial distance: sqrt, not hypot (IEEE-exact everywhere, while hypot need not be
+// correctly rounded), as in the spec's shape geometry, so every machine plans the same.
+double radial(const Vec3& q_O) {
+  return std::sqrt(q_O.x() * q_O.x() + q_O.y() * q_O.y());
+}
+
 Vec3 closest_local(const ObstacleState& o, const Vec3& q_O, double scale) {
   const Vec3 h = o.half_extents_O * scale;
   switch (o.shape) {
@@ -26,7 +32,7 @@ Vec3 closest_local(const ObstacleState& o, const Vec3& q_O, double scale) {
       return q_O.cwiseMax(-h).cwiseMin(h);
     case ObstacleShape::Cylinder: {
       Vec3 c = q_O;
-      const double rho = std::hypot(q_O.x(), q_O.y());
+      const double rho = radial(q_O);
       if (rho > h.x()) {
         c.x() *= h.x() / rho;
         c.y() *= h.x() / rho;
@@ -67,7 +73,7 @@ double shape_gauge(const ObstacleState& o, const Vec3& p_W, bool planar) {
       return std::max({ratio(std::abs(q_O.x()), h.x()), ratio(std::abs(q_O.y()), h.y()),
                        ratio(std::abs(q_O.z()), h.z())});
     case ObstacleShape::Cylinder:
-      return std::max(ratio(std::hypot(q_O.x(), q_O.y()), h.x()), ratio(std::abs(q_O.z()), h.z()));
+      return std::max(ratio(radial(q_O), h.x()), ratio(std::abs(q_O.z()), h.z()));
   }
   return kInf;
 }
