@@ -6,8 +6,8 @@
 
 namespace cmasim::cli {
 
-// Installs SIGINT/SIGTERM handlers: the first signal sets the returned flag (the command stops
-// cleanly and keeps what it recorded); a second one ends the process at once.
+// Installs SIGINT/SIGTERM/SIGHUP handlers: the first signal sets the returned flag (the command
+// stops cleanly and keeps what it recorded); a second one ends the process at once.
 const std::atomic<bool>& install_stop_handlers();
 
 // True if `dir` holds any of the files an earlier run leaves (then --force is needed).

@@ -1,6 +1,9 @@
 // cmasim: the command-line front end. Subcommands are in cli/*_command.cpp.
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <iostream>
 
+#include "arg_checks.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
@@ -13,11 +16,29 @@ int main(int argc, char** argv) {
   cmasim::cli::register_render_command(app, exit_code);
   cmasim::cli::register_verify_command(app, exit_code);
   cmasim::cli::register_stress_command(app, exit_code);
+  // A misspelt command gets a suggestion, as world keys do.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      const std::string near = cmasim::cli::closest_match(argv[1], names);
+      std::cerr << "cmasim: error: unknown command '" << argv[1] << "'";
+      if (!near.empty()) std::cerr << "; did you mean '" << near << "'?";
+      std::cerr << "\ncommands:";
+      for (const std::string& n : names) std::cerr << ' ' << n;
+      std::cerr << "\n";
+      return cmasim::cli::kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : cmasim::cli::kExitBadInput;
+  } catch (const std::exception& e) {
+    // Last line of defence: every command catches its own errors; never an abort.
+    std::cerr << "cmasim: error: " << e.what() << '\n';
+    return cmasim::cli::kExitFailure;
   }
   return exit_code;
 }

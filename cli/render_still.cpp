@@ -1,7 +1,10 @@
 #include "render_still.hpp"
 
+#include <cmath>
+#include <filesystem>
 #include <iostream>
 
+#include "cmasim/engine/atomic_file.hpp"
 #include "cmasim/engine/simulation.hpp"
 #include "cmasim/render/camera.hpp"
 #include "cmasim/render/frame_recorder.hpp"
@@ -12,7 +15,7 @@
 namespace cmasim::cli {
 
 int render_still(const WorldSpec& spec, double at_s, const std::string& camera, int width,
-                 int height, const std::string& out_png) {
+                 int height, const std::string& out_png, bool force) {
   const auto ref = render::find_camera(spec, camera);
   if (!ref) {
     std::cerr << "cmasim: error: unknown camera '" << camera << "'; valid:";
@@ -20,10 +23,29 @@ int render_still(const WorldSpec& spec, double at_s, const std::string& camera, 
     std::cerr << '\n';
     return kExitBadInput;
   }
+  const std::filesystem::path png(out_png);
+  OutputDir dir;
+  try {
+    dir = OutputDir::open(png.parent_path().empty() ? "." : png.parent_path().string());
+  } catch (const std::exception& e) {
+    std::cerr << "cmasim: error: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+  const std::string name = png.filename().string();
+  if (!is_safe_path_component(name) || name == "." || name == "..") {
+    std::cerr << "cmasim: error: --out must name a file, got '" << out_png << "'\n";
+    return kExitBadInput;
+  }
+  if (dir.exists(name) && !force) {
+    std::cerr << "cmasim: error: '" << out_png << "' already exists; pass --force to replace it\n";
+    return kExitBadInput;
+  }
   try {
     // Step to T. Arriving at the goals does not end a still's run early: the picture is at T.
     Simulation sim(spec);
-    while (sim.state().t < at_s - 0.5 / spec.physics.rate_hz) {
+    // Bounded: at_s <= duration, whose step count the loader caps.
+    const auto last_tick = static_cast<std::int64_t>(std::ceil(at_s * spec.physics.rate_hz)) + 1;
+    while (sim.state().t < at_s - 0.5 / spec.physics.rate_hz && sim.state().tick < last_tick) {
       if (sim.step() == StepStatus::Diverged) {
         std::cerr << "cmasim: error: " << sim.failure() << '\n';
         return kExitFailure;
@@ -36,7 +58,7 @@ int render_still(const WorldSpec& spec, double at_s, const std::string& camera, 
     renderer.render(sim.state(), cam, width, height);
     render::RgbaImage image;
     renderer.read_color(image);
-    render::write_png(out_png, image);
+    render::write_png(dir, name, image.width, image.height, image.rgba.data(), 1);
   } catch (const std::exception& e) {
     std::cerr << "cmasim: error: " << e.what() << '\n';
     return kExitFailure;

@@ -7,8 +7,9 @@
 
 namespace cmasim::cli {
 
-// Returns an exit code (commands.hpp). Prints errors to stderr.
+// Returns an exit code (commands.hpp). Prints errors to stderr. `at_s` must be at most the
+// run's duration (the caller checks). An existing `out_png` is replaced only with `force`.
 int render_still(const WorldSpec& spec, double at_s, const std::string& camera, int width,
-                 int height, const std::string& out_png);
+                 int height, const std::string& out_png, bool force);
 
 }  // namespace cmasim::cli

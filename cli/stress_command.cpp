@@ -9,6 +9,8 @@
 #include <iostream>
 #include <sstream>
 
+#include "arg_checks.hpp"
+#include "cmasim/engine/atomic_file.hpp"
 #include "cmasim/stress/campaign.hpp"
 #include "commands.hpp"
 #include "interrupt.hpp"
@@ -19,7 +21,7 @@ namespace {
 
 struct StressArgs {
   int trials = 200;
-  std::uint64_t seed = 1;
+  std::string seed = "1";
   int jobs = 0;
   std::string out;
   std::string shard = "1/1";
@@ -42,8 +44,10 @@ bool parse_shard(const std::string& s, int& k, int& n) {
 int print_outcome(const stress::Report& r, const std::string& out,
                   const std::vector<std::string>& tolerate) {
   const nlohmann::json j = stress::report_json(r);
-  std::cout << "stress: " << j["trials_run"].get<int>() << " trials, "
-            << j["trials_failed"].get<int>() << " failed";
+  // An interrupted campaign says so first: its counts are of the trials that ran.
+  std::cout << (r.complete ? "stress: " : "stress: INTERRUPTED (incomplete): ")
+            << j["trials_run"].get<int>() << " trials, " << j["trials_failed"].get<int>()
+            << " failed";
   bool failing = false;
   for (const auto& [kind, n] : j["violations"]["trials"].items()) {
     if (n.get<int>() == 0) continue;
@@ -52,7 +56,11 @@ int print_outcome(const stress::Report& r, const std::string& out,
     failing = failing || !tolerated;
   }
   std::cout << "; report in " << out << "/report.md\n";
-  if (!r.complete) return kExitInterrupted;
+  if (!r.complete) {
+    std::cerr << "cmasim: stress interrupted after " << j["trials_run"].get<int>()
+              << " trials; the report is marked incomplete and no verdict is given\n";
+    return kExitInterrupted;
+  }
   return failing ? kExitFailure : kExitOk;
 }
 
@@ -111,7 +119,7 @@ void register_stress_command(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<StressArgs>();
   cmd->add_option("--trials", a->trials, "Trials in the campaign (all shards)")
       ->check(CLI::Range(1, 1000000));
-  cmd->add_option("--seed", a->seed, "Campaign seed: trial i's world depends on (seed, i) only");
+  add_seed_option(cmd, a->seed, "Campaign seed: trial i's world depends on (seed, i) only");
   cmd->add_option("--jobs,-j", a->jobs, "Trials run at once (default: every core)")
       ->check(CLI::Range(1, 1024));
   cmd->add_option("--out", a->out, "Output directory (default: out/stress)");
@@ -125,7 +133,7 @@ void register_stress_command(CLI::App& app, int& exit_code) {
                   "Run every n-th trial twice to check determinism (0: never)")
       ->check(CLI::Range(0, 1000000));
   cmd->add_option("--trial-timeout", a->trial_timeout, "Wall seconds before a trial counts as hung")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(0.0, 1e9, true, "s"));
   std::vector<std::string> kinds;
   for (int k = 0; k < stress::kInvariantCount; ++k)
     kinds.emplace_back(stress::to_string(static_cast<stress::Invariant>(k)));
@@ -136,6 +144,13 @@ void register_stress_command(CLI::App& app, int& exit_code) {
 
   cmd->callback([a, &exit_code] {
     const std::string out = a->out.empty() ? "out/stress" : a->out;
+    try {
+      OutputDir::open(out);  // bad --out is bad input, found before any work
+    } catch (const std::exception& e) {
+      std::cerr << "cmasim: error: " << e.what() << '\n';
+      exit_code = kExitBadInput;
+      return;
+    }
     if (holds_results(out, {"report.json", "report.md"}) && !a->force) {
       std::cerr << "cmasim: error: '" << out
                 << "' already holds a stress report; pass --force to overwrite it\n";
@@ -143,12 +158,18 @@ void register_stress_command(CLI::App& app, int& exit_code) {
       return;
     }
     if (!a->merge.empty()) {
-      exit_code = run_merge(*a, out);
+      try {
+        exit_code = run_merge(*a, out);
+      } catch (const std::exception& e) {
+        std::cerr << "cmasim: error: " << e.what() << '\n';
+        exit_code = kExitFailure;
+      }
       return;
     }
 
     stress::CampaignOptions o;
-    o.info.seed = a->seed;
+    std::string seed_error;
+    o.info.seed = parse_seed(a->seed, seed_error).value_or(1);
     o.info.trials = a->trials;
     if (!parse_shard(a->shard, o.info.shard_index, o.info.shard_count)) {
       std::cerr << "cmasim: error: --shard must be K/N with 1 <= K <= N, not '" << a->shard
@@ -159,7 +180,14 @@ void register_stress_command(CLI::App& app, int& exit_code) {
     if (!a->replay.empty()) {
       // Every file must load before anything runs: bad input is reported all at once.
       bool ok = true;
-      for (const std::string& f : a->replay) ok = load_world_for_cli(f, {}) != nullptr && ok;
+      for (const std::string& f : a->replay) {
+        if (f.empty()) {
+          std::cerr << "cmasim: error: a --replay file name is empty (an unset shell variable?)\n";
+          ok = false;
+          continue;
+        }
+        ok = load_world_for_cli(f, {}) != nullptr && ok;
+      }
       if (!ok) {
         exit_code = kExitBadInput;
         return;

@@ -5,7 +5,8 @@
 set -euo pipefail
 packages=(cmake ninja-build g++ pkg-config ccache
   libbullet-dev libeigen3-dev libassimp-dev libosmesa6-dev libyaml-cpp-dev nlohmann-json3-dev
-  libcli11-dev libpng-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev)
+  libcli11-dev libpng-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
+  strace)  # strace: tests/loader/writes_only_out_test.sh (nothing written outside --out)
 ffmpeg_packages=(ffmpeg)
 if [[ "${1:-}" == "--sanitizers" ]]; then packages+=(clang libclang-rt-14-dev); fi
 

@@ -27,9 +27,7 @@ std::string summary_json(const WorldSpec& spec, const RunResult& r, const RunOpt
   j["world_file"] = spec.file;
   j["seed"] = spec.seed;
   j["complete"] = r.outcome == RunOutcome::Completed;
-  j["outcome"] = r.outcome == RunOutcome::Completed     ? "completed"
-                 : r.outcome == RunOutcome::Interrupted ? "interrupted"
-                                                        : "diverged";
+  j["outcome"] = to_string(r.outcome);
   if (!r.failure.empty()) j["failure"] = r.failure;
   j["sim_time"] = r.sim_time;
   j["wall_time"] = r.wall_time;
@@ -77,16 +75,72 @@ std::string summary_json(const WorldSpec& spec, const RunResult& r, const RunOpt
   }
   j["communities"] = communities;
   for (const auto& [key, value] : options.summary_numbers) j[key] = value();
+  for (const auto& [key, value] : options.summary_integers) j[key] = value();
   return j.dump(2) + "\n";
+}
+
+// Files a run writes into its folder, removed before it starts: with --force, no result of an
+// earlier run may sit beside this one's (summary.json goes first, so a stale summary never
+// describes new rows).
+constexpr const char* kRunFiles[] = {
+    "summary.json",  "summary.json.tmp",      "trajectory.csv", "trajectory.csv.partial",
+    "obstacles.csv", "obstacles.csv.partial", "events.csv",     "events.csv.partial",
+    "paths.png",     "paths.png.tmp"};
+
+// Containment: a moving body whose centre is outside the arena box has gone through a wall
+// (its centre can be at most on the wall while it touches it). Static obstacles may stand
+// anywhere. Returns a message naming the first such body, or empty.
+std::string escaped_body(const WorldSpec& spec, const SimState& state) {
+  const Vec3& size = spec.arena.size;
+  const double slack = 1e-6 * size.maxCoeff();
+  const auto outside = [&](const Vec3& p) {
+    return !(p.array() >= -slack).all() || !(p.array() <= size.array() + slack).all();
+  };
+  const auto where = [&](const Vec3& p) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "(%.6g, %.6g, %.6g) m at t = %.6g s", p.x(), p.y(), p.z(),
+                  state.t);
+    return std::string(buf);
+  };
+  for (std::size_t i = 0; i < state.drones.size(); ++i)
+    if (outside(state.drones[i].p_WB))
+      return "drone " + std::to_string(i) + " left the arena: its centre is at " +
+             where(state.drones[i].p_WB);
+  for (std::size_t i = 0; i < state.obstacles.size(); ++i)
+    if (spec.obstacles[i].mass > 0.0 && outside(state.obstacles[i].p_WO))
+      return "obstacle " + std::to_string(i) + " (" + spec.obstacles[i].loc.file + ":" +
+             std::to_string(spec.obstacles[i].loc.line) + ":" +
+             std::to_string(spec.obstacles[i].loc.column) + ") left the arena: its centre is at " +
+             where(state.obstacles[i].p_WO);
+  return {};
 }
 
 }  // namespace
 
+const char* to_string(RunOutcome outcome) {
+  switch (outcome) {
+    case RunOutcome::Completed:
+      return "completed";
+    case RunOutcome::Interrupted:
+      return "interrupted";
+    case RunOutcome::Diverged:
+      return "diverged";
+    case RunOutcome::RecordingFailed:
+      return "recording_failed";
+  }
+  return "?";
+}
+
 RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
   RunResult result;
   const auto wall_start = Clock::now();
+  const OutputDir out = options.out.valid()       ? options.out
+                        : options.out_dir.empty() ? OutputDir()
+                                                  : OutputDir::open(options.out_dir);
+  if (out.valid())
+    for (const char* f : kRunFiles) out.remove(f);
   Simulation sim(spec);
-  RunRecorder recorder(spec, options.out_dir, options.hash_without_files);
+  RunRecorder recorder(spec, out, options.hash_without_files);
   sim.add_observer(&recorder);
   for (SimObserver* o : options.observers) sim.add_observer(o);
   result.obstacle_energy_initial = sim.obstacle_kinetic_energy();
@@ -103,6 +157,25 @@ RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
     }
     status = sim.step();
     for (SimInspector* i : options.inspectors) i->on_step(sim);
+    // Every 8th tick: a body that left the arena keeps flying away, and the test is O(bodies).
+    if ((sim.state().tick & 7) == 0 || status != StepStatus::Running) {
+      if (std::string e = escaped_body(spec, sim.state()); !e.empty()) {
+        result.outcome = RunOutcome::Diverged;
+        result.failure = std::move(e);
+        break;
+      }
+    }
+    if (recorder.write_failed()) {
+      result.outcome = RunOutcome::RecordingFailed;
+      break;
+    }
+    if (options.recording_error) {
+      if (std::string e = options.recording_error(); !e.empty()) {
+        result.outcome = RunOutcome::RecordingFailed;
+        result.failure = std::move(e);
+        break;
+      }
+    }
     // Progress line for long runs, on a terminal only; checked every 256 ticks.
     if (show_progress && (sim.state().tick & 255) == 0 && Clock::now() >= next_progress) {
       const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
@@ -117,18 +190,37 @@ RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
     result.outcome = RunOutcome::Diverged;
     result.failure = sim.failure();
   }
+  // A failed write anywhere makes the run incomplete, whatever else happened.
+  const auto recording_failed = [&](const std::string& e) {
+    if (e.empty()) return;
+    if (result.outcome == RunOutcome::RecordingFailed && !result.failure.empty()) {
+      result.failure += "; " + e;
+    } else {
+      if (!result.failure.empty()) result.failure += "; then ";
+      result.failure += e;
+      result.outcome = RunOutcome::RecordingFailed;
+    }
+  };
 
   const bool complete = result.outcome == RunOutcome::Completed;
   for (SimObserver* o : options.observers) o->on_finish(spec, sim.state(), complete);
   recorder.on_finish(spec, sim.state(), complete);
-  recorder.finish();
+  recording_failed(recorder.finish());
+  if (options.recording_error) recording_failed(options.recording_error());
+  for (const auto& finish : options.finishers) recording_failed(finish());
   recorder.fill(result, sim.state());
   result.sim_time = sim.state().t;
   result.steps = sim.state().tick;
   result.obstacle_energy_final = sim.obstacle_kinetic_energy();
   result.wall_time = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  if (!options.out_dir.empty())
-    write_file_atomically(options.out_dir + "/summary.json", summary_json(spec, result, options));
+  if (out.valid()) {
+    try {
+      out.write_atomically("summary.json", summary_json(spec, result, options));
+    } catch (const std::exception& e) {
+      // No summary at all (write_atomically leaves no .tmp): the CSVs say what was recorded.
+      recording_failed(e.what());
+    }
+  }
   return result;
 }
 

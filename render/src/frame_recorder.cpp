@@ -1,6 +1,7 @@
 // FrameRecorder: frames at a fixed rate of simulated time, as PNG files or an ffmpeg video.
 #include "cmasim/render/frame_recorder.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -16,7 +17,7 @@ namespace fs = std::filesystem;
 
 struct FrameRecorder::Output {
   std::string name;
-  std::string dir;                   // PNG: DIR/frames/<camera>
+  OutputDir dir;                     // PNG: DIR/frames/<camera>
   std::unique_ptr<VideoPipe> video;  // Video: DIR/<camera>.mp4
 };
 
@@ -55,27 +56,36 @@ FrameRecorder::FrameRecorder(const WorldSpec& spec, const FrameRecorderOptions& 
     }
     cameras_.push_back(*ref);
   }
-  std::error_code ec;
-  fs::create_directories(options.out_dir, ec);
-  if (ec) throw RenderError("cannot create " + options.out_dir + ": " + ec.message());
-  for (const std::string& name : options.cameras) {
-    auto out = std::make_unique<Output>();
-    out->name = file_stem(name);
-    if (options.format == FrameFormat::Png) {
-      out->dir = (fs::path(options.out_dir) / "frames" / out->name).string();
-      fs::create_directories(out->dir, ec);
-      if (ec) throw RenderError("cannot create " + out->dir + ": " + ec.message());
-      outputs_.push_back(out->dir);
-    } else {
-      const std::string mp4 = (fs::path(options.out_dir) / (out->name + ".mp4")).string();
-      const std::string log = (fs::path(options.out_dir) / (out->name + ".ffmpeg.log")).string();
-      out->video = std::make_unique<VideoPipe>(options.ffmpeg, mp4, width_, height_, fps_, log);
-      outputs_.push_back(mp4);
+  try {
+    out_dir_ = options.out.valid() ? options.out : OutputDir::open(options.out_dir);
+    std::vector<std::string> stems;
+    for (const std::string& name : options.cameras) {
+      auto out = std::make_unique<Output>();
+      out->name = file_stem(name);
+      if (std::find(stems.begin(), stems.end(), out->name) != stems.end())
+        throw RenderError("camera '" + name + "' is chosen twice (or two cameras share the file " +
+                          "name '" + out->name + "')");
+      stems.push_back(out->name);
+      if (options.format == FrameFormat::Png) {
+        const OutputDir frames = out_dir_.subdir("frames");
+        // Frames of an earlier, longer run must not sit beside this run's.
+        frames.clear_subdir(out->name, ".png");
+        frames.clear_subdir(out->name, ".png.tmp");
+        out->dir = frames.subdir(out->name);
+        outputs_.push_back(out->dir.path());
+      } else {
+        out->video = std::make_unique<VideoPipe>(options.ffmpeg, out_dir_, out->name + ".mp4",
+                                                 width_, height_, fps_, out->name + ".ffmpeg.log");
+        outputs_.push_back(out_dir_.display(out->name + ".mp4"));
+      }
+      out_.push_back(std::move(out));
     }
-    out_.push_back(std::move(out));
+  } catch (const RenderError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw RenderError(e.what());
   }
   renderer_ = std::make_unique<Renderer>(spec, options.render);
-  path_buffer_.reserve(options.out_dir.size() + 256);
 }
 
 FrameRecorder::~FrameRecorder() = default;
@@ -109,10 +119,8 @@ void FrameRecorder::emit(const SimState& state, int copies) {
           out.video->write_frame(renderer_->color_data());
         } else {
           char name[32];
-          std::snprintf(name, sizeof name, "/%06lld.png", static_cast<long long>(frames_ + k));
-          path_buffer_.assign(out.dir);
-          path_buffer_.append(name);
-          write_png(path_buffer_, width_, height_, renderer_->color_data(), 1);
+          std::snprintf(name, sizeof name, "%06lld.png", static_cast<long long>(frames_ + k));
+          write_png(out.dir, name, width_, height_, renderer_->color_data(), 1);
         }
       }
     }

@@ -17,6 +17,10 @@ struct GlContext::Impl {
 GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
   // llvmpipe: zink crashes without a GPU and softpipe is 10-40x slower.
   setenv("GALLIUM_DRIVER", "llvmpipe", /*overwrite=*/0);
+  // llvmpipe would otherwise cache compiled shaders in ~/.cache/mesa_shader_cache (found through
+  // getpwuid, so HOME does not move it): nothing may be written outside the output folder.
+  // Forced, not defaulted: the user's environment cannot turn the cache back on.
+  setenv("MESA_SHADER_CACHE_DISABLE", "true", /*overwrite=*/1);
   const int attribs[] = {OSMESA_FORMAT,
                          OSMESA_RGBA,
                          OSMESA_DEPTH_BITS,

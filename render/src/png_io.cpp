@@ -2,12 +2,15 @@
 // with destructors between setjmp and a possible longjmp.
 #include "cmasim/render/png_io.hpp"
 
+#include <fcntl.h>
 #include <png.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <vector>
 
 #include "cmasim/render/render_error.hpp"
@@ -84,15 +87,25 @@ const char* read_rows(FILE* fp, RgbaImage* out) {
 
 }  // namespace
 
-void write_png(const std::string& path, int width, int height, const std::uint8_t* rgba,
-               int zlib_level) {
+void write_png(const OutputDir& dir, const std::string& name, int width, int height,
+               const std::uint8_t* rgba, int zlib_level) {
+  const std::string path = dir.display(name);
   if (width <= 0 || height <= 0 || rgba == nullptr) {
     throw RenderError("cannot write " + path + ": empty image");
   }
-  const std::string tmp = path + ".tmp";
-  FILE* fp = std::fopen(tmp.c_str(), "wb");
+  const std::string tmp = name + ".tmp";
+  int fd = -1;
+  try {
+    fd = dir.create(tmp);  // exclusive, and never through a link
+  } catch (const std::exception& e) {
+    throw RenderError(e.what());
+  }
+  FILE* fp = ::fdopen(fd, "wb");
   if (fp == nullptr) {
-    throw RenderError("cannot write " + path + ": " + std::strerror(errno));
+    const int e = errno;
+    ::close(fd);
+    ::unlinkat(dir.fd(), tmp.c_str(), 0);
+    throw RenderError("cannot write " + path + ": " + std::strerror(e));
   }
   std::vector<png_bytep> rows(static_cast<std::size_t>(height));
   const char* err = write_rows(fp, width, height, rgba, zlib_level, rows.data());
@@ -100,15 +113,28 @@ void write_png(const std::string& path, int width, int height, const std::uint8_
   const int saved_errno = errno;
   const bool closed = std::fclose(fp) == 0;
   if (err != nullptr || !flushed || !closed) {
-    std::remove(tmp.c_str());
+    ::unlinkat(dir.fd(), tmp.c_str(), 0);
     throw RenderError("cannot write " + path + ": " +
                       (err != nullptr ? err : std::strerror(saved_errno)));
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (::renameat(dir.fd(), tmp.c_str(), dir.fd(), name.c_str()) != 0) {
     const int e = errno;
-    std::remove(tmp.c_str());
+    ::unlinkat(dir.fd(), tmp.c_str(), 0);
     throw RenderError("cannot write " + path + ": " + std::strerror(e));
   }
+}
+
+void write_png(const std::string& path, int width, int height, const std::uint8_t* rgba,
+               int zlib_level) {
+  const std::filesystem::path p(path);
+  const std::string folder = p.parent_path().empty() ? "." : p.parent_path().string();
+  OutputDir dir;
+  try {
+    dir = OutputDir::open(folder);
+  } catch (const std::exception& e) {
+    throw RenderError(e.what());
+  }
+  write_png(dir, p.filename().string(), width, height, rgba, zlib_level);
 }
 
 RgbaImage read_png(const std::string& path) {

@@ -80,9 +80,15 @@ bool find_on_path(const std::string& program) {
   return false;
 }
 
-VideoPipe::VideoPipe(const std::string& ffmpeg, const std::string& out_path, int width, int height,
-                     double fps, const std::string& log_path)
-    : out_path_(out_path), log_path_(log_path), width_(width), height_(height) {
+VideoPipe::VideoPipe(const std::string& ffmpeg, const OutputDir& dir, const std::string& name,
+                     int width, int height, double fps, const std::string& log_name)
+    : dir_(dir),
+      name_(name),
+      log_name_(log_name),
+      out_path_(dir.display(name)),
+      log_path_(dir.display(log_name)),
+      width_(width),
+      height_(height) {
   if (width <= 0 || height <= 0 || width % 2 != 0 || height % 2 != 0) {
     throw RenderError("video needs an even width and height (yuv420p), got " +
                       std::to_string(width) + "x" + std::to_string(height));
@@ -95,23 +101,45 @@ VideoPipe::VideoPipe(const std::string& ffmpeg, const std::string& out_path, int
   }
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   const std::string rate = format_fps(fps);
-  // Frames arrive top-down, as ffmpeg expects: no vflip.
-  std::vector<std::string> args = {ffmpeg, "-hide_banner", "-loglevel", "error", "-y",
-                                   "-f",   "rawvideo",     "-pix_fmt",  "rgba",  "-s",
-                                   size,   "-r",           rate,        "-i",    "-",
-                                   "-an",  "-pix_fmt",     "yuv420p",   out_path};
+  // Frames arrive top-down, as ffmpeg expects: no vflip. The output is the file cmasim created,
+  // as fd 3 (/dev/fd/3 reopens that very file, seekable, as MP4 needs).
+  std::vector<std::string> args = {
+      ffmpeg,     "-hide_banner", "-loglevel", "error",   "-y", "-f",  "rawvideo",
+      "-pix_fmt", "rgba",         "-s",        size,      "-r", rate,  "-i",
+      "-",        "-an",          "-pix_fmt",  "yuv420p", "-f", "mp4", "file:/dev/fd/3"};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
 
+  int video_fd = -1, log_fd = -1;
+  try {
+    dir_.remove(name_);  // a stale video of an earlier run must not look like this one's
+    video_fd = dir_.create(name_ + ".partial");
+    log_fd = dir_.create(log_name_);
+    // Above the child's 0..3, so that every dup2 below really copies (and clears close-on-exec).
+    for (int* fd : {&video_fd, &log_fd}) {
+      const int moved = ::fcntl(*fd, F_DUPFD_CLOEXEC, 10);
+      if (moved < 0) throw std::runtime_error(std::string("fcntl: ") + std::strerror(errno));
+      ::close(*fd);
+      *fd = moved;
+    }
+  } catch (const std::exception& e) {
+    if (video_fd >= 0) ::close(video_fd);
+    if (log_fd >= 0) ::close(log_fd);
+    throw RenderError(e.what());
+  }
   int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) throw RenderError(std::string("pipe: ") + std::strerror(errno));
+  if (pipe2(fds, O_CLOEXEC) != 0) {
+    ::close(video_fd);
+    ::close(log_fd);
+    throw RenderError(std::string("pipe: ") + std::strerror(errno));
+  }
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, log_fd, STDERR_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, video_fd, 3);
   // Own process group: a Ctrl-C meant for cmasim must not kill the encoder mid-file; cmasim
   // stops the run and closes the pipe, and ffmpeg then finishes the file. Default signal
   // dispositions and an empty mask, whatever the parent had.
@@ -130,6 +158,8 @@ VideoPipe::VideoPipe(const std::string& ffmpeg, const std::string& out_path, int
   posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&actions);
   ::close(fds[0]);
+  ::close(video_fd);
+  ::close(log_fd);
   if (rc != 0) {
     ::close(fds[1]);
     pid_ = -1;
@@ -177,12 +207,25 @@ void VideoPipe::close() {
   } while (r < 0 && errno == EINTR);
   pid_ = -1;
   if (r < 0) throw RenderError("waitpid(ffmpeg): " + std::string(std::strerror(errno)));
+  if (WIFSIGNALED(status)) {
+    throw RenderError("ffmpeg was killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
+                      strsignal(WTERMSIG(status)) + ") while writing " + out_path_ +
+                      "; the video is incomplete (" + name_ + ".partial); see " + log_path_);
+  }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw RenderError("ffmpeg failed writing " + out_path_ + "; see " + log_path_);
+    throw RenderError("ffmpeg failed (exit status " + std::to_string(WEXITSTATUS(status)) +
+                      ") writing " + out_path_ + "; the video is incomplete (" + name_ +
+                      ".partial); see " + log_path_);
+  }
+  try {
+    dir_.rename(name_ + ".partial", name_);
+  } catch (const std::exception& e) {
+    throw RenderError(e.what());
   }
   // A clean run with -loglevel error leaves an empty log: do not litter the output.
   struct stat st {};
-  if (stat(log_path_.c_str(), &st) == 0 && st.st_size == 0) ::unlink(log_path_.c_str());
+  if (::fstatat(dir_.fd(), log_name_.c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0 && st.st_size == 0)
+    ::unlinkat(dir_.fd(), log_name_.c_str(), 0);
 }
 
 }  // namespace cmasim::render

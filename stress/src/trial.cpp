@@ -59,7 +59,8 @@ TrialResult run_trial(const WorldSpec& spec, int index, const InvariantLimits& l
       r.outcome = "interrupted";
       break;
     case RunOutcome::Diverged:
-      r.outcome = "diverged";
+    case RunOutcome::RecordingFailed:  // no files are written; kept for completeness
+      r.outcome = to_string(run.outcome);
       r.failure = run.failure;
       break;
   }

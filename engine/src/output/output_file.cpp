@@ -58,12 +58,9 @@ std::string Sha256::hex_digest() {
   return hex;
 }
 
-OutputFile::OutputFile(std::string path, bool hash)
-    : path_(std::move(path)), partial_path_(path_ + ".partial") {
-  if (!path_.empty()) {
-    fd_ = ::open(partial_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd_ < 0) fail("cannot create", partial_path_);
-  }
+OutputFile::OutputFile(const OutputDir& dir, std::string name, bool hash)
+    : dir_(dir), name_(std::move(name)), partial_name_(name_ + ".partial") {
+  if (dir_.valid()) fd_ = dir_.create(partial_name_);
   buffer_ = std::make_unique<char[]>(kCapacity + 1);
   if (hash) sha_ = std::make_unique<Sha256>();
 }
@@ -80,40 +77,34 @@ OutputFile::~OutputFile() {
 void OutputFile::flush() {
   if (size_ == 0) return;
   if (sha_) sha_->update(buffer_.get(), size_);
-  if (fd_ >= 0) write_all(fd_, buffer_.get(), size_, partial_path_);
+  // The buffer is emptied whatever happens: a failed write is not retried byte by byte.
+  const std::size_t n = size_;
   size_ = 0;
+  if (fd_ >= 0) write_all(fd_, buffer_.get(), n, dir_.display(partial_name_));
 }
 
 void OutputFile::write_through(std::string_view text) {
   if (sha_) sha_->update(text.data(), text.size());
-  if (fd_ >= 0) write_all(fd_, text.data(), text.size(), partial_path_);
+  if (fd_ >= 0) write_all(fd_, text.data(), text.size(), dir_.display(partial_name_));
 }
 
-void OutputFile::commit() {
+void OutputFile::sync() {
   flush();
   committed_ = true;
   if (fd_ < 0) return;
-  if (::fsync(fd_) != 0 && errno != EINVAL) fail("cannot sync", partial_path_);
-  if (std::rename(partial_path_.c_str(), path_.c_str()) != 0) fail("cannot rename", partial_path_);
+  if (::fsync(fd_) != 0 && errno != EINVAL) fail("cannot sync", dir_.display(partial_name_));
+  // close() is where some file systems (NFS, and tmpfs never) report a deferred write error.
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) fail("cannot write", dir_.display(partial_name_));
+}
+
+void OutputFile::rename() {
+  if (dir_.valid()) dir_.rename(partial_name_, name_);
 }
 
 std::string OutputFile::sha256_hex() {
   return sha_ ? sha_->hex_digest() : std::string();
-}
-
-void write_file_atomically(const std::string& path, std::string_view text) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail("cannot create", tmp);
-  try {
-    write_all(fd, text.data(), text.size(), tmp);
-  } catch (...) {
-    ::close(fd);
-    throw;
-  }
-  ::fsync(fd);
-  ::close(fd);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename", tmp);
 }
 
 }  // namespace cmasim

@@ -29,9 +29,10 @@ class Sha256 {
 
 class OutputFile {
  public:
-  // Opens `<path>.partial` for writing (truncating). Throws std::runtime_error on failure.
-  // An empty path writes nothing: the bytes are only hashed (stress trials need the hash only).
-  OutputFile(std::string path, bool hash);
+  // Creates `<name>.partial` in `dir` (OutputDir::create: exclusive, no link followed). Throws
+  // std::runtime_error on failure. An invalid `dir` writes nothing: the bytes are only hashed
+  // (stress trials need the hash only).
+  OutputFile(const OutputDir& dir, std::string name, bool hash);
   ~OutputFile();  // flushes; leaves the .partial file if commit() was not called
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
@@ -57,10 +58,13 @@ class OutputFile {
   }
 
   void flush();  // writes every complete buffered byte to the file
-  // Flushes and renames `<path>.partial` to `<path>`.
-  void commit();
+  // Flushes and fsyncs `<name>.partial`; then rename() gives it its final name. Two steps, so
+  // that several files are renamed only once all of them are safely written.
+  void sync();
+  void rename();
+  void commit() { sync(), rename(); }
   std::string sha256_hex();  // only if constructed with hash = true; call after the last write
-  const std::string& path() const { return path_; }
+  const std::string& name() const { return name_; }
 
  private:
   void write_through(std::string_view text);
@@ -68,8 +72,9 @@ class OutputFile {
   static constexpr std::size_t kFlushBytes = 1 << 16;
   // Room for one more row of any width after kFlushBytes (end_row needs no bounds check).
   static constexpr std::size_t kCapacity = kFlushBytes + (1 << 16);
-  std::string path_;
-  std::string partial_path_;
+  OutputDir dir_;
+  std::string name_;
+  std::string partial_name_;
   int fd_ = -1;
   std::unique_ptr<char[]> buffer_;
   std::size_t size_ = 0;

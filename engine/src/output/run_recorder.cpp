@@ -25,7 +25,7 @@ double proximity_range(const WorldSpec& spec) {
 // Proximity metrics are sampled at most this often (contacts themselves are exact, per step).
 constexpr double kMaxMetricsRateHz = 30.0;
 
-RunRecorder::RunRecorder(const WorldSpec& spec, const std::string& out_dir, bool hash)
+RunRecorder::RunRecorder(const WorldSpec& spec, const OutputDir& out, bool hash)
     : spec_(spec),
       proximity_(spec, proximity_range(spec)),
       metrics_rate_hz_(std::min(kMaxMetricsRateHz, spec.record.rate_hz)) {
@@ -44,7 +44,7 @@ RunRecorder::RunRecorder(const WorldSpec& spec, const std::string& out_dir, bool
     drones_[i].id = static_cast<int>(i);
     drones_[i].community = spec.drones[i].community;
   }
-  if (!out_dir.empty() || hash) writer_ = std::make_unique<TrajectoryWriter>(spec, out_dir);
+  if (out.valid() || hash) writer_ = std::make_unique<TrajectoryWriter>(spec, out);
 }
 
 void RunRecorder::on_start(const WorldSpec& /*spec*/, const SimState& state) {
@@ -127,8 +127,8 @@ void RunRecorder::sample_metrics(const SimState& state) {
   }
 }
 
-void RunRecorder::finish() {
-  if (writer_) writer_->finish();
+std::string RunRecorder::finish() {
+  return writer_ ? writer_->finish() : std::string();
 }
 
 void RunRecorder::fill(RunResult& result, const SimState& state) {

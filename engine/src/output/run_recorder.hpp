@@ -16,14 +16,17 @@ class RunRecorder final : public SimObserver {
  public:
   // out_dir empty: keep metrics only and write no files; with `hash` the rows are still
   // formatted and hashed (RunResult's sha256 fields).
-  RunRecorder(const WorldSpec& spec, const std::string& out_dir, bool hash = false);
+  RunRecorder(const WorldSpec& spec, const OutputDir& out, bool hash = false);
 
   void on_start(const WorldSpec& spec, const SimState& state) override;
   void on_step(const WorldSpec& spec, const SimState& state) override;
 
   // Writes what is left and renames the CSV files to their final names (a run that ended, even
-  // by an interruption, leaves whole files; only a crash leaves *.partial files).
-  void finish();
+  // by an interruption, leaves whole files). After a write error nothing is renamed: the files
+  // keep their .partial names. Returns the first write error, empty if none.
+  std::string finish();
+  // A CSV write failed: the run must stop (rows are being dropped).
+  bool write_failed() const { return writer_ && writer_->failed(); }
   // Fills the metric parts of `result` (drones, communities, collisions, sha).
   void fill(RunResult& result, const SimState& state);
 

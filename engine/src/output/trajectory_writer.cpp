@@ -1,7 +1,7 @@
 #include "output/trajectory_writer.hpp"
 
 #include <algorithm>
-#include <filesystem>
+#include <array>
 
 #include "output/fixed_format.hpp"
 
@@ -71,8 +71,7 @@ std::string csv_field(const std::string& s) {
 
 }  // namespace
 
-TrajectoryWriter::TrajectoryWriter(const WorldSpec& spec, const std::string& out_dir)
-    : spec_(spec) {
+TrajectoryWriter::TrajectoryWriter(const WorldSpec& spec, const OutputDir& out) : spec_(spec) {
   for (const VehicleModel& m : spec.models)
     rotor_columns_ = std::max(rotor_columns_, static_cast<int>(m.rotors.size()));
   for (const CommunitySpec& c : spec.communities) community_field_.push_back(csv_field(c.name));
@@ -89,12 +88,9 @@ TrajectoryWriter::TrajectoryWriter(const WorldSpec& spec, const std::string& out
     f.events.reserve(events);
   }
 
-  const bool files = !out_dir.empty();
-  if (files) std::filesystem::create_directories(out_dir);
-  const auto path = [&](const char* name) { return files ? out_dir + "/" + name : std::string(); };
-  trajectory_ = std::make_unique<OutputFile>(path("trajectory.csv"), /*hash=*/true);
-  obstacles_ = std::make_unique<OutputFile>(path("obstacles.csv"), /*hash=*/true);
-  events_ = std::make_unique<OutputFile>(path("events.csv"), /*hash=*/false);
+  trajectory_ = std::make_unique<OutputFile>(out, "trajectory.csv", /*hash=*/true);
+  obstacles_ = std::make_unique<OutputFile>(out, "obstacles.csv", /*hash=*/true);
+  events_ = std::make_unique<OutputFile>(out, "events.csv", /*hash=*/false);
   trajectory_->append("t,drone,community,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,vsx,vsy,vsz,status");
   for (int r = 0; r < rotor_columns_; ++r) trajectory_->append(",rpm" + std::to_string(r));
   trajectory_->end_row();
@@ -107,18 +103,16 @@ TrajectoryWriter::TrajectoryWriter(const WorldSpec& spec, const std::string& out
 }
 
 TrajectoryWriter::~TrajectoryWriter() {
-  try {
-    finish();
-  } catch (...) {
-    // Already reported by finish() when called explicitly; a destructor must not throw.
-  }
+  finish();
 }
 
 void TrajectoryWriter::add_event(double t, const ContactEvent& e) {
+  if (failed()) return;
   frames_[current_].events.push_back({t, e});
 }
 
 void TrajectoryWriter::add_frame(const SimState& state) {
+  if (failed()) return;  // nothing more can be written; the run is being stopped
   Frame& f = frames_[current_];
   f.has_rows = true;
   f.t = state.t;
@@ -130,7 +124,7 @@ void TrajectoryWriter::add_frame(const SimState& state) {
 
 void TrajectoryWriter::publish_current() {
   std::unique_lock lock(mutex_);
-  if (error_) std::rethrow_exception(error_);
+  if (failed()) return;
   ++ready_;
   const int frames = static_cast<int>(frames_.size());
   // Wall time only paces the hand-over; the bytes written do not depend on it.
@@ -140,8 +134,8 @@ void TrajectoryWriter::publish_current() {
     last_wake_ = now;
   }
   // The next frame to fill must be free: wait while the writer still holds every other one.
-  frame_free_.wait(lock, [&] { return ready_ < frames || error_; });
-  if (error_) std::rethrow_exception(error_);
+  frame_free_.wait(lock, [&] { return ready_ < frames || failed(); });
+  if (failed()) return;
   current_ = (current_ + 1) % frames;
   frames_[current_].has_rows = false;
   frames_[current_].events.clear();
@@ -158,9 +152,10 @@ void TrajectoryWriter::run() {
     }
     try {
       write(frames_[index]);
-    } catch (...) {
+    } catch (const std::exception& e) {
       std::lock_guard lock(mutex_);
-      error_ = std::current_exception();
+      error_ = e.what();
+      failed_.store(true);
       frame_free_.notify_all();
       return;
     }
@@ -209,8 +204,8 @@ void TrajectoryWriter::write(const Frame& f) {
   }
 }
 
-void TrajectoryWriter::finish() {
-  if (finished_) return;
+std::string TrajectoryWriter::finish() {
+  if (finished_) return error_;
   finished_ = true;
   {
     // Hand over the last (possibly events-only) frame and let the writer drain.
@@ -220,8 +215,16 @@ void TrajectoryWriter::finish() {
     frame_ready_.notify_one();
   }
   thread_.join();
-  if (error_) std::rethrow_exception(error_);
-  for (OutputFile* f : {trajectory_.get(), obstacles_.get(), events_.get()}) f->commit();
+  if (!error_.empty()) return error_;
+  const std::array<OutputFile*, 3> files = {trajectory_.get(), obstacles_.get(), events_.get()};
+  try {
+    for (OutputFile* f : files) f->sync();
+    for (OutputFile* f : files) f->rename();
+  } catch (const std::exception& e) {
+    error_ = e.what();
+    failed_.store(true);
+  }
+  return error_;
 }
 
 }  // namespace cmasim

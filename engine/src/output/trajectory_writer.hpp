@@ -6,6 +6,7 @@
 // falls behind, the simulation waits for a free frame: memory stays bounded. The writer is woken
 // once half the frames are ready (or 0.1 s of wall time has passed), not once per frame: a wake-up
 // is a system call on the simulation thread, several per cent of a small world's tick.
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <exception>
@@ -23,8 +24,9 @@ namespace cmasim {
 
 class TrajectoryWriter {
  public:
-  // An empty out_dir formats and hashes the rows without writing any file.
-  TrajectoryWriter(const WorldSpec& spec, const std::string& out_dir);
+  // An invalid `out` formats and hashes the rows without writing any file. Creating the files
+  // may throw std::runtime_error; write errors later never throw (see failed()).
+  TrajectoryWriter(const WorldSpec& spec, const OutputDir& out);
   ~TrajectoryWriter();
   TrajectoryWriter(const TrajectoryWriter&) = delete;
   TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
@@ -33,9 +35,12 @@ class TrajectoryWriter {
   void add_event(double t, const ContactEvent& e);
   // Simulation thread: records every drone and obstacle of `state` as rows at state.t.
   void add_frame(const SimState& state);
-  // Writes what is left, stops the thread and renames the files to their final names.
-  // Rethrows an I/O error the writer met.
-  void finish();
+  // Writes what is left and stops the thread. If every byte of every file was written, renames
+  // them all to their final names; after any write error none is renamed (each keeps its
+  // `.partial` name). Returns the first error, empty on success. Never throws.
+  std::string finish();
+  // A write failed (disk full, I/O error): rows are dropped from then on. Cheap; any thread.
+  bool failed() const { return failed_.load(std::memory_order_relaxed); }
   // SHA-256 of trajectory.csv's and obstacles.csv's bytes; after finish().
   std::string trajectory_sha256() { return trajectory_->sha256_hex(); }
   std::string obstacles_sha256() { return obstacles_->sha256_hex(); }
@@ -72,7 +77,8 @@ class TrajectoryWriter {
   int ready_ = 0;    // frames handed over and not yet written
   int next_to_write_ = 0;
   bool stopping_ = false;
-  std::exception_ptr error_;
+  std::string error_;
+  std::atomic<bool> failed_{false};
   std::mutex mutex_;
   std::condition_variable frame_ready_, frame_free_;
   std::thread thread_;

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "cmasim/engine/atomic_file.hpp"
 #include "cmasim/engine/observer.hpp"
 #include "cmasim/engine/world_spec.hpp"
 
@@ -26,7 +27,10 @@ class SimInspector {
 };
 
 struct RunOptions {
-  std::string out_dir;                      // created if missing; empty: write no files
+  // Where results go: `out` if valid (opened once by the caller and shared with renderers),
+  // else `out_dir`, opened with OutputDir::open (throws OutputDirError); both empty: no files.
+  OutputDir out;
+  std::string out_dir;
   bool hash_without_files = false;          // out_dir empty: still compute the sha256 fields
   const std::atomic<bool>* stop = nullptr;  // polled every tick (e.g. set by SIGINT)
   std::vector<SimObserver*> observers;      // extra observers (renderers), after the recorder
@@ -34,9 +38,21 @@ struct RunOptions {
   bool progress = false;                    // a progress line on stderr for long runs
   // Extra numbers for summary.json (e.g. frames rendered), evaluated when it is written.
   std::vector<std::pair<std::string, std::function<double()>>> summary_numbers;
+  std::vector<std::pair<std::string, std::function<long long()>>> summary_integers;
+  // Polled every tick: a non-empty message (e.g. "rendering failed: disk full") stops the run
+  // as RecordingFailed.
+  std::function<std::string()> recording_error;
+  // Called once after the run, before summary.json is written (e.g. writing paths.png); a
+  // non-empty return is a failed write: the run becomes RecordingFailed.
+  std::vector<std::function<std::string()>> finishers;
 };
 
-enum class RunOutcome { Completed, Interrupted, Diverged };
+// Completed: ran to its end (or all goals reached). Interrupted: `stop` was set. Diverged: the
+// physics failed, or a body left the arena. RecordingFailed: an output could not be written;
+// the CSV files keep their `.partial` names and summary.json, if it could be written at all,
+// says "complete": false with the error in "failure".
+enum class RunOutcome { Completed, Interrupted, Diverged, RecordingFailed };
+const char* to_string(RunOutcome outcome);  // "completed", "interrupted", ...
 
 struct DroneResult {
   int id = 0;
@@ -81,7 +97,9 @@ struct RunResult {
   std::vector<CommunityResult> communities;
 };
 
-// Runs `spec` to its end. Throws std::runtime_error on I/O failures.
+// Runs `spec` to its end. Throws OutputDirError if the output folder cannot be opened, and
+// std::runtime_error if the output files cannot be created; write errors after that are a
+// RecordingFailed outcome, never an exception.
 RunResult run_world(const WorldSpec& spec, const RunOptions& options);
 
 }  // namespace cmasim

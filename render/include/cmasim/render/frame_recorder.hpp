@@ -1,7 +1,9 @@
 #pragma once
 // FrameRecorder: renders frames at `fps` frames per second of simulated time (frame k at the
 // first step with t >= k / fps; several frames due at one step repeat it) for each chosen camera,
-// writing DIR/frames/<camera>/000000.png ... or DIR/<camera>.mp4 through ffmpeg.
+// writing DIR/frames/<camera>/000000.png ... or DIR/<camera>.mp4 through ffmpeg. PNG frames of
+// an earlier run in DIR/frames/<camera>/ are removed first, so the folder holds this run's only;
+// a video is DIR/<camera>.mp4.partial until ffmpeg has finished it.
 //
 // Set-up problems (unknown camera, no ffmpeg, odd video size, unwritable DIR) throw RenderError
 // from the constructor. Problems while running (disk full, ffmpeg died) stop the recording and
@@ -11,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cmasim/engine/atomic_file.hpp"
 #include "cmasim/engine/observer.hpp"
 #include "cmasim/render/camera.hpp"
 #include "cmasim/render/renderer.hpp"
@@ -20,7 +23,8 @@ namespace cmasim::render {
 enum class FrameFormat : std::uint8_t { Png, Video };
 
 struct FrameRecorderOptions {
-  std::string out_dir = ".";
+  OutputDir out;              // where frames go, if valid (shared with the run's recorder)
+  std::string out_dir = ".";  // else opened here
   std::vector<std::string> cameras{"overview"};
   FrameFormat format = FrameFormat::Png;
   int width = 0;     // 0: spec.render.width
@@ -71,7 +75,7 @@ class FrameRecorder : public SimObserver {
   std::vector<CameraRef> cameras_;
   std::vector<std::unique_ptr<Output>> out_;
   std::unique_ptr<Renderer> renderer_;
-  std::string path_buffer_;  // reused for frame file names
+  OutputDir out_dir_;
 };
 
 }  // namespace cmasim::render

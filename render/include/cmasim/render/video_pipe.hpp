@@ -6,14 +6,18 @@
 #include <cstdint>
 #include <string>
 
+#include "cmasim/engine/atomic_file.hpp"
+
 namespace cmasim::render {
 
 class VideoPipe {
  public:
-  // Starts `ffmpeg` (looked up on PATH). Width and height must be even. Throws RenderError,
-  // e.g. when ffmpeg is not on PATH.
-  VideoPipe(const std::string& ffmpeg, const std::string& out_path, int width, int height,
-            double fps, const std::string& log_path);
+  // Starts `ffmpeg` (looked up on PATH) writing `name` in `dir`. Width and height must be even.
+  // Throws RenderError, e.g. when ffmpeg is not on PATH. ffmpeg never opens a path of its own:
+  // cmasim creates `name.partial` and `log_name` (exclusively, no link followed) and hands
+  // them over as file descriptors; close() renames the video to `name` once ffmpeg succeeded.
+  VideoPipe(const std::string& ffmpeg, const OutputDir& dir, const std::string& name, int width,
+            int height, double fps, const std::string& log_name);
   ~VideoPipe();  // closes and reaps the process if close() was not called
   VideoPipe(const VideoPipe&) = delete;
   VideoPipe& operator=(const VideoPipe&) = delete;
@@ -24,7 +28,10 @@ class VideoPipe {
   void close();
 
  private:
-  std::string out_path_;
+  OutputDir dir_;
+  std::string name_;
+  std::string log_name_;
+  std::string out_path_;  // for messages
   std::string log_path_;
   int width_;
   int height_;

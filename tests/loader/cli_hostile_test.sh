@@ -1,0 +1,180 @@
+#!/usr/bin/env bash
+# The CLI against hostile and careless arguments (issue 13; promises of docs/security.md).
+# Every subcommand with every class of bad argument exits 2 with a message (never 134, never a
+# hang); planted links in --out are never followed; a world's name never leaves --out; stale
+# frames never survive --force; SIGHUP stops a run like SIGTERM. Usage: cli_hostile_test.sh CMASIM
+set -uo pipefail
+cmasim="$1"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+work="$(mktemp -d /tmp/cmasim-cli-hostile.XXXXXX)"
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+failures=0
+fail() {
+  echo "FAIL: $*" >&2
+  failures=$((failures + 1))
+}
+
+tiny="$work/tiny.yaml"
+cat >"$tiny" <<'EOF'
+name: tiny
+duration: 0.2
+arena: {size: [4, 4, 3]}
+obstacles:
+  - {shape: sphere, radius: 0.2, position: [2, 2, 1.5], velocity: [0.5, 0, 0]}
+communities:
+  - {name: a, model: crazyflie2, count: 1, start: [1, 1, 1], goal: [3, 3, 1]}
+render: {width: 64, height: 48, fps: 10}
+EOF
+mkfifo "$work/fifo.yaml"
+ln -s loop_b "$work/loop_a"
+ln -s loop_a "$work/loop_b"
+long="$work/$(printf 'd%.0s' $(seq 1 300))/$(printf 'e%.0s' $(seq 1 300))"
+long="$long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long"
+
+# expect CODE NEEDLE -- ARGS...: runs cmasim ARGS (30 s at most), checks the exit code and that
+# stderr (or stdout) contains NEEDLE.
+expect() {
+  local code="$1" needle="$2"
+  shift 3
+  local out rc
+  out="$(timeout 60 "$cmasim" "$@" 2>&1 </dev/null)"
+  rc=$?
+  if [[ $rc -ne $code ]]; then
+    fail "cmasim $* -> exit $rc, expected $code; output: ${out:0:400}"
+  elif [[ -n "$needle" && "$out" != *"$needle"* ]]; then
+    fail "cmasim $* -> no '$needle' in: ${out:0:400}"
+  fi
+}
+
+# --- Bad arguments, every command ------------------------------------------------------------
+expect 2 "did you mean 'run'?" -- runn
+expect 2 "did you mean 'render'?" -- rendr
+expect 2 "unknown command" -- frobnicate
+for cmd in run render validate stress verify; do
+  expect 2 "" -- "$cmd" --no-such-option
+done
+for cmd in run render; do
+  expect 2 "world file name is empty" -- "$cmd" ""
+  expect 2 "[0, 2^64 - 1]" -- "$cmd" "$tiny" --seed -1 --out "$work/s1"
+  expect 2 "[0, 2^64 - 1]" -- "$cmd" "$tiny" --seed 18446744073709551616 --out "$work/s2"
+  expect 2 "[0, 2^64 - 1]" -- "$cmd" "$tiny" --seed 1e3 --out "$work/s3"
+  expect 2 "must be in (0, 1e+09] s, got -1" -- "$cmd" "$tiny" --duration -1 --out "$work/d1"
+  expect 2 "must be a number" -- "$cmd" "$tiny" --duration nan --out "$work/d2"
+  expect 2 "not found (no such file)" -- "$cmd" "$work/missing.yaml"
+  expect 2 "is a directory" -- "$cmd" "$work"
+  expect 2 "is a FIFO" -- "$cmd" "$work/fifo.yaml"
+  expect 2 "is a device" -- "$cmd" /dev/zero
+  expect 2 "cannot" -- "$cmd" "$tiny" --out /proc/x
+  expect 2 "" -- "$cmd" "$tiny" --out "$work/loop_a"
+  expect 2 "" -- "$cmd" "$tiny" --out "$long"
+  expect 2 "is a file" -- "$cmd" "$tiny" --out "$tiny"
+done
+expect 2 "must be in [16, 8192], got 2" -- render "$tiny" --width 2 --out "$work/w"
+expect 2 "must be in (0, 1000] Hz" -- render "$tiny" --fps 0 --out "$work/f"
+expect 2 "got 1e+300" -- render "$tiny" --at 1e300 --out "$work/still.png"
+expect 2 "past the run's duration" -- render "$tiny" --at 0.5 --out "$work/still.png"
+expect 2 "--camera chooses what --frames or --video record" -- run "$tiny" --camera nosuch --out "$work/c"
+expect 2 "unknown camera" -- run "$tiny" --frames --camera nosuch --out "$work/c2"
+expect 2 "unknown camera" -- render "$tiny" --camera nosuch --out "$work/c3"
+expect 2 "world file name is empty" -- validate ""
+expect 2 "is a directory" -- validate "$work"
+expect 2 "[0, 2^64 - 1]" -- validate "$tiny" --seed -5
+expect 2 "[0, 2^64 - 1]" -- stress --seed -1 --trials 1 --out "$work/st"
+expect 2 "" -- stress --trials 0 --out "$work/st"
+expect 2 "--replay file name is empty" -- stress --replay "" --out "$work/st2"
+expect 2 "cannot" -- stress --replay "$tiny" --out /proc/x
+expect 2 "" -- stress --replay "$tiny" --out "$work/loop_a"
+expect 2 "" -- verify --map "$work/missing.map" --scen "$work/missing.scen" --out "$work/v2"
+
+# validate can check a world that leaves its duration to the command line.
+sed '/^duration:/d' "$tiny" >"$work/no_duration.yaml"
+expect 2 "missing required key 'duration'" -- validate "$work/no_duration.yaml"
+expect 0 "ok" -- validate "$work/no_duration.yaml" --duration 0.2
+
+# A world's name never leaves --out; the errors are located.
+printf 'name: ../../escaped\nduration: 0.1\narena: {size: [4, 4, 4]}\n' >"$work/trav.yaml"
+expect 2 "trav.yaml:1:7: error:" -- run "$work/trav.yaml"
+expect 2 "trav.yaml:1:7: error:" -- render "$work/trav.yaml"
+[[ -e "$work/../escaped" || -e "$work/escaped" ]] && fail "a world name escaped the output folder"
+# A file that is not a model is not echoed.
+printf 'root:x:0:0:root:/root:/bin/bash\n' >"$work/passwd"
+printf 'duration: 1\narena: {size: [4, 4, 4]}\ncommunities:\n  - {name: a, model: passwd, count: 1, start: [1, 1, 1], goal: [3, 3, 3]}\n' >"$work/pw.yaml"
+out="$("$cmasim" validate "$work/pw.yaml" 2>&1)"
+[[ "$out" == *"root:x"* ]] && fail "a non-model file's content was echoed: $out"
+
+# --- Planted links inside --out are never followed -------------------------------------------
+target="$work/outside_target"
+echo "precious" >"$target"
+for planted in summary.json.tmp paths.png.tmp events.csv.partial obstacles.csv.partial events.csv \
+  summary.json trajectory.csv.partial; do
+  d="$work/planted_$planted"
+  mkdir -p "$d"
+  ln -s "$target" "$d/$planted"
+  # summary.json and trajectory.csv.partial mark earlier results: those need --force.
+  timeout 60 "$cmasim" run "$tiny" --force --out "$d" >/dev/null 2>&1
+  rc=$?
+  [[ "$(cat "$target")" == "precious" ]] || fail "planted link $planted: its target was written"
+  [[ $rc -eq 0 ]] || fail "planted link $planted: exit $rc"
+  [[ -L "$d/$planted" ]] && fail "planted link $planted is still there"
+done
+d="$work/planted_frames"
+mkdir -p "$d/frames"
+ln -s "$work" "$d/frames/overview"
+timeout 60 "$cmasim" run "$tiny" --frames --out "$d" >/dev/null 2>&1
+[[ $? -eq 2 ]] || fail "a frames folder that is a link must be refused (exit 2)"
+ls "$work"/*.png >/dev/null 2>&1 && fail "frames were written through a link"
+# --out that is itself a link is refused.
+ln -s "$work/real_out" "$work/link_out"
+mkdir -p "$work/real_out"
+expect 2 "symbolic link" -- run "$tiny" --out "$work/link_out"
+
+# --- --force: one guard for run and render, no stale frames ----------------------------------
+timeout 120 "$cmasim" render "$tiny" --duration 1 --out "$work/rf" >/dev/null 2>&1 || fail "render 1 s"
+expect 2 "already holds results; pass --force" -- render "$tiny" --out "$work/rf"
+expect 2 "already holds results; pass --force" -- run "$tiny" --out "$work/rf"
+timeout 120 "$cmasim" render "$tiny" --duration 0.2 --force --out "$work/rf" >/dev/null 2>&1 ||
+  fail "render --force"
+pngs=$(ls "$work/rf/frames/overview" | grep -c '\.png$')
+frames=$(/usr/bin/python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); print(j["frames"], type(j["frames"]).__name__)' "$work/rf/summary.json")
+[[ "$frames" == "$pngs int" ]] || fail "after --force: $pngs PNGs, summary frames '$frames'"
+timeout 60 "$cmasim" run "$tiny" --force --out "$work/rf" >/dev/null 2>&1 || fail "run --force"
+[[ -z "$(ls "$work/rf/frames/overview")" ]] || fail "run --force without --frames left old frames"
+grep -q '"frames"' "$work/rf/summary.json" && fail "summary has 'frames' without --frames"
+expect 2 "already exists; pass --force" -- render "$tiny" --at 0.1 --out "$work/rf/paths.png"
+
+# --- Signals: SIGHUP stops a run like SIGTERM --------------------------------------------------
+# No drones: a run with drones ends when they all arrive.
+printf 'name: long\nduration: 600\narena: {size: [4, 4, 3]}\nobstacles:\n  - {shape: sphere, radius: 0.2, position: [2, 2, 1.5], velocity: [0.5, 0, 0]}\n' >"$work/long.yaml"
+for sig in HUP TERM INT; do
+  "$cmasim" run "$work/long.yaml" --out "$work/sig_$sig" >/dev/null 2>&1 &
+  pid=$!
+  for _ in $(seq 1 50); do
+    [[ -e "$work/sig_$sig/trajectory.csv.partial" ]] && break
+    sleep 0.1
+  done
+  sleep 0.3
+  kill -s "$sig" "$pid"
+  wait "$pid"
+  rc=$?
+  [[ $rc -eq 130 ]] || fail "SIG$sig: exit $rc, expected 130"
+  grep -q '"complete": false' "$work/sig_$sig/summary.json" 2>/dev/null ||
+    fail "SIG$sig: no summary marked incomplete"
+  [[ -e "$work/sig_$sig/trajectory.csv" ]] || fail "SIG$sig: trajectory.csv not kept"
+done
+
+# --- An interrupted stress campaign does not read like success ---------------------------------
+"$cmasim" stress --trials 50 --jobs 1 --out "$work/stress_int" >"$work/stress.out" 2>&1 &
+pid=$!
+sleep 3
+kill -s INT "$pid"
+wait "$pid"
+rc=$?
+[[ $rc -eq 130 ]] || fail "stress interrupted: exit $rc"
+grep -q "INTERRUPTED" "$work/stress.out" || fail "stress interrupted: no INTERRUPTED in output"
+
+if [[ $failures -gt 0 ]]; then
+  echo "$failures CLI check(s) failed" >&2
+  exit 1
+fi
+echo "CLI hostile-input checks passed"
