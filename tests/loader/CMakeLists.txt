@@ -2,7 +2,7 @@ cmasim_add_test(loader_tests
   SOURCES good_world_test.cpp bad_corpus_test.cpp diagnostics_test.cpp random_placement_test.cpp
           planner_keys_test.cpp model_test.cpp shipped_worlds_test.cpp
           spawn_checks_test.cpp sphere_grid_test.cpp run_size_test.cpp fuzz_regressions_test.cpp
-          alias_test.cpp text_check_test.cpp ${CMASIM_ALLOCATION_HOOK}
+          alias_test.cpp text_check_test.cpp hostile_input_test.cpp ${CMASIM_ALLOCATION_HOOK}
   LIBS cmasim_engine yaml-cpp)
 # The grid and size tests reach into the loader's internal headers.
 target_include_directories(loader_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
@@ -16,4 +16,30 @@ if(TARGET cmasim)
                    -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/bad_corpus_cli
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_corpus_cli.cmake)
   set_tests_properties(loader.bad_corpus_cli PROPERTIES TIMEOUT 300)
+endif()
+
+# Every command against every class of bad argument, planted links, --force and signals
+# (issue 13, docs/security.md).
+if(TARGET cmasim)
+  add_test(NAME loader.cli_hostile
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_hostile_test.sh $<TARGET_FILE:cmasim>)
+  set_tests_properties(loader.cli_hostile PROPERTIES TIMEOUT 600
+                       ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
+endif()
+if(TARGET cmasim)
+  # Nothing opened for writing outside --out (strace; Mesa's shader cache included).
+  add_test(NAME loader.writes_only_out
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/writes_only_out_test.sh $<TARGET_FILE:cmasim>)
+  # Disk full at every file in turn, on a tiny tmpfs (root only; skipped otherwise).
+  add_test(NAME loader.disk_full
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_full_test.sh $<TARGET_FILE:cmasim>)
+  set_tests_properties(loader.writes_only_out loader.disk_full PROPERTIES TIMEOUT 600
+                       ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
+  set_tests_properties(loader.disk_full PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()
+if(TARGET cmasim)
+  # The documented memory bound of the loader, under `ulimit -v` (docs/security.md).
+  add_test(NAME loader.memory_bound
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_bound_test.sh $<TARGET_FILE:cmasim>)
+  set_tests_properties(loader.memory_bound PROPERTIES TIMEOUT 300)
 endif()

@@ -279,14 +279,14 @@ TEST(LoadWorldFile, MissingFileIsAnError) {
   Diagnostics diag;
   EXPECT_EQ(load_world_file(test::data_path("good/does_not_exist.yaml"), {}, diag), nullptr);
   ASSERT_EQ(diag.error_count(), 1);
-  EXPECT_NE(diag.all()[0].message.find("cannot open"), std::string::npos);
+  EXPECT_NE(diag.all()[0].message.find("not found (no such file)"), std::string::npos);
 }
 
 TEST(LoadWorldFile, DirectoryIsAnError) {
   Diagnostics diag;
   EXPECT_EQ(load_world_file(test::data_path("good"), {}, diag), nullptr);
   ASSERT_EQ(diag.error_count(), 1);
-  EXPECT_NE(diag.all()[0].message.find("not a regular file"), std::string::npos);
+  EXPECT_NE(diag.all()[0].message.find("is a directory, not a file"), std::string::npos);
 }
 
 }  // namespace

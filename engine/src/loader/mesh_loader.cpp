@@ -4,8 +4,14 @@
 #include <assimp/scene.h>
 
 #include <assimp/Importer.hpp>
+#include <cctype>
+#include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <sstream>
+
+#include "loader/yaml_parse.hpp"
 
 namespace cmasim::loader {
 
@@ -15,9 +21,159 @@ std::string resolve_path(const std::string& base_dir, const std::string& relativ
   return p.lexically_normal().string();
 }
 
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+// Counts `word` at the start of a line (after blanks), as OBJ's "v " and "f " lines.
+struct LineCounts {
+  std::size_t v = 0, f = 0, polygon_triangles = 0;
+};
+
+LineCounts count_obj(std::string_view t) {
+  LineCounts c;
+  std::size_t i = 0;
+  while (i < t.size()) {
+    while (i < t.size() && (t[i] == ' ' || t[i] == '\t')) ++i;
+    const std::size_t start = i;
+    std::size_t end = t.find('\n', i);
+    if (end == std::string_view::npos) end = t.size();
+    if (end - start >= 2 && t[start] == 'v' && (t[start + 1] == ' ' || t[start + 1] == '\t')) {
+      ++c.v;
+    } else if (end - start >= 2 && t[start] == 'f' &&
+               (t[start + 1] == ' ' || t[start + 1] == '\t')) {
+      ++c.f;
+      std::size_t corners = 0;
+      bool in_token = false;
+      for (std::size_t k = start + 1; k < end; ++k) {
+        const bool blank = t[k] == ' ' || t[k] == '\t' || t[k] == '\r';
+        if (!blank && !in_token) ++corners;
+        in_token = !blank;
+      }
+      if (corners >= 3) c.polygon_triangles += corners - 2;
+    }
+    i = end + 1;
+  }
+  return c;
+}
+
+std::size_t count_word(std::string_view t, std::string_view word) {
+  std::size_t n = 0;
+  for (std::size_t at = t.find(word); at != std::string_view::npos; at = t.find(word, at + 1)) ++n;
+  return n;
+}
+
+// Reads a PLY header's "element vertex N" / "element face N"; false if the header is bad.
+bool ply_counts(std::string_view t, std::uint64_t& vertices, std::uint64_t& faces, bool& binary,
+                std::size_t& header_end) {
+  const std::size_t end = t.find("end_header");
+  if (end == std::string_view::npos || end > 65536) return false;
+  header_end = end;
+  const std::string header(t.substr(0, end));
+  std::istringstream in(header);
+  std::string line;
+  binary = header.find("format binary") != std::string::npos;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string kw, what;
+    std::string count;
+    if (!(ls >> kw) || kw != "element") continue;
+    if (!(ls >> what >> count)) return false;
+    std::uint64_t n = 0;
+    const auto [p, ec] = std::from_chars(count.data(), count.data() + count.size(), n);
+    if (ec != std::errc() || p != count.data() + count.size()) return false;
+    if (what == "vertex") vertices = n;
+    if (what == "face") faces = n;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string check_mesh_file(const std::string& path, std::uint64_t size, std::string_view head,
+                            std::string_view text) {
+  const std::string ext = lower_extension(path);
+  const std::string name = "mesh '" + path + "'";
+  const auto too_many = [&](const char* what, std::uint64_t n, std::uint64_t limit) {
+    return name + " declares " + std::to_string(n) + " " + what + ", more than the " +
+           std::to_string(limit) + " allowed";
+  };
+  if (ext == ".stl") {
+    const bool ascii =
+        head.size() >= 5 && head.substr(0, 5) == "solid" &&
+        count_word(text.substr(0, std::min<std::size_t>(text.size(), 4096)), "facet") > 0;
+    if (!ascii) {
+      if (size < 84) return name + " is a binary STL shorter than its 84-byte header";
+      std::uint32_t n = 0;
+      std::memcpy(&n, head.data() + 80, 4);  // little-endian, as STL is
+      if (n > kMaxMeshTriangles) return too_many("triangles", n, kMaxMeshTriangles);
+      if (size < 84 + 50ull * n)
+        return name + " declares " + std::to_string(n) + " triangles but holds only " +
+               std::to_string((size - 84) / 50);
+      return {};
+    }
+    const std::size_t facets = count_word(text, "facet normal");
+    if (facets > kMaxMeshTriangles) return too_many("triangles", facets, kMaxMeshTriangles);
+    return {};
+  }
+  if (ext == ".obj") {
+    const LineCounts c = count_obj(text);
+    if (c.v > kMaxMeshVertices) return too_many("vertices", c.v, kMaxMeshVertices);
+    if (c.polygon_triangles > kMaxMeshTriangles)
+      return too_many("triangles", c.polygon_triangles, kMaxMeshTriangles);
+    return {};
+  }
+  if (ext == ".ply") {
+    std::uint64_t v = 0, f = 0;
+    bool binary = false;
+    std::size_t header_end = 0;
+    if (!ply_counts(text, v, f, binary, header_end))
+      return name + " has no valid PLY header (element counts and end_header in the first 64 KiB)";
+    if (v > kMaxMeshVertices) return too_many("vertices", v, kMaxMeshVertices);
+    if (f > kMaxMeshTriangles) return too_many("faces", f, kMaxMeshTriangles);
+    // Every vertex takes at least 3 bytes and every face 4 (a count and 3 one-byte indices) in
+    // the smallest binary encoding: a header that claims more than the file holds is a lie.
+    if (binary && size - header_end < 3 * v + 4 * f)
+      return name + " declares " + std::to_string(v) + " vertices and " + std::to_string(f) +
+             " faces, more than its " + std::to_string(size) + " bytes can hold";
+    return {};
+  }
+  if (ext == ".dae") {
+    // Collada: every array states its count; their sum bounds what assimp allocates.
+    std::uint64_t total = 0;
+    for (std::size_t at = text.find("count=\""); at != std::string_view::npos;
+         at = text.find("count=\"", at + 7)) {
+      std::uint64_t n = 0;
+      const char* b = text.data() + at + 7;
+      const auto [p, ec] = std::from_chars(b, text.data() + text.size(), n);
+      if (ec != std::errc() || n > 9 * kMaxMeshTriangles)
+        return too_many("values", n, 9 * kMaxMeshTriangles);
+      total += n;
+      if (total > 30 * kMaxMeshTriangles) return too_many("values", total, 30 * kMaxMeshTriangles);
+    }
+    return {};
+  }
+  return name + ": unsupported mesh format '" + ext +
+         "'; use OBJ, STL (ASCII or binary), PLY or Collada (.dae)";
+}
+
 std::string read_mesh(const std::string& path, double scale, MeshData& out) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return "mesh file '" + path + "' not found";
+  // Bounded before assimp allocates anything: the file's size, then its format's own counts.
+  std::string error;
+  std::uint64_t size = 0;
+  if (!stat_regular_file(path, kMaxMeshFileBytes, size, error)) return "mesh file " + error;
+  std::string text;
+  if (!read_whole_file(path, kMaxMeshFileBytes, text, error)) return "mesh file " + error;
+  return read_mesh_text(path, text, scale, out);
+}
+
+std::string read_mesh_text(const std::string& path, std::string_view text, double scale,
+                           MeshData& out) {
+  if (std::string e = check_mesh_file(path, text.size(), text, text); !e.empty()) return e;
   Assimp::Importer importer;
   // Points and lines are dropped; quads and polygons become triangles. The scale is applied
   // below rather than through aiProcess_GlobalScale, so it is exact for every format.
@@ -25,9 +181,12 @@ std::string read_mesh(const std::string& path, double scale, MeshData& out) {
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   // The world is z up: keep a Collada file's own axes instead of turning Z_UP files Y-up.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  // From memory, so the file is read once and is the one checked; the extension names the format.
   const aiScene* scene =
-      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_PreTransformVertices |
-                                  aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+      importer.ReadFileFromMemory(text.data(), text.size(),
+                                  aiProcess_Triangulate | aiProcess_PreTransformVertices |
+                                      aiProcess_JoinIdenticalVertices | aiProcess_SortByPType,
+                                  lower_extension(path).c_str() + 1);
   if (scene == nullptr) {
     return "cannot load mesh '" + path + "': " + importer.GetErrorString();
   }
@@ -81,12 +240,36 @@ int MeshCache::get(const std::string& resolved_path, double scale, std::string& 
     error = it->second;
     return -1;
   }
-  MeshData mesh;
-  error = read_mesh(resolved_path, scale, mesh);
-  if (!error.empty()) {
-    failed_[key] = error;
-    return -1;
+  // The file is read once; each scale is a scaled copy of its vertices.
+  auto raw = unscaled_.find(resolved_path);
+  if (raw == unscaled_.end()) {
+    if (auto bad = unreadable_.find(resolved_path); bad != unreadable_.end()) {
+      error = bad->second;
+      failed_[key] = error;
+      return -1;
+    }
+    MeshData loaded;
+    error = read_mesh(resolved_path, 1.0, loaded);
+    if (!error.empty()) {
+      unreadable_[resolved_path] = error;
+      failed_[key] = error;
+      return -1;
+    }
+    raw = unscaled_.emplace(resolved_path, std::move(loaded)).first;
   }
+  MeshData mesh = raw->second;
+  mesh.scale = scale;
+  for (Vec3& p : mesh.vertices) {
+    p *= scale;
+    if (!p.allFinite()) {
+      error =
+          "mesh '" + resolved_path + "' has a non-finite vertex at scale " + std::to_string(scale);
+      failed_[key] = error;
+      return -1;
+    }
+  }
+  mesh.aabb_min = scale * mesh.aabb_min;
+  mesh.aabb_max = scale * mesh.aabb_max;
   meshes_->push_back(std::move(mesh));
   const int idx = static_cast<int>(meshes_->size()) - 1;
   index_[key] = idx;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "cmasim/engine/atomic_file.hpp"
 #include "cmasim/engine/embedded_files.hpp"
 #include "loader/community_reader.hpp"
 #include "loader/mesh_loader.hpp"
@@ -33,6 +34,26 @@ constexpr std::string_view kWorldKeys[] = {"name",   "seed",      "duration",   
 constexpr std::string_view kPhysicsKeys[] = {"rate", "gravity"};
 constexpr std::string_view kArenaKeys[] = {"size", "restitution", "friction"};
 constexpr double kMaxRateHz = 100000.0;
+// BulletWorld::kMaxSubsteps: the most substeps one physics step takes.
+constexpr int kMaxSubstepsPerStep = 64;
+
+// A string for a message: printable ASCII as is, anything else as \xNN, at most 60 bytes.
+std::string quoted_for_message(const std::string& s) {
+  std::string out = "'";
+  for (std::size_t i = 0; i < s.size() && i < 60; ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      out += static_cast<char>(c);
+    } else {
+      static constexpr char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  if (s.size() > 60) out += "...";
+  return out + "'";
+}
 
 void read_physics(Reader& r, const YAML::Node& n, PhysicsSpec& p) {
   p.loc = r.loc(n);
@@ -130,6 +151,108 @@ void check_fixed_obstacles(Diagnostics& diag, const std::vector<ObstacleSpec>& f
   }
 }
 
+// The smallest half-extent of an obstacle's shape [m]: the physics substeps so that no moving
+// obstacle crosses more than a quarter of it per substep (BulletWorld::step).
+double smallest_half_extent(const ObstacleSpec& o, const std::vector<MeshData>& meshes) {
+  switch (o.shape) {
+    case ShapeKind::Sphere:
+      return o.radius;
+    case ShapeKind::Box:
+      return 0.5 * o.size.minCoeff();
+    case ShapeKind::Cylinder:
+      return std::min(o.radius, 0.5 * o.height);
+    case ShapeKind::Mesh:
+      if (o.mesh >= 0 && o.mesh < static_cast<int>(meshes.size())) {
+        const MeshData& m = meshes[o.mesh];
+        return 0.5 * (m.aabb_max - m.aabb_min).minCoeff();
+      }
+      break;
+  }
+  return 0.0;
+}
+
+// Speeds the substep cap resolves: at most kMaxSubstepsPerStep substeps of a quarter of the
+// smallest half-extent each, per physics step; a spin whose surface moves faster is refused
+// too. Faster bodies tunnel through walls or lose and gain energy at random (issue 13).
+void check_obstacle_speeds(Diagnostics& diag, const WorldSpec& w) {
+  int reported = 0;
+  for (std::size_t i = 0; i < w.obstacles.size() && reported < 20; ++i) {
+    const ObstacleSpec& o = w.obstacles[i];
+    if (o.mass == 0.0) continue;
+    const double limit =
+        kMaxSubstepsPerStep * 0.25 * smallest_half_extent(o, w.meshes) * w.physics.rate_hz;
+    // stableNorm: 1e300 m/s is reported as 1e300, not as an overflowed inf.
+    const double speed = o.v_WO_W.stableNorm();
+    const double surface = o.w_WO_W.stableNorm() * obstacle_bounding_radius(o, w.meshes);
+    const std::string which = o.from_random ? "an obstacle of this random block" : "the obstacle";
+    if (!(speed <= limit)) {
+      ++reported;
+      diag.error(o.loc, which + " moves at " + format_number(speed) +
+                            " m/s, faster than the physics resolves at " +
+                            format_number(w.physics.rate_hz) + " Hz: at most " +
+                            format_number(limit) + " m/s for its size (" +
+                            std::to_string(kMaxSubstepsPerStep) +
+                            " substeps of a quarter of its smallest half-extent per step; see "
+                            "docs/world-format.md)");
+    } else if (!(surface <= limit)) {
+      ++reported;
+      diag.error(o.loc, which + " spins at " + format_number(o.w_WO_W.stableNorm()) +
+                            " rad/s: its surface moves at " + format_number(surface) +
+                            " m/s, faster than the " + format_number(limit) +
+                            " m/s the physics resolves for its size at " +
+                            format_number(w.physics.rate_hz) + " Hz");
+    }
+  }
+}
+
+// Two explicitly placed moving obstacles that overlap at the start are pushed apart by the first
+// steps: say so, as for an overlap with a wall. Bounding spheres through a grid (no O(N^2)),
+// then world-axis boxes, so a warning means the shapes' bounds really intersect.
+void warn_fixed_overlaps(Diagnostics& diag, const std::vector<ObstacleSpec>& fixed,
+                         const WorldSpec& w) {
+  if (fixed.size() < 2) return;
+  double smallest = 0.25;
+  for (const ObstacleSpec& o : fixed)
+    smallest = std::min(smallest, obstacle_bounding_radius(o, w.meshes));
+  SphereGrid grid(std::max(2.0 * std::max(smallest, 1e-3), w.arena.size.maxCoeff() / 5e5));
+  // The world-axis box of an obstacle at its start: centre and half extents (a mesh's from its
+  // vertices' box, not its bounding sphere).
+  const auto world_box = [&](const ObstacleSpec& o, Vec3& centre, Vec3& half) {
+    if (o.shape == ShapeKind::Mesh && o.mesh >= 0 && o.mesh < static_cast<int>(w.meshes.size())) {
+      const MeshData& m = w.meshes[o.mesh];
+      const Eigen::Matrix3d R = o.q_WO.toRotationMatrix();
+      centre = o.p_WO + R * (0.5 * (m.aabb_min + m.aabb_max));
+      half = R.cwiseAbs() * (0.5 * (m.aabb_max - m.aabb_min));
+      return;
+    }
+    centre = o.p_WO;
+    half = world_half_extents(o, w.meshes);
+  };
+  int warned = 0;
+  for (std::size_t i = 0; i < fixed.size() && warned < 20; ++i) {
+    const ObstacleSpec& o = fixed[i];
+    const double r = obstacle_bounding_radius(o, w.meshes);
+    Vec3 c, h;
+    world_box(o, c, h);
+    grid.any_overlap(o.p_WO, r - 1e-9, [&](int index) {
+      const ObstacleSpec& other = fixed[static_cast<std::size_t>(grid.id(index))];
+      if (o.mass == 0.0 && other.mass == 0.0) return false;  // static pieces may interlock
+      Vec3 c2, h2;
+      world_box(other, c2, h2);
+      const Vec3 gap = (c - c2).cwiseAbs() - h - h2;
+      const bool spheres = o.shape == ShapeKind::Sphere && other.shape == ShapeKind::Sphere;
+      if (!spheres && (gap.array() >= -1e-9).any()) return false;
+      diag.warning(o.loc, "the obstacle overlaps the one at " + other.loc.file + ":" +
+                              std::to_string(other.loc.line) + ":" +
+                              std::to_string(other.loc.column) +
+                              " at its start; the physics will push them apart");
+      ++warned;
+      return true;
+    });
+    grid.add(o.p_WO, r, static_cast<int>(i));
+  }
+}
+
 long long expanded_obstacle_count(const std::vector<ObstacleEntry>& entries) {
   long long total = 0;
   for (const ObstacleEntry& e : entries) total += e.random ? e.random->count : 1;
@@ -150,7 +273,9 @@ void expand_obstacles(Reader& r, std::vector<ObstacleEntry>& entries, WorldSpec&
                                      " allowed");
     return;
   }
-  SphereGrid occupied(2.0 * cell_radius);
+  // The grid's cells index at most +-1e6 per axis: in a large arena they must be coarser than
+  // the obstacles (a 10 km region of 1 mm spheres), or far cells would merge into one.
+  SphereGrid occupied(std::max(2.0 * cell_radius, w.arena.size.maxCoeff() / 5e5));
   for (const ObstacleEntry& e : entries)
     if (e.fixed) occupied.add(e.fixed->p_WO, obstacle_bounding_radius(*e.fixed, w.meshes), -1);
   for (const DroneSpec& d : w.drones)
@@ -225,8 +350,20 @@ std::unique_ptr<const WorldSpec> load_world_text(std::string_view yaml,
     w->base_dir = base_dir;
     w->loc = r.loc(root);
     w->name = stem_of(display_name);
+    if (!is_safe_path_component(w->name)) w->name = "world";
     if (const YAML::Node n = root["name"]; n.IsDefined()) {
-      if (auto s = r.string(n, "name")) w->name = *s;
+      if (auto s = r.string(n, "name")) {
+        // The name becomes a folder, out/<name>/: it is data, never a path.
+        std::string why;
+        if (is_safe_path_component(*s, &why) && s->front() != '-') {
+          w->name = *s;
+        } else {
+          if (why.empty()) why = "it starts with '-'";
+          r.error(n, "the world's name " + quoted_for_message(*s) +
+                         " must be a single safe file name (it names the output folder out/" +
+                         "<name>/): " + why);
+        }
+      }
     }
     if (const YAML::Node n = root["seed"]; n.IsDefined()) {
       if (auto s = r.unsigned64(n, "seed")) w->seed = *s;
@@ -250,6 +387,13 @@ std::unique_ptr<const WorldSpec> load_world_text(std::string_view yaml,
                  "the record rate " + format_number(w->record.rate_hz) +
                      " Hz exceeds the physics rate " + format_number(w->physics.rate_hz) + " Hz");
     const SourceLoc duration_loc = root["duration"].IsDefined() ? r.loc(root["duration"]) : w->loc;
+    // Fewer than one physics step in the whole run would simulate past its end.
+    if (w->physics.rate_hz > 0.0 && w->duration > 0.0 && w->physics.rate_hz * w->duration < 1.0)
+      diag.error(w->physics.loc.line ? w->physics.loc : duration_loc,
+                 "the physics rate " + format_number(w->physics.rate_hz) +
+                     " Hz gives less than one step in the run's " + format_number(w->duration) +
+                     " s; it must be at least 1 / duration = " + format_number(1.0 / w->duration) +
+                     " Hz");
     bool fits = check_steps(diag, *w, duration_loc);
     if (r.require(root, "arena", "the world")) read_arena(r, root["arena"], w->arena);
 
@@ -289,6 +433,8 @@ std::unique_ptr<const WorldSpec> load_world_text(std::string_view yaml,
     if (fits) {
       check_spawns(r, nodes, fixed, *w);
       expand_obstacles(r, entries, *w);
+      check_obstacle_speeds(diag, *w);
+      warn_fixed_overlaps(diag, fixed, *w);
     }
     if (const YAML::Node n = root["render"]; n.IsDefined()) read_render(r, n, w->render);
   } catch (const YAML::Exception& e) {

@@ -1,9 +1,18 @@
 #include "loader/yaml_parse.hpp"
 
-#include <filesystem>
-#include <fstream>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <sstream>
 
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include "loader/yaml_reader.hpp"
 
@@ -71,6 +80,13 @@ bool check_text(std::string_view text, const std::string& display_name, std::str
                  the + " is not UTF-8 text: invalid byte " + hex_byte(c) + "; save it as UTF-8");
       return false;
     }
+    if (c == '\r' && (i + 1 == text.size() || text[i + 1] != '\n')) {
+      diag.error({display_name, line, col},
+                 the +
+                     " has a line that ends in a lone carriage return (CR, classic Mac OS line "
+                     "endings); save it with LF (or CRLF) line endings");
+      return false;
+    }
     if (c == '\n') {
       ++line, col = 1;
     } else {
@@ -81,36 +97,146 @@ bool check_text(std::string_view text, const std::string& display_name, std::str
   return true;
 }
 
+// Walks the YAML events without building a tree: counts the nodes (so that a bomb of a million
+// tiny nodes is refused before yaml-cpp spends ~500 bytes on each), refuses explicit tags and
+// finds a second document. Throws YAML exceptions for syntax errors, like YAML::Load.
+class PreScan : public YAML::EventHandler {
+ public:
+  PreScan(Reader& r, std::string_view what) : r_(r), what_(what) {}
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents_ == 2)
+      r_.error(r_.loc(mark), "a second YAML document starts here (after '---'); the " +
+                                 std::string(what_) + " must hold exactly one");
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override { node(); }
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override { node(); }
+  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t,
+                const std::string&) override {
+    node();
+    check_tag(mark, tag);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    node();
+    check_tag(mark, tag);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    node();
+    check_tag(mark, tag);
+  }
+  void OnMapEnd() override {}
+
+  struct TooManyNodes {};
+  int documents() const { return documents_; }
+  bool tags_ok() const { return tags_ok_; }
+
+ private:
+  void node() {
+    if (++nodes_ > kMaxYamlNodes) throw TooManyNodes{};
+  }
+  // "?" is an untagged plain node and "!" a quoted scalar; anything else was written out.
+  void check_tag(const YAML::Mark& mark, const std::string& tag) {
+    if (tag.empty() || tag == "?" || tag == "!") return;
+    tags_ok_ = false;
+    if (++tag_errors_ > 20) return;  // enough to see the pattern
+    std::string shown = tag;
+    if (shown.starts_with("tag:yaml.org,2002:")) shown = "!!" + shown.substr(18);
+    r_.error(r_.loc(mark), "explicit YAML tag '" + shown + "' is not supported (a tag could " +
+                               "make a number a string and back); write the value plainly");
+  }
+  Reader& r_;
+  std::string_view what_;
+  std::size_t nodes_ = 0;
+  int documents_ = 0;
+  int tag_errors_ = 0;
+  bool tags_ok_ = true;
+};
+
 }  // namespace
 
+bool stat_regular_file(const std::string& path, std::uint64_t max_bytes, std::uint64_t& size,
+                       std::string& error) {
+  const auto fail = [&](const std::string& what) {
+    error = "'" + path + "' " + what;
+    return false;
+  };
+  if (path.empty()) return fail("is an empty file name");
+  if (path.find('\0') != std::string::npos) return fail("contains a NUL byte");
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    const int e = errno;
+    if (e == ENOENT) return fail("not found (no such file)");
+    if (e == ENOTDIR) return fail("not found (a part of the path is not a directory)");
+    if (e == ELOOP) return fail("cannot be read: too many levels of symbolic links");
+    if (e == ENAMETOOLONG) return fail("cannot be read: the name is too long");
+    if (e == EACCES) return fail("cannot be read: permission denied");
+    return fail(std::string("cannot be read: ") + std::strerror(e));
+  }
+  if (S_ISDIR(st.st_mode)) return fail("is a directory, not a file");
+  if (S_ISFIFO(st.st_mode)) return fail("is a FIFO (named pipe), not a file");
+  if (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode)) return fail("is a device, not a file");
+  if (S_ISSOCK(st.st_mode)) return fail("is a socket, not a file");
+  if (!S_ISREG(st.st_mode)) return fail("is not a regular file");
+  size = static_cast<std::uint64_t>(st.st_size);
+  if (size > max_bytes)
+    return fail("is " + std::to_string(size) + " bytes, more than the " +
+                std::to_string(max_bytes) + " allowed");
+  return true;
+}
+
+bool read_whole_file(const std::string& path, std::uint64_t max_bytes, std::string& text,
+                     std::string& error) {
+  const auto fail = [&](const std::string& what) {
+    error = "'" + path + "' " + what;
+    return false;
+  };
+  // O_NONBLOCK: if the file was swapped for a FIFO since it was checked, open does not hang.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
+  if (fd < 0) {
+    const int e = errno;
+    if (e == EACCES) return fail("cannot be read: permission denied");
+    if (e == ENOENT) return fail("not found (no such file)");
+    return fail(std::string("cannot be opened: ") + std::strerror(e));
+  }
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return fail("is not a regular file");
+  }
+  // At most one byte past the limit, whatever fstat said (a file may grow meanwhile).
+  const std::size_t limit = static_cast<std::size_t>(max_bytes);
+  text.assign(std::min<std::size_t>(static_cast<std::size_t>(st.st_size), limit) + 1, '\0');
+  std::size_t got = 0;
+  for (;;) {
+    if (got == text.size()) {
+      if (text.size() > limit) break;
+      text.resize(std::min<std::size_t>(2 * text.size() + 1, limit + 1));
+    }
+    const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int e = errno;
+      ::close(fd);
+      return fail(std::string("cannot be read: ") + std::strerror(e));
+    }
+    if (n == 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  if (got > limit) return fail("is larger than the " + std::to_string(limit) + " bytes allowed");
+  text.resize(got);
+  return true;
+}
+
 std::optional<std::string> read_text_file(const std::string& path, std::string& error) {
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
-    error = "'" + path + "' is not a regular file";
+  std::uint64_t size = 0;
+  std::string text;
+  if (!stat_regular_file(path, kMaxFileBytes, size, error) ||
+      !read_whole_file(path, kMaxFileBytes, text, error))
     return std::nullopt;
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = "cannot open '" + path + "'";
-    return std::nullopt;
-  }
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) {
-    error = "cannot read '" + path + "'";
-    return std::nullopt;
-  }
-  if (static_cast<std::size_t>(size) > kMaxFileBytes) {
-    error = "'" + path + "' is " + std::to_string(size) + " bytes, more than the " +
-            std::to_string(kMaxFileBytes) + " allowed";
-    return std::nullopt;
-  }
-  in.seekg(0, std::ios::beg);
-  std::string text(static_cast<std::size_t>(size), '\0');
-  if (!in.read(text.data(), size)) {
-    error = "cannot read '" + path + "'";
-    return std::nullopt;
-  }
   return text;
 }
 
@@ -126,7 +252,23 @@ std::optional<YAML::Node> parse_yaml_map(std::string_view text, const std::strin
   if (!check_text(text, display_name, what, diag)) return std::nullopt;
   YAML::Node root;
   try {
-    root = YAML::Load(std::string(text));
+    const std::string copy(text);
+    {
+      std::istringstream in(copy);
+      YAML::Parser parser(in);
+      PreScan scan(r, what);
+      try {
+        while (parser.HandleNextDocument(scan)) {
+        }
+      } catch (const PreScan::TooManyNodes&) {
+        diag.error(start, "the " + std::string(what) + " has more than " +
+                              std::to_string(kMaxYamlNodes) +
+                              " YAML nodes (values, lists and maps); no world needs that many");
+        return std::nullopt;
+      }
+      if (scan.documents() > 1 || !scan.tags_ok()) return std::nullopt;
+    }
+    root = YAML::Load(copy);
   } catch (const YAML::DeepRecursion& e) {
     diag.error(r.loc(e.mark),
                "YAML syntax error: nested more than " + std::to_string(e.depth()) + " levels deep");
@@ -143,8 +285,13 @@ std::optional<YAML::Node> parse_yaml_map(std::string_view text, const std::strin
     return std::nullopt;
   }
   if (!root.IsMap()) {
+    // Not the node's text: a file that is not a world (`model: /etc/passwd`) is never echoed.
+    const char* got = root.IsSequence() ? "a sequence"
+                      : root.IsScalar() ? "a single value"
+                                        : "something else";
     diag.error(r.loc(root), "the top level of the " + std::string(what) +
-                                " must be a map of keys, got " + describe_node(root));
+                                " must be a map of keys, got " + got + " (is this a " +
+                                std::string(what) + " at all?)");
     return std::nullopt;
   }
   return root;

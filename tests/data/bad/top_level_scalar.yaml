@@ -1,2 +1,2 @@
-# expect: 2:1: must be a map of keys, got 'just some words'
+# expect: 2:1: must be a map of keys, got a single value
 just some words

@@ -1,0 +1,1 @@
+# CR-only line endingsduration: 1arena: {size: [4, 4, 4]}

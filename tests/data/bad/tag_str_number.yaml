@@ -1,0 +1,3 @@
+# expect: 2:11: explicit YAML tag '!!str' is not supported
+duration: !!str 5
+arena: {size: [4, 4, 4]}
