@@ -7,3 +7,11 @@ target_link_options(world_loader_fuzz PRIVATE -fsanitize=fuzzer)
 target_compile_definitions(world_loader_fuzz PRIVATE
   CMASIM_FUZZ_BASE_DIR="${PROJECT_SOURCE_DIR}/worlds")
 cmasim_defaults(world_loader_fuzz)
+
+# The mesh loader (header bounds, then assimp), seeded by tools/fuzz.sh with OBJ, STL, PLY and
+# DAE files, each prefixed by its format byte. It reaches into the loader's internal header.
+add_executable(mesh_loader_fuzz mesh_loader_fuzz.cpp)
+target_link_libraries(mesh_loader_fuzz PRIVATE cmasim_engine)
+target_include_directories(mesh_loader_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+target_link_options(mesh_loader_fuzz PRIVATE -fsanitize=fuzzer)
+cmasim_defaults(mesh_loader_fuzz)
