@@ -145,7 +145,8 @@ expect 2 "already exists; pass --force" -- render "$tiny" --at 0.1 --out "$work/
 
 # --- Signals: SIGHUP stops a run like SIGTERM --------------------------------------------------
 # No drones: a run with drones ends when they all arrive.
-printf 'name: long\nduration: 600\narena: {size: [4, 4, 3]}\nobstacles:\n  - {shape: sphere, radius: 0.2, position: [2, 2, 1.5], velocity: [0.5, 0, 0]}\n' >"$work/long.yaml"
+# One sphere steps at ~100 000 steps/s: 36000 s of it is minutes, recorded at 1 Hz.
+printf 'name: long\nduration: 36000\nrecord: {rate: 1}\narena: {size: [4, 4, 3]}\nobstacles:\n  - {shape: sphere, radius: 0.2, position: [2, 2, 1.5], velocity: [0.5, 0, 0]}\n' >"$work/long.yaml"
 for sig in HUP TERM INT; do
   "$cmasim" run "$work/long.yaml" --out "$work/sig_$sig" >/dev/null 2>&1 &
   pid=$!
