@@ -130,7 +130,7 @@ void write_png(const std::string& path, int width, int height, const std::uint8_
   const std::string folder = p.parent_path().empty() ? "." : p.parent_path().string();
   OutputDir dir;
   try {
-    dir = OutputDir::open(folder);
+    dir = OutputDir::open_existing(folder);  // a picture's folder must exist; none is made
   } catch (const std::exception& e) {
     throw RenderError(e.what());
   }

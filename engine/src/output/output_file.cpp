@@ -59,7 +59,10 @@ std::string Sha256::hex_digest() {
 }
 
 OutputFile::OutputFile(const OutputDir& dir, std::string name, bool hash)
-    : dir_(dir), name_(std::move(name)), partial_name_(name_ + ".partial") {
+    : dir_(dir),
+      name_(std::move(name)),
+      partial_name_(name_ + ".partial"),
+      partial_display_(dir_.display(partial_name_)) {
   if (dir_.valid()) fd_ = dir_.create(partial_name_);
   buffer_ = std::make_unique<char[]>(kCapacity + 1);
   if (hash) sha_ = std::make_unique<Sha256>();
@@ -80,23 +83,23 @@ void OutputFile::flush() {
   // The buffer is emptied whatever happens: a failed write is not retried byte by byte.
   const std::size_t n = size_;
   size_ = 0;
-  if (fd_ >= 0) write_all(fd_, buffer_.get(), n, dir_.display(partial_name_));
+  if (fd_ >= 0) write_all(fd_, buffer_.get(), n, partial_display_);
 }
 
 void OutputFile::write_through(std::string_view text) {
   if (sha_) sha_->update(text.data(), text.size());
-  if (fd_ >= 0) write_all(fd_, text.data(), text.size(), dir_.display(partial_name_));
+  if (fd_ >= 0) write_all(fd_, text.data(), text.size(), partial_display_);
 }
 
 void OutputFile::sync() {
   flush();
   committed_ = true;
   if (fd_ < 0) return;
-  if (::fsync(fd_) != 0 && errno != EINVAL) fail("cannot sync", dir_.display(partial_name_));
+  if (::fsync(fd_) != 0 && errno != EINVAL) fail("cannot sync", partial_display_);
   // close() is where some file systems (NFS, and tmpfs never) report a deferred write error.
   const int fd = fd_;
   fd_ = -1;
-  if (::close(fd) != 0) fail("cannot write", dir_.display(partial_name_));
+  if (::close(fd) != 0) fail("cannot write", partial_display_);
 }
 
 void OutputFile::rename() {

@@ -75,6 +75,8 @@ class OutputFile {
   OutputDir dir_;
   std::string name_;
   std::string partial_name_;
+  std::string
+      partial_display_;  // "DIR/name.partial" for messages, made once: flush allocates nothing
   int fd_ = -1;
   std::unique_ptr<char[]> buffer_;
   std::size_t size_ = 0;

@@ -141,6 +141,17 @@ OutputDir OutputDir::open(const std::string& path) {
   return d;
 }
 
+OutputDir OutputDir::open_existing(const std::string& path) {
+  const int fd =
+      ::open(path.empty() ? "." : path.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) throw OutputDirError("cannot open the folder '" + path + "': " + errno_text(errno));
+  OutputDir d;
+  d.fd_ = std::make_shared<Fd>();
+  d.fd_->fd = fd;
+  d.path_ = path;
+  return d;
+}
+
 int OutputDir::fd() const {
   return fd_ ? fd_->fd : -1;
 }

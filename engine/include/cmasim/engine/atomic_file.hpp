@@ -28,6 +28,8 @@ class OutputDir {
   // Creates `path` (and missing parents) and opens it. The last component must not be a
   // symlink. Throws OutputDirError.
   static OutputDir open(const std::string& path);
+  // Opens an existing folder (the last component not a link) without creating anything.
+  static OutputDir open_existing(const std::string& path);
 
   bool valid() const { return fd_ != nullptr; }
   int fd() const;
