@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   cmasim::cli::register_render_command(app, exit_code);
   cmasim::cli::register_verify_command(app, exit_code);
   cmasim::cli::register_stress_command(app, exit_code);
+  cmasim::cli::register_sweep_command(app, exit_code);
+  cmasim::cli::register_view_command(app, exit_code);
   // A misspelt command gets a suggestion, as world keys do.
   if (argc > 1 && argv[1][0] != '-') {
     std::vector<std::string> names;

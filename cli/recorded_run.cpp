@@ -3,8 +3,11 @@
 #include <iostream>
 #include <memory>
 
-#include "cmasim/engine/atomic_file.hpp"
-#include "cmasim/engine/run.hpp"
+#include "cmasim/export/mcap_exporter.hpp"
+#include "cmasim/export/scene_file.hpp"
+#include "cmasim/export/tum_exporter.hpp"
+#include "cmasim/outdir/output_dir.hpp"
+#include "cmasim/recording/run.hpp"
 #include "cmasim/render/paths_plot.hpp"
 #include "cmasim/render/png_io.hpp"
 #include "cmasim/render/render_error.hpp"
@@ -16,8 +19,8 @@ namespace {
 
 // What an earlier run leaves in its folder; any of them needs --force to be replaced.
 bool holds_results(const OutputDir& dir) {
-  for (const char* f :
-       {"summary.json", "trajectory.csv", "trajectory.csv.partial", "paths.png", "frames"})
+  for (const char* f : {"summary.json", "trajectory.csv", "trajectory.csv.partial", "paths.png",
+                        "frames", "scene.json", "run.mcap", "run.mcap.partial", "tum"})
     if (dir.exists(f)) return true;
   return false;
 }
@@ -40,7 +43,8 @@ int run_and_record(const WorldSpec& spec, const RecordRequest& req) {
 
   if (req.force) {
     // Nothing of an earlier run may sit beside this one's results: frames of every camera,
-    // videos and their logs go (run_world removes the CSV files and the summary itself).
+    // videos and their logs, run.mcap and tum/ go (run_world removes the CSV files and the
+    // summary itself).
     try {
       if (out.exists("frames")) {
         const OutputDir frames_dir = out.subdir("frames");
@@ -50,6 +54,8 @@ int run_and_record(const WorldSpec& spec, const RecordRequest& req) {
         }
       }
       for (const char* suffix : {".mp4", ".mp4.partial", ".ffmpeg.log"}) out.clear(suffix);
+      for (const char* f : {"run.mcap", "run.mcap.partial"}) out.remove(f);
+      for (const char* suffix : {".txt", ".txt.partial"}) out.clear_subdir("tum", suffix);
     } catch (const std::exception& e) {
       std::cerr << "cmasim: error: " << e.what() << '\n';
       return kExitBadInput;
@@ -59,10 +65,39 @@ int run_and_record(const WorldSpec& spec, const RecordRequest& req) {
   RunOptions options;
   options.out = out;
   options.progress = true;
-  // Rendering observes the run; it never changes what is simulated.
+  // Rendering and the exports observe the run; they never change what is simulated.
   std::unique_ptr<render::FrameRecorder> frames;
+  std::unique_ptr<exports::McapExporter> mcap;
+  std::unique_ptr<exports::TumExporter> tum;
   render::PathRecorder paths;
   options.observers.push_back(&paths);
+  try {
+    // What the replay page (cmasim view) needs beside the CSV files: shapes, names, colours.
+    exports::write_scene_file(out, spec);
+    if (req.mcap || spec.record.mcap) {
+      exports::McapExportOptions mo;
+      McapCompressionKind kind = spec.record.mcap_compression;
+      if (req.mcap_compression == "none") kind = McapCompressionKind::None;
+      if (req.mcap_compression == "zstd") kind = McapCompressionKind::Zstd;
+      if (req.mcap_compression == "lz4") kind = McapCompressionKind::Lz4;
+      mo.compression = kind == McapCompressionKind::None  ? exports::McapCompression::None
+                       : kind == McapCompressionKind::Lz4 ? exports::McapCompression::Lz4
+                                                          : exports::McapCompression::Zstd;
+      if (req.render) mo.cameras = req.cameras;
+      mcap = std::make_unique<exports::McapExporter>(spec, out, mo);
+      options.sinks.push_back(mcap.get());
+    }
+    if (req.tum || spec.record.tum) {
+      tum = std::make_unique<exports::TumExporter>(spec, out);
+      options.sinks.push_back(tum.get());
+    }
+  } catch (const OutputDirError& e) {
+    std::cerr << "cmasim: error: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "cmasim: error: " << e.what() << '\n';
+    return kExitFailure;
+  }
   if (req.render) {
     render::FrameRecorderOptions fo;
     fo.out = out;
@@ -73,6 +108,13 @@ int run_and_record(const WorldSpec& spec, const RecordRequest& req) {
     fo.height = req.height;
     fo.fps = req.fps;
     fo.render.trails = req.trails;
+    fo.time_stamp = req.time_stamp;
+    if (mcap) {
+      exports::McapExporter* m = mcap.get();
+      fo.tap = [m](int c, double t, const render::RgbaImage& frame) {
+        m->add_image(c, t, render::encode_png(frame.width, frame.height, frame.rgba.data(), 1));
+      };
+    }
     try {
       frames = std::make_unique<render::FrameRecorder>(spec, fo);
     } catch (const std::exception& e) {

@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <iostream>
 
-#include "cmasim/engine/atomic_file.hpp"
 #include "cmasim/engine/simulation.hpp"
+#include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/render/camera.hpp"
 #include "cmasim/render/frame_recorder.hpp"
 #include "cmasim/render/png_io.hpp"

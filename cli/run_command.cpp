@@ -19,6 +19,10 @@ struct RunArgs {
   bool frames = false;
   bool video = false;
   std::vector<std::string> cameras;
+  bool mcap = false;
+  std::string mcap_compression;
+  bool tum = false;
+  bool time_stamp = false;
 };
 
 }  // namespace
@@ -42,6 +46,14 @@ void register_run_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--camera", args->cameras,
                   "Camera(s) for --frames/--video: overview, top, follow[:community], or a "
                   "camera of the world file (default: overview)");
+  cmd->add_flag("--mcap", args->mcap,
+                "Also write DIR/run.mcap for Foxglove (as record.mcap: true)");
+  cmd->add_option("--mcap-compression", args->mcap_compression,
+                  "Chunk compression of run.mcap (as record.mcap_compression)")
+      ->check(CLI::IsMember({"none", "zstd", "lz4"}));
+  cmd->add_flag("--tum", args->tum,
+                "Also write DIR/tum/<community>_<id>.txt for evo (as record.tum: true)");
+  cmd->add_flag("--time-stamp", args->time_stamp, "Draw the simulated time on rendered frames");
   cmd->callback([args, world, duration, seed, &exit_code] {
     if (!world_argument_ok(world, args->world)) {
       exit_code = kExitBadInput;
@@ -53,9 +65,21 @@ void register_run_command(CLI::App& app, int& exit_code) {
       exit_code = kExitBadInput;
       return;
     }
+    if (args->time_stamp && !args->frames && !args->video) {
+      std::cerr << "cmasim: error: --time-stamp draws on the frames of --frames or --video; pass "
+                   "one of them\n";
+      exit_code = kExitBadInput;
+      return;
+    }
     const LoadOptions load = load_options(duration, args->duration, seed, args->seed);
     const auto spec = load_world_for_cli(args->world, load);
     if (!spec) {
+      exit_code = kExitBadInput;
+      return;
+    }
+    if (!args->mcap_compression.empty() && !args->mcap && !spec->record.mcap) {
+      std::cerr << "cmasim: error: --mcap-compression sets how run.mcap is compressed; pass --mcap "
+                   "(or set record.mcap: true in the world)\n";
       exit_code = kExitBadInput;
       return;
     }
@@ -65,6 +89,10 @@ void register_run_command(CLI::App& app, int& exit_code) {
     req.render = args->frames || args->video;
     req.format = args->video ? render::FrameFormat::Video : render::FrameFormat::Png;
     if (!args->cameras.empty()) req.cameras = args->cameras;
+    req.time_stamp = args->time_stamp;
+    req.mcap = args->mcap;
+    req.mcap_compression = args->mcap_compression;
+    req.tum = args->tum;
     exit_code = run_and_record(*spec, req);
   });
 }

@@ -102,11 +102,14 @@ VideoPipe::VideoPipe(const std::string& ffmpeg, const OutputDir& dir, const std:
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   const std::string rate = format_fps(fps);
   // Frames arrive top-down, as ffmpeg expects: no vflip. The output is the file cmasim created,
-  // as fd 3 (/dev/fd/3 reopens that very file, seekable, as MP4 needs).
+  // as fd 3 (/dev/fd/3 reopens that very file, seekable, as MP4 needs). +faststart moves the
+  // index (moov atom) to the front when the file is closed, so a browser can play it while it
+  // downloads.
   std::vector<std::string> args = {
-      ffmpeg,     "-hide_banner", "-loglevel", "error",   "-y", "-f",  "rawvideo",
-      "-pix_fmt", "rgba",         "-s",        size,      "-r", rate,  "-i",
-      "-",        "-an",          "-pix_fmt",  "yuv420p", "-f", "mp4", "file:/dev/fd/3"};
+      ffmpeg,     "-hide_banner",  "-loglevel", "error",   "-y",        "-f",         "rawvideo",
+      "-pix_fmt", "rgba",          "-s",        size,      "-r",        rate,         "-i",
+      "-",        "-an",           "-pix_fmt",  "yuv420p", "-movflags", "+faststart", "-f",
+      "mp4",      "file:/dev/fd/3"};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

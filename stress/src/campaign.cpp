@@ -11,12 +11,14 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
-#include "cmasim/engine/atomic_file.hpp"
-#include "cmasim/engine/diagnostics.hpp"
-#include "cmasim/engine/world_loader.hpp"
+#include "cmasim/outdir/output_dir.hpp"
+#include "cmasim/spec/diagnostics.hpp"
+#include "cmasim/spec/world_loader.hpp"
 
 namespace cmasim::stress {
 namespace {
@@ -172,11 +174,17 @@ void write_fail_file(const std::string& dir, const CampaignOptions& options, con
   text += "# Reproduce: cmasim run " + fail_file_name(r.seed) +
           "; check again: cmasim stress --replay " + fail_file_name(r.seed) + "\n";
   // The mesh path is relative to the project root; give the output directory its own copy.
+  // Through the folder's fd, never through a link planted in the output folder.
   if (t.yaml.find(kSharedMesh) != std::string::npos) {
-    const std::filesystem::path target = std::filesystem::path(dir) / kSharedMesh;
-    std::filesystem::create_directories(target.parent_path());
-    std::filesystem::copy_file(std::filesystem::path(default_world_base_dir()) / kSharedMesh,
-                               target, std::filesystem::copy_options::overwrite_existing);
+    const std::string source = default_world_base_dir() + "/" + kSharedMesh;
+    std::ifstream in(source, std::ios::binary);
+    std::ostringstream mesh;
+    mesh << in.rdbuf();
+    if (!in) throw std::runtime_error("cannot read " + source);
+    const std::filesystem::path rel(kSharedMesh);
+    OutputDir target = OutputDir::open(dir);
+    for (const auto& part : rel.parent_path()) target = target.subdir(part.string());
+    target.write_atomically(rel.filename().string(), mesh.str());
   }
   write_file_atomically(dir + "/" + fail_file_name(r.seed), text);
 }

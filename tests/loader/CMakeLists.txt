@@ -3,9 +3,9 @@ cmasim_add_test(loader_tests
           planner_keys_test.cpp model_test.cpp shipped_worlds_test.cpp
           spawn_checks_test.cpp sphere_grid_test.cpp run_size_test.cpp fuzz_regressions_test.cpp
           alias_test.cpp text_check_test.cpp hostile_input_test.cpp ${CMASIM_ALLOCATION_HOOK}
-  LIBS cmasim_engine yaml-cpp)
+  LIBS cmasim_spec yaml-cpp)
 # The grid and size tests reach into the loader's internal headers.
-target_include_directories(loader_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+target_include_directories(loader_tests PRIVATE ${PROJECT_SOURCE_DIR}/spec/src)
 
 # Every bad world through the real executable: exit code 2 and a file:line:col: error: line
 # from both `cmasim validate` and `cmasim run`, and nothing written by `run`.
@@ -20,26 +20,35 @@ endif()
 
 # Every command against every class of bad argument, planted links, --force and signals
 # (issue 13, docs/security.md).
+# One ctest entry per section, so they run in parallel.
 if(TARGET cmasim)
-  add_test(NAME loader.cli_hostile
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_hostile_test.sh $<TARGET_FILE:cmasim>)
-  set_tests_properties(loader.cli_hostile PROPERTIES TIMEOUT 600
-                       ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
+  foreach(section args links force signals stress)
+    add_test(NAME loader.cli_hostile.${section}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_hostile_test.sh $<TARGET_FILE:cmasim>
+                     ${section})
+    set_tests_properties(loader.cli_hostile.${section} PROPERTIES TIMEOUT 600
+                         ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
+  endforeach()
 endif()
 if(TARGET cmasim)
   # Nothing opened for writing outside --out (strace; Mesa's shader cache included).
   add_test(NAME loader.writes_only_out
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/writes_only_out_test.sh $<TARGET_FILE:cmasim>)
-  # Disk full at every file in turn, on a tiny tmpfs (root only; skipped otherwise).
+  # Disk full at every file in turn, on a tiny tmpfs (root only; skipped otherwise): the CSVs,
+  # paths.png and the summary, then the same with run.mcap and tum/.
   add_test(NAME loader.disk_full
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_full_test.sh $<TARGET_FILE:cmasim>)
-  set_tests_properties(loader.writes_only_out loader.disk_full PROPERTIES TIMEOUT 600
-                       ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
-  set_tests_properties(loader.disk_full PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+  add_test(NAME loader.disk_full.exports
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_full_test.sh $<TARGET_FILE:cmasim> exports)
+  set_tests_properties(loader.writes_only_out loader.disk_full loader.disk_full.exports
+                       PROPERTIES TIMEOUT 600 ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
+  set_tests_properties(loader.disk_full loader.disk_full.exports PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 if(TARGET cmasim)
   # The documented memory bound of the loader, under `ulimit -v` (docs/security.md).
-  add_test(NAME loader.memory_bound
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_bound_test.sh $<TARGET_FILE:cmasim>)
-  set_tests_properties(loader.memory_bound PROPERTIES TIMEOUT 300)
+  foreach(case numbers lists maps big)
+    add_test(NAME loader.memory_bound.${case}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_bound_test.sh $<TARGET_FILE:cmasim> ${case})
+    set_tests_properties(loader.memory_bound.${case} PROPERTIES TIMEOUT 300)
+  endforeach()
 endif()

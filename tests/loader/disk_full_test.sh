@@ -6,9 +6,20 @@
 #   - exit 1: no *.tmp is left; the three CSVs are either all final or all *.partial; a
 #     summary.json, if any, says complete: false and names the failure;
 #   - never a final-named summary with complete: true beside a missing or partial file.
-# Needs root (mount -t tmpfs); skipped (exit 77) otherwise. Usage: disk_full_test.sh CMASIM
+# With `exports`, the run also writes run.mcap and tum/ (--mcap --tum), which must fail in turn
+# too: a final-named run.mcap is whole (ends with the MCAP magic), and nothing is left as *.tmp.
+# Needs root (mount -t tmpfs); skipped (exit 77) otherwise.
+# Usage: disk_full_test.sh CMASIM [exports]
 set -uo pipefail
 cmasim="$1"
+variant="${2:-csv}"
+extra=() files_expected=(trajectory.csv obstacles.csv events.csv paths.png summary.json)
+step_kib=4
+if [[ "$variant" == exports ]]; then
+  extra=(--mcap --mcap-compression none --tum)
+  files_expected+=(run.mcap)
+  step_kib=8  # the exports double what is written; every file is still hit in turn
+fi
 [[ $(id -u) -eq 0 ]] || { echo "not root: skipped"; exit 77; }
 work="$(mktemp -d /tmp/cmasim-diskfull.XXXXXX)"
 mnt="$work/mnt"
@@ -47,22 +58,26 @@ while :; do
   fill=$((avail - free_kib * 1024))
   [[ $fill -gt 0 ]] && fallocate -l "$fill" "$mnt/filler"
   out="$mnt/o"
-  err="$("$cmasim" run "$work/w.yaml" --out "$out" 2>&1 >/dev/null)"
+  err="$("$cmasim" run "$work/w.yaml" "${extra[@]}" --out "$out" 2>&1 >/dev/null)"
   rc=$?
   rm -f "$mnt/filler"
   files="$(cd "$out" 2>/dev/null && ls | tr '\n' ' ')"
   case $rc in
     0)
       grep -q '"complete": true' "$out/summary.json" || fail "F=$free_kib KiB: exit 0 but summary not complete"
-      for f in trajectory.csv obstacles.csv events.csv paths.png summary.json; do
+      for f in "${files_expected[@]}"; do
         [[ -f "$out/$f" ]] || fail "F=$free_kib KiB: exit 0 without $f ($files)"
       done
-      ls "$out" | grep -qE '\.(partial|tmp)$' && fail "F=$free_kib KiB: exit 0 with leftovers: $files"
+      ls -R "$out" | grep -qE '\.(partial|tmp)$' && fail "F=$free_kib KiB: exit 0 with leftovers: $files"
       break
       ;;
     1 | 2)
-      [[ $rc -eq 2 ]] && { [[ -d "$out" ]] || { free_kib=$((free_kib + 4)); continue; }; }
-      ls "$out" 2>/dev/null | grep -qE '\.tmp$' && fail "F=$free_kib KiB: a .tmp was left: $files"
+      [[ $rc -eq 2 ]] && { [[ -d "$out" ]] || { free_kib=$((free_kib + step_kib)); continue; }; }
+      ls -R "$out" 2>/dev/null | grep -qE '\.tmp$' && fail "F=$free_kib KiB: a .tmp was left: $files"
+      if [[ -f "$out/run.mcap" ]] &&
+        [[ "$(tail -c 8 "$out/run.mcap" | od -An -tx1 | tr -d ' \n')" != "894d434150300d0a" ]]; then
+        fail "F=$free_kib KiB: a final-named run.mcap is not whole"
+      fi
       finals=0 partials=0
       for f in trajectory.csv obstacles.csv events.csv; do
         [[ -e "$out/$f" ]] && finals=$((finals + 1))
@@ -76,17 +91,17 @@ while :; do
           fail "F=$free_kib KiB: exit $rc but summary.json does not say complete: false"
         grep -q '"failure"' "$out/summary.json" || fail "F=$free_kib KiB: summary names no failure"
       fi
-      for f in trajectory.csv obstacles.csv events.csv paths.png summary.json; do
+      for f in "${files_expected[@]}"; do
         [[ "$err" == *"$f"* ]] && named[$f]=1
       done
       ;;
     *) fail "F=$free_kib KiB: exit $rc: $err" ;;
   esac
-  free_kib=$((free_kib + 4))
+  free_kib=$((free_kib + step_kib))
   [[ $free_kib -gt 1500 ]] && { fail "never completed"; break; }
 done
-for f in trajectory.csv obstacles.csv events.csv paths.png summary.json; do
+for f in "${files_expected[@]}"; do
   [[ -n "${named[$f]:-}" ]] || fail "no run failed at $f"
 done
-[[ $failures -eq 0 ]] && echo "disk full at every file in turn: the .partial contract held (last F = $free_kib KiB)"
+[[ $failures -eq 0 ]] && echo "disk full at every file in turn ($variant): the .partial contract held (last F = $free_kib KiB)"
 exit $((failures > 0))

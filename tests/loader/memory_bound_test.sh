@@ -3,9 +3,11 @@
 # (a flat list of numbers, a list of empty lists, a list of one-key maps) are refused with the
 # node limit's error, exit 2, within an address space of 2 GiB; before the limit they took up to
 # 4 GB. A world at the node limit (1e5 obstacle maps, ~1.3M nodes) still loads within it.
-# Usage: memory_bound_test.sh CMASIM
+# Usage: memory_bound_test.sh CMASIM [CASE]: CASE is numbers, lists, maps or big (default: all);
+# ctest runs each case as its own test, in parallel.
 set -uo pipefail
 cmasim="$1"
+case_name="${2:-all}"
 work="$(mktemp -d /tmp/cmasim-membound.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
 limit_kib=$((2 * 1024 * 1024))
@@ -19,7 +21,10 @@ n = (16 * 1024 * 1024 - 64 - len(head)) // len(el)
 open(path, "w").write(head + el * n + "1]\n")
 PY
 }
-for el in "1" "[]" "{a: 1}"; do
+declare -A element=([numbers]="1" [lists]="[]" [maps]="{a: 1}")
+for c in numbers lists maps; do
+  [[ "$case_name" == all || "$case_name" == "$c" ]] || continue
+  el="${element[$c]}"
   f="$work/bomb.yaml"
   gen "$f" "$el"
   err="$(ulimit -v $limit_kib; timeout 60 "$cmasim" validate "$f" 2>&1)"
@@ -30,6 +35,7 @@ for el in "1" "[]" "{a: 1}"; do
   fi
 done
 # 1e5 obstacles written out: the largest world the limits allow loads within the bound.
+if [[ "$case_name" == all || "$case_name" == big ]]; then
 /usr/bin/python3 - "$work/big.yaml" <<'PY'
 import sys
 lines = ["duration: 0.01", "physics: {rate: 200}", "record: {rate: 100}",
@@ -44,5 +50,6 @@ if [[ $rc -ne 0 ]]; then
   echo "FAIL: 1e5 obstacles did not load under ulimit -v $limit_kib: exit $rc: ${err:0:300}" >&2
   failures=$((failures + 1))
 fi
-[[ $failures -eq 0 ]] && echo "node bombs refused and 1e5 obstacles loaded within ulimit -v $limit_kib KiB"
+fi
+[[ $failures -eq 0 ]] && echo "($case_name) node bombs refused and 1e5 obstacles loaded within ulimit -v $limit_kib KiB"
 exit $((failures > 0))

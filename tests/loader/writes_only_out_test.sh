@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Nothing is opened for writing outside --out (docs/security.md): `cmasim run --frames`,
-# `run --video` (ffmpeg included, -f follows children) and `render --at` under strace. Every
+# `run --video` (ffmpeg included, -f follows children), `render`, `render --at`,
+# `run --mcap --tum`, `view` and `sweep` under strace. Every
 # openat/open/creat with a write flag, every rename/link/unlink/mkdir, must resolve (strace -y
 # prints the directory an fd stands for) to a path under the output folder; /dev/null is allowed
 # (a child's stdout). The Mesa shader cache (~/.cache/mesa_shader_cache) is the classic offender.
@@ -84,6 +85,11 @@ fi
 mkdir -p "$work/o3"
 check render_still "$work/o3" -- render "$work/w.yaml" --at 0.2 --out "$work/o3/still.png"
 check render_frames "$work/o4" -- render "$work/w.yaml" --out "$work/o4"
+# The exports and the replay page, and a sweep (its runs are child processes: -f follows them).
+check run_exports "$work/o5" -- run "$work/w.yaml" --mcap --tum --out "$work/o5"
+check view "$work/o5" -- view "$work/o5"
+printf 'worlds: [w.yaml]\nseeds: [1, 2]\nmetrics: [success]\n' >"$work/spec.yaml"
+check sweep "$work/o6" -- sweep "$work/spec.yaml" --jobs 2 --out "$work/o6"
 # The test can fail: without MESA_SHADER_CACHE_DISABLE, llvmpipe writes its cache in ~/.cache.
 [[ $failures -eq 0 ]] && echo "no path outside --out was opened for writing"
 exit $((failures > 0))

@@ -51,10 +51,12 @@ TEST(PathsPlot, DrawsPathsObstaclesAndAxesWhereExpected) {
     return p[0] < 60 && p[1] < 60 && p[2] < 60;
   };
   int left = -1, right = -1, bottom = -1;
+  // The middle band of rows lies inside the arena (title above, axis labels below).
+  const int band0 = img.height * 35 / 100, band1 = img.height * 65 / 100;
   for (int x = 0; x < img.width; ++x) {
     int n = 0;
-    for (int y = 100; y < 300; ++y) n += dark(x, y);
-    if (n > 180) {
+    for (int y = band0; y < band1; ++y) n += dark(x, y);
+    if (n > 0.95 * (band1 - band0)) {
       if (left < 0) left = x;
       right = x;
     }
@@ -84,23 +86,31 @@ TEST(PathsPlot, DrawsPathsObstaclesAndAxesWhereExpected) {
   auto pixel = [&](double x, double y) {
     return img.at(static_cast<int>(left + x * ppm), static_cast<int>(bottom - y * ppm));
   };
-  // The midpoint of drone 0's straight path has its community's colour.
+  // The midpoint of drone 0's straight path has its community's colour (the path is 3 px wide
+  // and anti-aliased: its core pixels are exact, within a pixel of the mapped point).
   const Vec3 mid = 0.5 * (w.drones[0].start_W + w.drones[0].goal_W);
   const Eigen::Vector3f c = community_color(0);
-  const std::uint8_t* m = pixel(mid.x(), mid.y());
-  EXPECT_NEAR(m[0], c.x() * 255, 2);
-  EXPECT_NEAR(m[1], c.y() * 255, 2);
-  EXPECT_NEAR(m[2], c.z() * 255, 2);
+  bool exact = false;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const std::uint8_t* m = img.at(static_cast<int>(left + mid.x() * ppm) + dx,
+                                     static_cast<int>(bottom - mid.y() * ppm) + dy);
+      exact = exact || (std::abs(m[0] - c.x() * 255) <= 2 && std::abs(m[1] - c.y() * 255) <= 2 &&
+                        std::abs(m[2] - c.z() * 255) <= 2);
+    }
+  }
+  EXPECT_TRUE(exact);
   // The sphere's centre is filled grey; (1.6, 2.2), 0.63 m from it (r = 0.4) and off the
   // grid lines, is background.
   const std::uint8_t* o = pixel(1.0, 2.0);
   EXPECT_EQ(o[0], 200);
   const std::uint8_t* bg = pixel(1.6, 2.2);
   EXPECT_GT(bg[0], 240);
-  // The tick label "0.0" is drawn centred under the origin, below the tick mark.
+  // The tick label "0" is drawn centred under the origin, below the tick mark (anti-aliased
+  // text: its strokes are mostly grey at this size, so "inked" is darker than mid-grey).
   int label = 0;
-  for (int y = bottom + 8; y < img.height; ++y) {
-    for (int x = left - 12; x < left + 12; ++x) label += dark(x, y);
+  for (int y = bottom + 5; y < img.height; ++y) {
+    for (int x = left - 12; x < left + 12; ++x) label += img.at(x, y)[0] < 128;
   }
   EXPECT_GT(label, 10);
   write_png(testing::TempDir() + "/paths.png", img);

@@ -9,14 +9,15 @@
 // from the constructor. Problems while running (disk full, ffmpeg died) stop the recording and
 // are reported by failed()/error(); they are never thrown through the simulation.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "cmasim/engine/atomic_file.hpp"
-#include "cmasim/engine/observer.hpp"
+#include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/render/camera.hpp"
 #include "cmasim/render/renderer.hpp"
+#include "cmasim/spec/observer.hpp"
 
 namespace cmasim::render {
 
@@ -32,6 +33,11 @@ struct FrameRecorderOptions {
   double fps = 0.0;  // 0: spec.render.fps
   std::string ffmpeg = "ffmpeg";
   RenderOptions render = visible_drones();
+  // Draws "t = 12.40 s" in the frame's top-left corner.
+  bool time_stamp = false;
+  // Called with every rendered frame of camera c (an index into `cameras`), on the simulation
+  // thread (a frame repeated because several were due at one step is passed once).
+  std::function<void(int c, double t, const RgbaImage& frame)> tap;
 
   static RenderOptions visible_drones() {
     RenderOptions o;
@@ -76,6 +82,7 @@ class FrameRecorder : public SimObserver {
   std::vector<std::unique_ptr<Output>> out_;
   std::unique_ptr<Renderer> renderer_;
   OutputDir out_dir_;
+  RgbaImage frame_image_;  // the frame with its overlay, when there is one
 };
 
 }  // namespace cmasim::render

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "cmasim/engine/atomic_file.hpp"
+#include "cmasim/outdir/output_dir.hpp"
 
 namespace cmasim::render {
 

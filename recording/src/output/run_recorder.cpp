@@ -1,0 +1,181 @@
+#include "output/run_recorder.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cmasim {
+namespace {
+
+// Minimum where NaN means "no sample yet" and non-finite samples are ignored.
+double min_or_none(double current, double sample) {
+  if (!std::isfinite(sample)) return current;
+  return std::isnan(current) ? sample : std::min(current, sample);
+}
+
+// Metrics look for neighbours within a range of 0.5 m or three drone radii, whichever is
+// larger; farther ones are reported as "none". Near misses are what the metrics are for, and
+// a small range keeps the grid query cheap.
+double proximity_range(const WorldSpec& spec) {
+  double r = 0.0;
+  for (const VehicleModel& m : spec.models) r = std::max(r, m.bounding_radius());
+  return std::max(0.5, 3.0 * r);
+}
+
+}  // namespace
+// Proximity metrics are sampled at most this often (contacts themselves are exact, per step).
+constexpr double kMaxMetricsRateHz = 30.0;
+
+RunRecorder::RunRecorder(const WorldSpec& spec, const OutputDir& out, bool hash,
+                         std::vector<RecordSink*> sinks)
+    : spec_(spec),
+      proximity_(spec, proximity_range(spec)),
+      metrics_rate_hz_(std::min(kMaxMetricsRateHz, spec.record.rate_hz)) {
+  const std::size_t n = spec.drones.size();
+  last_p_W_.resize(n);
+  drones_.resize(n);
+  separation_.resize(n);
+  clearance_.resize(n);
+  last_status_.assign(n, planner::PlanStatus::Moving);
+  stall_events_.assign(n, 0);
+  drone_obstacle_.assign(n, 0);
+  community_drone_drone_.assign(spec.communities.size(), 0);
+  order_sum_.assign(spec.communities.size(), 0.0);
+  order_samples_.assign(spec.communities.size(), 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    drones_[i].id = static_cast<int>(i);
+    drones_[i].community = spec.drones[i].community;
+  }
+  if (out.valid() || hash || !sinks.empty())
+    writer_ = std::make_unique<TrajectoryWriter>(spec, out, std::move(sinks));
+}
+
+void RunRecorder::on_start(const WorldSpec& /*spec*/, const SimState& state) {
+  for (std::size_t i = 0; i < state.drones.size(); ++i) last_p_W_[i] = state.drones[i].p_WB;
+  record_rows(state);
+}
+
+void RunRecorder::on_step(const WorldSpec& /*spec*/, const SimState& state) {
+  // Path length, every step.
+  for (std::size_t i = 0; i < state.drones.size(); ++i) {
+    drones_[i].path_length += (state.drones[i].p_WB - last_p_W_[i]).norm();
+    last_p_W_[i] = state.drones[i].p_WB;
+    const planner::PlanStatus s = state.drones[i].status;
+    if (s == planner::PlanStatus::Stalled && last_status_[i] != s) ++stall_events_[i];
+    last_status_[i] = s;
+  }
+  // Contacts that started, every step.
+  for (const ContactEvent& e : state.new_contacts) {
+    ++collisions_[static_cast<int>(e.kind)];
+    switch (e.kind) {
+      case ContactKind::DroneObstacle:
+        ++drone_obstacle_[e.a];
+        ++drones_[e.a].collisions;
+        break;
+      case ContactKind::DroneDrone: {
+        // Counted once per community involved.
+        const int ca = spec_.drones[e.a].community, cb = spec_.drones[e.b].community;
+        ++community_drone_drone_[ca];
+        if (cb != ca) ++community_drone_drone_[cb];
+        ++drones_[e.a].collisions;
+        ++drones_[e.b].collisions;
+        break;
+      }
+      case ContactKind::DroneArena:
+        ++drones_[e.a].collisions;
+        break;
+      default:
+        break;
+    }
+    if (writer_) writer_->add_event(state.t, e);
+  }
+  if (state.tick >= next_record_tick_) record_rows(state);
+}
+
+void RunRecorder::record_rows(const SimState& state) {
+  ++records_done_;
+  next_record_tick_ = static_cast<std::int64_t>(std::ceil(
+      static_cast<double>(records_done_) * spec_.physics.rate_hz / spec_.record.rate_hz - 1e-9));
+  if (state.tick >= next_metrics_tick_) {
+    ++metrics_done_;
+    next_metrics_tick_ = static_cast<std::int64_t>(std::ceil(
+        static_cast<double>(metrics_done_) * spec_.physics.rate_hz / metrics_rate_hz_ - 1e-9));
+    sample_metrics(state);
+  }
+  if (writer_) writer_->add_frame(state);
+}
+
+void RunRecorder::sample_metrics(const SimState& state) {
+  if (state.drones.empty()) return;
+  proximity_.compute(state, separation_, clearance_);
+  for (std::size_t i = 0; i < state.drones.size(); ++i) {
+    drones_[i].min_separation = min_or_none(drones_[i].min_separation, separation_[i]);
+    drones_[i].min_clearance = min_or_none(drones_[i].min_clearance, clearance_[i]);
+  }
+  // Order parameter per community: mean pairwise cosine of velocities,
+  // (|sum u|^2 - n) / (n (n - 1)) for unit velocities u, over members that move.
+  for (std::size_t c = 0; c < spec_.communities.size(); ++c) {
+    Vec3 sum = Vec3::Zero();
+    int n = 0;
+    for (std::size_t i = 0; i < state.drones.size(); ++i) {
+      if (spec_.drones[i].community != static_cast<int>(c)) continue;
+      const double speed = state.drones[i].v_WB_W.norm();
+      if (speed < 0.05) continue;
+      sum += state.drones[i].v_WB_W / speed;
+      ++n;
+    }
+    if (n < 2) continue;
+    order_sum_[c] += (sum.squaredNorm() - n) / (static_cast<double>(n) * (n - 1));
+    ++order_samples_[c];
+  }
+}
+
+std::string RunRecorder::finish() {
+  return writer_ ? writer_->finish() : std::string();
+}
+
+void RunRecorder::fill(RunResult& result, const SimState& state) {
+  for (int k = 0; k < kContactKinds; ++k) result.collisions[k] = collisions_[k];
+  if (writer_) {
+    result.trajectory_sha256 = writer_->trajectory_sha256();
+    result.obstacles_sha256 = writer_->obstacles_sha256();
+  }
+  result.drones = drones_;
+  for (std::size_t i = 0; i < state.drones.size(); ++i) {
+    result.drones[i].reached = state.drones[i].reached;
+    result.drones[i].time_to_goal = state.drones[i].time_to_goal;
+    result.drones[i].disarmed = state.drones[i].disarmed;
+  }
+  result.communities.clear();
+  for (std::size_t c = 0; c < spec_.communities.size(); ++c) {
+    CommunityResult cr;
+    cr.name = spec_.communities[c].name;
+    int members = 0;
+    bool all = true;
+    double last = 0.0, ratio_sum = 0.0;
+    for (std::size_t i = 0; i < result.drones.size(); ++i) {
+      const DroneResult& d = result.drones[i];
+      if (d.community != static_cast<int>(c)) continue;
+      ++members;
+      all = all && d.reached;
+      last = std::max(last, d.time_to_goal);
+      cr.mean_path_length += d.path_length;
+      const double straight = (spec_.drones[i].goal_W - spec_.drones[i].start_W).norm();
+      ratio_sum += straight > 0.0 ? d.path_length / straight : 1.0;
+      cr.drone_obstacle_contacts += drone_obstacle_[i];
+      cr.min_separation = min_or_none(cr.min_separation, d.min_separation);
+      cr.min_clearance = min_or_none(cr.min_clearance, d.min_clearance);
+      cr.stall_events += stall_events_[i];
+    }
+    cr.drone_drone_contacts = community_drone_drone_[c];
+    if (members > 0) {
+      cr.mean_path_length /= members;
+      cr.path_ratio = ratio_sum / members;
+    }
+    cr.success = members > 0 && all;
+    cr.time_to_goal = cr.success ? last : -1.0;
+    cr.order_parameter = order_samples_[c] > 0 ? order_sum_[c] / order_samples_[c] : 0.0;
+    result.communities.push_back(cr);
+  }
+}
+
+}  // namespace cmasim
