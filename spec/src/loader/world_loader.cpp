@@ -229,28 +229,48 @@ void warn_fixed_overlaps(Diagnostics& diag, const std::vector<ObstacleSpec>& fix
     centre = o.p_WO;
     half = world_half_extents(o, w.meshes);
   };
+  // Static pieces may interlock: only pairs with a moving obstacle are checked, so the grid
+  // holds the moving ones alone (thousands of static boxes stacked on one spot cost nothing).
+  // Each pair is reported once, at the later obstacle of the two.
+  for (std::size_t i = 0; i < fixed.size(); ++i)
+    if (fixed[i].mass != 0.0)
+      grid.add(fixed[i].p_WO, obstacle_bounding_radius(fixed[i], w.meshes), static_cast<int>(i));
+  // Bounding spheres that overlap where the boxes do not (a lattice of rotated boxes) cost a
+  // test each: the check is bounded, and says so when it stops early.
+  constexpr std::uint64_t kMaxWork = 20'000'000;
   int warned = 0;
   for (std::size_t i = 0; i < fixed.size() && warned < 20; ++i) {
+    if (grid.work() > kMaxWork) {
+      diag.warning(fixed[i].loc, "the start overlap check stopped here after " +
+                                     std::to_string(kMaxWork) +
+                                     " tests; later obstacles were not checked");
+      break;
+    }
     const ObstacleSpec& o = fixed[i];
     const double r = obstacle_bounding_radius(o, w.meshes);
     Vec3 c, h;
     world_box(o, c, h);
     grid.any_overlap(o.p_WO, r - 1e-9, [&](int index) {
-      const ObstacleSpec& other = fixed[static_cast<std::size_t>(grid.id(index))];
-      if (o.mass == 0.0 && other.mass == 0.0) return false;  // static pieces may interlock
+      const auto j = static_cast<std::size_t>(grid.id(index));
+      if (grid.work() > kMaxWork) return true;  // stop; reported above at the next obstacle
+      // A moving pair is tested when its later one queries; a static obstacle meets every
+      // moving one here (the grid holds no static one to meet it).
+      if (j == i || (o.mass != 0.0 && j > i)) return false;
+      const ObstacleSpec& other = fixed[j];
       Vec3 c2, h2;
       world_box(other, c2, h2);
       const Vec3 gap = (c - c2).cwiseAbs() - h - h2;
       const bool spheres = o.shape == ShapeKind::Sphere && other.shape == ShapeKind::Sphere;
       if (!spheres && (gap.array() >= -1e-9).any()) return false;
-      diag.warning(o.loc, "the obstacle overlaps the one at " + other.loc.file + ":" +
-                              std::to_string(other.loc.line) + ":" +
-                              std::to_string(other.loc.column) +
-                              " at its start; the physics will push them apart");
+      const ObstacleSpec& later = j > i ? other : o;
+      const ObstacleSpec& earlier = j > i ? o : other;
+      diag.warning(later.loc, "the obstacle overlaps the one at " + earlier.loc.file + ":" +
+                                  std::to_string(earlier.loc.line) + ":" +
+                                  std::to_string(earlier.loc.column) +
+                                  " at its start; the physics will push them apart");
       ++warned;
       return true;
     });
-    grid.add(o.p_WO, r, static_cast<int>(i));
   }
 }
 
