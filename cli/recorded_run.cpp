@@ -25,6 +25,12 @@ bool holds_results(const OutputDir& dir) {
   return false;
 }
 
+// An output folder that cannot be used is bad input (exit 2); any other failure is exit 1.
+int report_error(const std::exception& e) {
+  std::cerr << "cmasim: error: " << e.what() << '\n';
+  return dynamic_cast<const OutputDirError*>(&e) != nullptr ? kExitBadInput : kExitFailure;
+}
+
 }  // namespace
 
 int run_and_record(const WorldSpec& spec, const RecordRequest& req) {
@@ -91,12 +97,8 @@ int run_and_record(const WorldSpec& spec, const RecordRequest& req) {
       tum = std::make_unique<exports::TumExporter>(spec, out);
       options.sinks.push_back(tum.get());
     }
-  } catch (const OutputDirError& e) {
-    std::cerr << "cmasim: error: " << e.what() << '\n';
-    return kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "cmasim: error: " << e.what() << '\n';
-    return kExitFailure;
+    return report_error(e);
   }
   if (req.render) {
     render::FrameRecorderOptions fo;
@@ -149,12 +151,8 @@ int run_and_record(const WorldSpec& spec, const RecordRequest& req) {
   RunResult r;
   try {
     r = run_world(spec, options);
-  } catch (const OutputDirError& e) {
-    std::cerr << "cmasim: error: " << e.what() << '\n';
-    return kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "cmasim: error: " << e.what() << '\n';
-    return kExitFailure;
+    return report_error(e);
   }
 
   // A short report; the details are in summary.json.

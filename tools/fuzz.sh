@@ -50,8 +50,10 @@ status=0
   "$out/corpus" "$seeds" || status=$?
 # The mesh loader: -rss_limit_mb catches a header count that gets allocated before it is checked.
 mkdir -p "$out/mesh_corpus"
+# assimp's own leaks on malformed files are suppressed (tests/fuzz/mesh_lsan.supp says which).
 if [[ $status -eq 0 ]]; then
-  "$build/tests/fuzz/mesh_loader_fuzz" \
+  LSAN_OPTIONS="suppressions=$root/tests/fuzz/mesh_lsan.supp" \
+    "$build/tests/fuzz/mesh_loader_fuzz" \
     -max_total_time="$half" -timeout=5 -rss_limit_mb=1024 -max_len=65536 \
     -artifact_prefix="$out/artifacts/mesh-" -print_final_stats=1 \
     "$out/mesh_corpus" "$root/tests/fuzz/mesh_seeds" || status=$?
