@@ -182,11 +182,31 @@ std::string read_mesh_text(const std::string& path, std::string_view text, doubl
   // The world is z up: keep a Collada file's own axes instead of turning Z_UP files Y-up.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   // From memory, so the file is read once and is the one checked; the extension names the format.
-  const aiScene* scene =
-      importer.ReadFileFromMemory(text.data(), text.size(),
-                                  aiProcess_Triangulate | aiProcess_PreTransformVertices |
-                                      aiProcess_JoinIdenticalVertices | aiProcess_SortByPType,
-                                  lower_extension(path).c_str() + 1);
+  // In two steps: the import, checked by ValidateDataStructure (a face with no index, an index
+  // past the vertices), then the processing. In between, every mesh's primitive types are set
+  // from its faces, and a face without vertices is refused: either (a PLY face list with a count
+  // of 0 gives both) makes Debian's assimp assert, and abort, in Triangulate (seed
+  // tests/fuzz/mesh_seeds/ply_zero_index_face.ply).
+  const aiScene* scene = importer.ReadFileFromMemory(
+      text.data(), text.size(), aiProcess_ValidateDataStructure, lower_extension(path).c_str() + 1);
+  if (scene != nullptr) {
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+      aiMesh* mesh = scene->mMeshes[m];  // owned by the importer; not const data
+      unsigned types = 0;
+      for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+        const unsigned n = mesh->mFaces[f].mNumIndices;
+        if (n == 0)
+          return "cannot load mesh '" + path + "': face " + std::to_string(f) + " has no vertices";
+        types |= n == 1   ? aiPrimitiveType_POINT
+                 : n == 2 ? aiPrimitiveType_LINE
+                 : n == 3 ? aiPrimitiveType_TRIANGLE
+                          : aiPrimitiveType_POLYGON;
+      }
+      mesh->mPrimitiveTypes = types;
+    }
+    scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_PreTransformVertices |
+                                         aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+  }
   if (scene == nullptr) {
     return "cannot load mesh '" + path + "': " + importer.GetErrorString();
   }
