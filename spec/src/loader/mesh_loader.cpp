@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <sstream>
+#include <vector>
 
 #include "loader/yaml_parse.hpp"
 
@@ -67,29 +68,80 @@ std::size_t count_word(std::string_view t, std::string_view word) {
   return n;
 }
 
-// Reads a PLY header's "element vertex N" / "element face N"; false if the header is bad.
-bool ply_counts(std::string_view t, std::uint64_t& vertices, std::uint64_t& faces, bool& binary,
-                std::size_t& header_end) {
+// The size in bytes of a PLY scalar type, 0 if `type` is not one.
+std::uint64_t ply_type_bytes(std::string_view type) {
+  if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
+  if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
+  if (type == "int" || type == "uint" || type == "int32" || type == "uint32" || type == "float" ||
+      type == "float32")
+    return 4;
+  if (type == "double" || type == "float64") return 8;
+  return 0;
+}
+
+// Reads a PLY header strictly: "ply", one "format", comments, and "element NAME COUNT" lines
+// each followed by "property TYPE NAME" or "property list TYPE TYPE NAME" lines, up to
+// "end_header". Any other line (assimp's PLY reader loops for minutes on some garbled headers)
+// makes it false. Gives the vertex and face counts, whether the body is binary, where the
+// header ends, and the fewest bytes a binary body with these counts takes (`min_body`, lists
+// empty); every element count is at most kMaxMeshVertices.
+bool ply_header(std::string_view t, std::uint64_t& vertices, std::uint64_t& faces, bool& binary,
+                std::size_t& header_end, std::uint64_t& min_body) {
   const std::size_t end = t.find("end_header");
   if (end == std::string_view::npos || end > 65536) return false;
   header_end = end;
   const std::string header(t.substr(0, end));
   std::istringstream in(header);
   std::string line;
-  binary = header.find("format binary") != std::string::npos;
-  while (std::getline(in, line)) {
+  bool formats = false, in_element = false;
+  std::uint64_t count = 0, element_bytes = 0;
+  min_body = 0;
+  for (int n = 0; std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    for (const char c : line)
+      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f)
+        return false;
     std::istringstream ls(line);
-    std::string kw, what;
-    std::string count;
-    if (!(ls >> kw) || kw != "element") continue;
-    if (!(ls >> what >> count)) return false;
-    std::uint64_t n = 0;
-    const auto [p, ec] = std::from_chars(count.data(), count.data() + count.size(), n);
-    if (ec != std::errc() || p != count.data() + count.size()) return false;
-    if (what == "vertex") vertices = n;
-    if (what == "face") faces = n;
+    std::vector<std::string> w;
+    for (std::string x; ls >> x;) w.push_back(x);
+    if (n == 0) {
+      if (w.size() != 1 || w[0] != "ply") return false;
+      continue;
+    }
+    if (w.empty()) return false;
+    if (w[0] == "comment" || w[0] == "obj_info") continue;
+    if (w[0] == "format") {
+      if (formats || w.size() != 3 || w[2] != "1.0") return false;
+      if (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian")
+        return false;
+      binary = w[1] != "ascii";
+      formats = true;
+    } else if (w[0] == "element") {
+      if (w.size() != 3) return false;
+      const auto [p, ec] = std::from_chars(w[2].data(), w[2].data() + w[2].size(), count);
+      if (ec != std::errc() || p != w[2].data() + w[2].size() || count > kMaxMeshVertices)
+        return false;
+      if (in_element) min_body += count * element_bytes;
+      if (w[1] == "vertex") vertices = count;
+      if (w[1] == "face") faces = count;
+      in_element = true;
+      element_bytes = 0;
+    } else if (w[0] == "property") {
+      if (!in_element) return false;
+      if (w.size() == 3 && ply_type_bytes(w[1]) > 0) {
+        element_bytes += ply_type_bytes(w[1]);
+      } else if (w.size() == 5 && w[1] == "list" && ply_type_bytes(w[2]) > 0 &&
+                 ply_type_bytes(w[3]) > 0) {
+        element_bytes += ply_type_bytes(w[2]);  // the list's length; the list may be empty
+      } else {
+        return false;
+      }
+    } else {
+      return false;
+    }
   }
-  return true;
+  if (in_element) min_body += count * element_bytes;
+  return formats;
 }
 
 }  // namespace
@@ -128,16 +180,27 @@ std::string check_mesh_file(const std::string& path, std::uint64_t size, std::st
     return {};
   }
   if (ext == ".ply") {
-    std::uint64_t v = 0, f = 0;
+    std::uint64_t v = 0, f = 0, min_body = 0;
     bool binary = false;
     std::size_t header_end = 0;
-    if (!ply_counts(text, v, f, binary, header_end))
-      return name + " has no valid PLY header (element counts and end_header in the first 64 KiB)";
+    // A vertex count above the limit is named as such (the strict header check refuses it too).
+    if (const std::size_t at = text.substr(0, 65536).find("element vertex ");
+        at != std::string_view::npos) {
+      std::uint64_t n = 0;
+      const std::string_view rest = text.substr(at + 15, 24);
+      std::from_chars(rest.data(), rest.data() + rest.size(), n);
+      if (n > kMaxMeshVertices) return too_many("vertices", n, kMaxMeshVertices);
+    }
+    if (!ply_header(text, v, f, binary, header_end, min_body))
+      return name +
+             " has no valid PLY header (ply, format, element and property lines and "
+             "end_header in the first 64 KiB; element counts at most " +
+             std::to_string(kMaxMeshVertices) + ")";
     if (v > kMaxMeshVertices) return too_many("vertices", v, kMaxMeshVertices);
     if (f > kMaxMeshTriangles) return too_many("faces", f, kMaxMeshTriangles);
-    // Every vertex takes at least 3 bytes and every face 4 (a count and 3 one-byte indices) in
-    // the smallest binary encoding: a header that claims more than the file holds is a lie.
-    if (binary && size - header_end < 3 * v + 4 * f)
+    // A binary body holds at least every element's fixed-size properties (each list at least its
+    // length): a header that claims more than the file holds is a lie.
+    if (binary && size - header_end < min_body)
       return name + " declares " + std::to_string(v) + " vertices and " + std::to_string(f) +
              " faces, more than its " + std::to_string(size) + " bytes can hold";
     return {};
