@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <vector>
 
@@ -229,6 +230,16 @@ std::string read_mesh(const std::string& path, double scale, MeshData& out) {
   std::string error;
   std::uint64_t size = 0;
   if (!stat_regular_file(path, kMaxMeshFileBytes, size, error)) return "mesh file " + error;
+  // A binary STL is judged by its 84-byte header and its size alone, before the rest is read
+  // (a 2.1M-triangle file is refused without reading its 105 MB).
+  if (lower_extension(path) == ".stl") {
+    char head[84] = {};
+    std::ifstream in(path, std::ios::binary);
+    in.read(head, sizeof head);
+    const std::string_view h(head, static_cast<std::size_t>(in.gcount()));
+    if (h.substr(0, 5) != "solid")
+      if (std::string e = check_mesh_file(path, size, h, h); !e.empty()) return e;
+  }
   std::string text;
   if (!read_whole_file(path, kMaxMeshFileBytes, text, error)) return "mesh file " + error;
   return read_mesh_text(path, text, scale, out);
