@@ -41,7 +41,9 @@ endif()
 # Each top-level folder is its own target, so the build enforces the boundaries (checked at the
 # end, cmake/Layers.cmake): planner (Eigen only) <- verify; planner <- spec (WorldSpec, SimState,
 # loader) <- render; spec <- engine (the only Bullet user) <- recording <- stress <- cli;
-# python (the cmasim module) beside cli.
+# python (the cmasim module) beside cli; outdir (the output folder, POSIX only) under spec,
+# render and recording.
+add_subdirectory(outdir)
 add_subdirectory(planner)
 add_subdirectory(verify)
 add_subdirectory(spec)

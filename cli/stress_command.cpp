@@ -9,9 +9,11 @@
 #include <iostream>
 #include <sstream>
 
+#include "arg_checks.hpp"
 #include "backend_options.hpp"
 #include "cmasim/batch/process.hpp"
 #include "cmasim/batch/shards.hpp"
+#include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/stress/campaign.hpp"
 #include "commands.hpp"
 #include "interrupt.hpp"
@@ -22,6 +24,7 @@ namespace {
 
 struct StressArgs {
   int trials = 200;
+  std::string seed_text = "1";  // --seed, checked by parse_seed
   std::uint64_t seed = 1;
   int jobs = 0;
   std::string out;
@@ -57,8 +60,10 @@ bool stress_shard_complete(const StressArgs& a, const std::string& out, int k, i
 int print_outcome(const stress::Report& r, const std::string& out,
                   const std::vector<std::string>& tolerate) {
   const nlohmann::json j = stress::report_json(r);
-  std::cout << "stress: " << j["trials_run"].get<int>() << " trials, "
-            << j["trials_failed"].get<int>() << " failed";
+  // An interrupted campaign says so first: its counts are of the trials that ran.
+  std::cout << (r.complete ? "stress: " : "stress: INTERRUPTED (incomplete): ")
+            << j["trials_run"].get<int>() << " trials, " << j["trials_failed"].get<int>()
+            << " failed";
   bool failing = false;
   for (const auto& [kind, n] : j["violations"]["trials"].items()) {
     if (n.get<int>() == 0) continue;
@@ -67,7 +72,11 @@ int print_outcome(const stress::Report& r, const std::string& out,
     failing = failing || !tolerated;
   }
   std::cout << "; report in " << out << "/report.md\n";
-  if (!r.complete) return kExitInterrupted;
+  if (!r.complete) {
+    std::cerr << "cmasim: stress interrupted after " << j["trials_run"].get<int>()
+              << " trials; the report is marked incomplete and no verdict is given\n";
+    return kExitInterrupted;
+  }
   return failing ? kExitFailure : kExitOk;
 }
 
@@ -179,7 +188,7 @@ void register_stress_command(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<StressArgs>();
   cmd->add_option("--trials", a->trials, "Trials in the campaign (all shards)")
       ->check(CLI::Range(1, 1000000));
-  cmd->add_option("--seed", a->seed, "Campaign seed: trial i's world depends on (seed, i) only");
+  add_seed_option(cmd, a->seed_text, "Campaign seed: trial i's world depends on (seed, i) only");
   cmd->add_option("--jobs,-j", a->jobs, "Trials run at once (default: every core)")
       ->check(CLI::Range(1, 1024));
   cmd->add_option("--out", a->out, "Output directory (default: out/stress)");
@@ -199,7 +208,7 @@ void register_stress_command(CLI::App& app, int& exit_code) {
                   "Run every n-th trial twice to check determinism (0: never)")
       ->check(CLI::Range(0, 1000000));
   cmd->add_option("--trial-timeout", a->trial_timeout, "Wall seconds before a trial counts as hung")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(0.0, 1e9, true, "s"));
   std::vector<std::string> kinds;
   for (int k = 0; k < stress::kInvariantCount; ++k)
     kinds.emplace_back(stress::to_string(static_cast<stress::Invariant>(k)));
@@ -210,6 +219,15 @@ void register_stress_command(CLI::App& app, int& exit_code) {
 
   cmd->callback([a, &exit_code] {
     std::string out = a->out.empty() ? "out/stress" : a->out;
+    try {
+      OutputDir::open(out);  // bad --out is bad input, found before any work
+    } catch (const std::exception& e) {
+      std::cerr << "cmasim: error: " << e.what() << '\n';
+      exit_code = kExitBadInput;
+      return;
+    }
+    std::string seed_error;
+    a->seed = parse_seed(a->seed_text, seed_error).value_or(1);  // checked by its validator
     const bool local = a->backend.backend == "local";
     if (!local && (!a->merge.empty() || !a->replay.empty() || !a->shard.empty())) {
       std::cerr << "cmasim: error: --backend " << a->backend.backend
@@ -260,14 +278,26 @@ void register_stress_command(CLI::App& app, int& exit_code) {
       return;
     }
     if (!a->merge.empty()) {
-      exit_code = run_merge(*a, out);
+      try {
+        exit_code = run_merge(*a, out);
+      } catch (const std::exception& e) {
+        std::cerr << "cmasim: error: " << e.what() << '\n';
+        exit_code = kExitFailure;
+      }
       return;
     }
 
     if (!a->replay.empty()) {
       // Every file must load before anything runs: bad input is reported all at once.
       bool ok = true;
-      for (const std::string& f : a->replay) ok = load_world_for_cli(f, {}) != nullptr && ok;
+      for (const std::string& f : a->replay) {
+        if (f.empty()) {
+          std::cerr << "cmasim: error: a --replay file name is empty (an unset shell variable?)\n";
+          ok = false;
+          continue;
+        }
+        ok = load_world_for_cli(f, {}) != nullptr && ok;
+      }
       if (!ok) {
         exit_code = kExitBadInput;
         return;

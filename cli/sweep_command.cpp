@@ -10,6 +10,7 @@
 #include "backend_options.hpp"
 #include "cmasim/batch/process.hpp"
 #include "cmasim/batch/shards.hpp"
+#include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/sweep/sweep.hpp"
 #include "commands.hpp"
 #include "interrupt.hpp"
@@ -53,6 +54,9 @@ int run_merge(const SweepArgs& a) {
   }
   try {
     return report_merge(sweep::merge_sweep(a.merge, a.out), a.out);
+  } catch (const OutputDirError& e) {
+    std::cerr << "cmasim: error: " << e.what() << '\n';
+    return kExitBadInput;
   } catch (const std::invalid_argument& e) {
     std::cerr << "cmasim: error: cannot merge: " << e.what() << '\n';
     return kExitBadInput;
@@ -170,6 +174,13 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
       exit_code = kExitBadInput;
       return;
     }
+    try {
+      OutputDir::open(out);  // a bad --out is bad input, found before any run
+    } catch (const std::exception& e) {
+      std::cerr << "cmasim: error: " << e.what() << '\n';
+      exit_code = kExitBadInput;
+      return;
+    }
     if (!local) {
       exit_code = run_elsewhere(*a, *sw, out);
       return;
@@ -210,6 +221,9 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
       } else {
         exit_code = r.failed > 0 ? kExitFailure : kExitOk;
       }
+    } catch (const OutputDirError& e) {
+      std::cerr << "cmasim: error: " << e.what() << '\n';
+      exit_code = kExitBadInput;
     } catch (const sweep::SpecChanged& e) {
       std::cerr << "cmasim: error: " << e.what() << '\n';
       exit_code = kExitBadInput;

@@ -12,6 +12,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/planner/grid2d/movingai.hpp"
 #include "cmasim/planner/verify/movingai_run.hpp"
 #include "cmasim/planner/verify/statistics.hpp"
@@ -43,21 +44,12 @@ struct VerifyArgs {
   std::string cma_variant = "cma";
 };
 
+// Through the output folder's fd: exclusive .tmp, no link followed, renamed when whole.
 bool write_text(const std::string& path, const std::string& text, std::string& error) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.flush();
-    if (!f) {
-      error = "cannot write " + tmp;
-      return false;
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    error = "cannot rename " + tmp + " to " + path + ": " + ec.message();
+  try {
+    write_file_atomically(path, text);
+  } catch (const std::exception& e) {
+    error = e.what();
     return false;
   }
   return true;
@@ -306,7 +298,7 @@ int run_study(const VerifyArgs& a, const v::ProtocolOptions& o) {
      << "\nLengths over the runs that arrived; deviations per instance, (L - L_ref) / L_ref.\n\n"
      << summary_table(summaries) << "\n## Acceptance\n\n"
      << acc.text;
-  std::filesystem::create_directories(a.out);
+  OutputDir::open(a.out);  // the folder's last component never a link (docs/security.md)
   bool ok = write_text(a.out + "/verify.csv", csv_rows(results), error) &&
             write_text(a.out + "/verify.md", md.str(), error) &&
             write_png_file(a.out + "/verify.png",
@@ -383,7 +375,7 @@ int run_figure4(const VerifyArgs& a, const v::ProtocolOptions& o) {
                           " cm per tick)",
                       zlo, zhi});
   std::string error;
-  std::filesystem::create_directories(a.out);
+  OutputDir::open(a.out);  // the folder's last component never a link (docs/security.md)
   const bool ok = write_text(a.out + "/figure4.md", md.str(), error) &&
                   write_png_file(a.out + "/figure4.png", field_figure(panels, o, drawn), error);
   if (!ok) {
@@ -488,7 +480,7 @@ int run_movingai_files(const VerifyArgs& a, const v::ProtocolOptions& o) {
          << s.cma_ends[static_cast<std::size_t>(k)];
     md << " (" << s.cma_ticks << " planner ticks in all)\n";
   }
-  std::filesystem::create_directories(a.out);
+  OutputDir::open(a.out);  // the folder's last component never a link (docs/security.md)
   if (!write_text(a.out + "/movingai.csv", csv.str(), error) ||
       !write_text(a.out + "/movingai.md", md.str(), error)) {
     std::cerr << "cmasim verify: " << error << "\n";
@@ -564,6 +556,9 @@ void register_verify_command(CLI::App& app, int& exit_code) {
       } else {
         exit_code = run_study(*args, o);
       }
+    } catch (const OutputDirError& e) {
+      std::cerr << "cmasim verify: " << e.what() << "\n";
+      exit_code = kExitBadInput;
     } catch (const std::exception& e) {
       std::cerr << "cmasim verify: " << e.what() << "\n";
       exit_code = kExitFailure;

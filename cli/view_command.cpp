@@ -27,6 +27,9 @@ void register_view_command(CLI::App& app, int& exit_code) {
     } catch (const web::ReplayInputError& e) {
       for (const std::string& p : e.problems()) std::cerr << p << '\n';
       exit_code = kExitBadInput;
+    } catch (const std::exception& e) {
+      std::cerr << "cmasim: error: " << e.what() << '\n';
+      exit_code = kExitFailure;
     }
   });
 }

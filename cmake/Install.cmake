@@ -1,5 +1,5 @@
 # `cmake --install build --prefix DIR`: the cmasim executable, every library (cmasim_<folder>.a of
-# planner, verify, spec, engine, recording, stress, batch, render, export, web, sweep) with its public
+# outdir, planner, verify, spec, engine, recording, stress, batch, render, export, web, sweep) with its public
 # headers, a CMake package (find_package(cmasim) gives cmasim::spec, cmasim::engine, ...) and a
 # pkg-config file (pkg-config --cflags --libs cmasim). Everything the binary needs at run time
 # is compiled into it (spec/CMakeLists.txt embeds the default world, models and meshes), so the

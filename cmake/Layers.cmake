@@ -1,6 +1,7 @@
 # The layers, checked when the build is configured: a target that links (directly or through
 # another library) something its layer must not see fails `cmake` with FATAL_ERROR.
 #
+#   outdir (the output folder: POSIX and the standard library only)  <-  spec, render, recording
 #   planner (Eigen only)  <-  verify
 #   planner  <-  spec (WorldSpec, SimState, loader: yaml-cpp, assimp)  <-  render (OSMesa)
 #                spec  <-  engine (Simulation, Bullet, control)  <-  recording  <-  stress  <-  cli
@@ -78,6 +79,7 @@ endfunction()
 
 function(cmasim_check_layers)
   set(bullet PkgConfig::BULLET)
+  cmasim_allow_only_links(cmasim_outdir)
   cmasim_allow_only_links(cmasim_planner Eigen3::Eigen)
   cmasim_forbid_links(cmasim_verify cmasim_spec cmasim_engine cmasim_recording cmasim_render
                       ${bullet})

@@ -6,7 +6,7 @@ add_library(cmasim_recording STATIC ${CMASIM_RECORDING_SOURCES})
 target_include_directories(cmasim_recording PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cmasim_recording
-  PUBLIC cmasim_engine cmasim_spec
+  PUBLIC cmasim_engine cmasim_spec cmasim_outdir
   PRIVATE nlohmann_json::nlohmann_json OpenSSL::Crypto Threads::Threads)
 cmasim_defaults(cmasim_recording)
 cmasim_install_library(cmasim_recording recording)

@@ -27,7 +27,7 @@ target_include_directories(cmasim_spec PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cmasim_spec
   PUBLIC cmasim_planner Eigen3::Eigen
-  PRIVATE yaml-cpp assimp::assimp)
+  PRIVATE cmasim_outdir yaml-cpp assimp::assimp)
 cmasim_defaults(cmasim_spec)
 # GCC 12 reports a false dangling-pointer warning inside yaml-cpp 0.7's inline node code.
 set_source_files_properties(${CMASIM_SPEC_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-dangling-pointer)

@@ -1,5 +1,7 @@
 #include "cmasim/batch/backends.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -13,6 +15,7 @@
 
 #include "cmasim/batch/process.hpp"
 #include "cmasim/batch/shards.hpp"
+#include "cmasim/outdir/output_dir.hpp"
 
 namespace cmasim::batch {
 namespace {
@@ -29,15 +32,9 @@ std::string job_name(const ShardedJob& job) {
   return "cmasim-" + job.kind;
 }
 
+// Through the folder's fd: exclusive .tmp, no link followed (docs/security.md).
 void write_script(const fs::path& path, const std::string& text) {
-  fs::create_directories(path.parent_path());
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << text;
-    if (!f) throw std::runtime_error("cannot write '" + tmp.string() + "'");
-  }
-  fs::rename(tmp, path);
+  write_file_atomically(path.string(), text);
 }
 
 std::string header(const ShardedJob& job, const SlurmOptions& o, const std::string& name,
@@ -249,7 +246,12 @@ int run_parallel(const ShardedJob& job, const ParallelOptions& o, std::ostream& 
     return job.merge_here();
   }
   const fs::path dir = fs::path(job.dir) / "parallel";
-  fs::create_directories(dir);
+  // GNU parallel writes its joblog itself: a link planted in its place goes first, so it is
+  // never written through.
+  const OutputDir parallel_dir = OutputDir::open(dir.string());
+  struct stat st {};
+  if (::fstatat(parallel_dir.fd(), "joblog", &st, AT_SYMLINK_NOFOLLOW) == 0 && S_ISLNK(st.st_mode))
+    parallel_dir.remove("joblog");
   const fs::path joblog = dir / "joblog";
   std::vector<std::string> argv = {"parallel", "--will-cite", "--halt",
                                    "never",    "--joblog",    joblog.string()};

@@ -1,11 +1,11 @@
 #include "run_job.hpp"
 
-#include <filesystem>
 #include <memory>
 
 #include "cmasim/export/mcap_exporter.hpp"
 #include "cmasim/export/scene_file.hpp"
 #include "cmasim/export/tum_exporter.hpp"
+#include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/recording/flight_series.hpp"
 #include "cmasim/render/flight_plot.hpp"
 #include "cmasim/render/frame_recorder.hpp"
@@ -13,79 +13,148 @@
 #include "cmasim/render/png_io.hpp"
 
 namespace cmasim {
+namespace {
 
-bool holds_run_results(const std::string& dir) {
-  for (const char* f : {"summary.json", "trajectory.csv", "trajectory.csv.partial"})
-    if (std::filesystem::exists(std::filesystem::path(dir) / f)) return true;
+// What an earlier run leaves in its folder; any of them needs force to be replaced.
+bool holds_results(const OutputDir& dir) {
+  for (const char* f :
+       {"summary.json", "trajectory.csv", "trajectory.csv.partial", "paths.png", "flight.png",
+        "frames", "scene.json", "run.mcap", "run.mcap.partial", "tum"})
+    if (dir.exists(f)) return true;
   return false;
 }
 
+// Nothing of an earlier run may sit beside this one's results: frames of every camera, videos
+// and their logs, run.mcap and tum/ go (run_world removes the CSV files and the summary itself).
+void remove_earlier_results(const OutputDir& out) {
+  if (out.exists("frames")) {
+    const OutputDir frames_dir = out.subdir("frames");
+    for (const std::string& cam : frames_dir.list()) {
+      frames_dir.clear_subdir(cam, ".png");
+      frames_dir.clear_subdir(cam, ".png.tmp");
+    }
+  }
+  for (const char* suffix : {".mp4", ".mp4.partial", ".ffmpeg.log"}) out.clear(suffix);
+  for (const char* f : {"run.mcap", "run.mcap.partial"}) out.remove(f);
+  for (const char* suffix : {".txt", ".txt.partial"}) out.clear_subdir("tum", suffix);
+}
+
+}  // namespace
+
+bool holds_run_results(const std::string& dir) {
+  try {
+    return holds_results(OutputDir::open_existing(dir));
+  } catch (const std::exception&) {
+    return false;  // no folder (or not one): nothing to overwrite
+  }
+}
+
 RunJobResult run_job(const WorldSpec& spec, const RunJobOptions& job) {
-  const std::string& out = job.out;
+  OutputDir out;
+  try {
+    out = OutputDir::open(job.out);
+    if (!job.force && holds_results(out))
+      throw RunSetupError("'" + job.out +
+                          "' already holds results; pass --force to overwrite them");
+    if (job.force) remove_earlier_results(out);
+  } catch (const RunSetupError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw RunSetupError(e.what());
+  }
+
   RunOptions options;
-  options.out_dir = out;
+  options.out = out;
   options.progress = job.progress;
   options.stop = job.stop;
   options.external_planner = job.external_planner;
   options.inspectors = job.inspectors;
-
-  // Rendering observes the run; it never changes what is simulated.
-  std::unique_ptr<render::FrameRecorder> frame_recorder;
+  const bool render = job.frames || job.video;
+  const std::vector<std::string> cameras =
+      job.cameras.empty() ? std::vector<std::string>{"overview"} : job.cameras;
+  // Rendering and the exports observe the run; they never change what is simulated.
+  std::unique_ptr<render::FrameRecorder> frames;
   std::unique_ptr<exports::McapExporter> mcap;
   std::unique_ptr<exports::TumExporter> tum;
   render::PathRecorder paths;
   options.observers.push_back(&paths);
   FlightSeries flight;
   options.observers.push_back(&flight);
-  try {
-    std::filesystem::create_directories(out);
-    // What the replay page (cmasim view) needs beside the CSV files: shapes, names, colours.
-    exports::write_scene_file(out, spec);
-    const std::vector<std::string> cameras =
-        job.cameras.empty() ? std::vector<std::string>{"overview"} : job.cameras;
-    if (job.mcap || spec.record.mcap) {
-      exports::McapExportOptions mo;
-      const McapCompressionKind kind = job.mcap_compression.value_or(spec.record.mcap_compression);
-      mo.compression = kind == McapCompressionKind::None  ? exports::McapCompression::None
-                       : kind == McapCompressionKind::Lz4 ? exports::McapCompression::Lz4
-                                                          : exports::McapCompression::Zstd;
-      if (job.frames || job.video) mo.cameras = cameras;
-      mcap = std::make_unique<exports::McapExporter>(spec, out, mo);
-      options.sinks.push_back(mcap.get());
+  // What the replay page (cmasim view) needs beside the CSV files: shapes, names, colours.
+  exports::write_scene_file(out, spec);
+  if (job.mcap || spec.record.mcap) {
+    exports::McapExportOptions mo;
+    const McapCompressionKind kind = job.mcap_compression.value_or(spec.record.mcap_compression);
+    mo.compression = kind == McapCompressionKind::None  ? exports::McapCompression::None
+                     : kind == McapCompressionKind::Lz4 ? exports::McapCompression::Lz4
+                                                        : exports::McapCompression::Zstd;
+    if (render) mo.cameras = cameras;
+    mcap = std::make_unique<exports::McapExporter>(spec, out, mo);
+    options.sinks.push_back(mcap.get());
+  }
+  if (job.tum || spec.record.tum) {
+    tum = std::make_unique<exports::TumExporter>(spec, out);
+    options.sinks.push_back(tum.get());
+  }
+  if (render) {
+    render::FrameRecorderOptions fo;
+    fo.out = out;
+    fo.out_dir = job.out;
+    fo.format = job.video ? render::FrameFormat::Video : render::FrameFormat::Png;
+    fo.cameras = cameras;
+    fo.width = job.width;
+    fo.height = job.height;
+    fo.fps = job.fps;
+    fo.render.trails = job.trails;
+    fo.time_stamp = job.time_stamp;
+    if (mcap) {
+      exports::McapExporter* m = mcap.get();
+      fo.tap = [m](int c, double t, const render::RgbaImage& frame) {
+        m->add_image(c, t, render::encode_png(frame.width, frame.height, frame.rgba.data(), 1));
+      };
     }
-    if (job.tum || spec.record.tum) {
-      tum = std::make_unique<exports::TumExporter>(spec, out);
-      options.sinks.push_back(tum.get());
+    try {
+      frames = std::make_unique<render::FrameRecorder>(spec, fo);
+    } catch (const std::exception& e) {
+      throw RunSetupError(e.what());
     }
-    if (job.frames || job.video) {
-      render::FrameRecorderOptions fo;
-      fo.out_dir = out;
-      fo.format = job.video ? render::FrameFormat::Video : render::FrameFormat::Png;
-      fo.cameras = cameras;
-      fo.time_stamp = job.time_stamp;
-      if (mcap) {
-        exports::McapExporter* m = mcap.get();
-        fo.tap = [m](int c, double t, const render::RgbaImage& frame) {
-          m->add_image(c, t, render::encode_png(frame.width, frame.height, frame.rgba.data(), 1));
-        };
+    options.observers.push_back(frames.get());
+    const render::FrameRecorder* fr = frames.get();
+    options.summary_integers.emplace_back("frames", [fr] { return fr->frame_count(); });
+    options.summary_integers.emplace_back("frame_width", [fr] { return fr->width(); });
+    options.summary_integers.emplace_back("frame_height", [fr] { return fr->height(); });
+    const double fps = job.fps > 0.0 ? job.fps : spec.render.fps;
+    options.summary_numbers.emplace_back("render_fps", [fps] { return fps; });
+    // A recorder that failed (disk full, ffmpeg died) stops the run: the outcome says so.
+    options.recording_error = [fr]() -> std::string {
+      return fr->failed() ? "rendering failed: " + fr->error() : std::string();
+    };
+  }
+  if (job.paths) {
+    // Before summary.json, whose "complete": true then covers them too.
+    options.finishers.emplace_back([&]() -> std::string {
+      try {
+        const render::RgbaImage plot = render::draw_paths_plot(spec, paths);
+        render::write_png(out, "paths.png", plot.width, plot.height, plot.rgba.data(), 6);
+        const render::RgbaImage fp = render::draw_flight_plot(spec, flight.trace());
+        render::write_png(out, "flight.png", fp.width, fp.height, fp.rgba.data(), 6);
+      } catch (const std::exception& e) {
+        return e.what();
       }
-      frame_recorder = std::make_unique<render::FrameRecorder>(spec, fo);
-      options.observers.push_back(frame_recorder.get());
-    }
-    const render::FrameRecorder* fr = frame_recorder.get();
-    options.summary_numbers.push_back(
-        {"frames", [fr] { return fr ? static_cast<double>(fr->frame_count()) : 0.0; }});
-    const double fps = spec.render.fps;
-    options.summary_numbers.push_back({"render_fps", [fps] { return fps; }});
-  } catch (const std::exception& e) {
-    throw RunSetupError(e.what());
+      return {};
+    });
   }
 
   RunJobResult result;
   result.run = run_world(spec, options);
-  render::write_paths_plot(out + "/paths.png", spec, paths);
-  render::write_flight_plot(out + "/flight.png", spec, flight.trace());
-  if (frame_recorder && frame_recorder->failed()) result.render_error = frame_recorder->error();
+  if (frames) {
+    result.rendered = true;
+    result.frames = frames->frame_count();
+    result.frame_width = frames->width();
+    result.frame_height = frames->height();
+    result.outputs = frames->outputs();
+    if (frames->failed()) result.render_error = frames->error();
+  }
   return result;
 }
 

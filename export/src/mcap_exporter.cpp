@@ -109,18 +109,17 @@ std::string pair_metadata(std::initializer_list<std::pair<std::string_view, std:
 
 }  // namespace
 
-McapExporter::McapExporter(const WorldSpec& spec, const std::string& out_dir,
+McapExporter::McapExporter(const WorldSpec& spec, const OutputDir& out,
                            const McapExportOptions& options)
     : spec_(spec),
       options_(options),
-      path_(out_dir + "/run.mcap"),
+      path_(out.display("run.mcap")),
       json_(std::make_unique<JsonOut>()),
       image_json_(std::make_unique<JsonOut>()) {
-  std::filesystem::create_directories(out_dir);
   McapWriterOptions wo;
   wo.compression = options.compression;
   wo.library = "cmasim 0.1.0";
-  writer_ = std::make_unique<McapWriter>(path_, wo);
+  writer_ = std::make_unique<McapWriter>(out, "run.mcap", wo);
 
   const auto schema = [&](std::string_view name, std::string_view text) {
     return writer_->add_schema(name, "jsonschema", text);

@@ -100,7 +100,9 @@ const char* to_string(McapCompression c) {
 
 struct McapWriter::Impl {
   McapWriterOptions options;
-  std::string path, partial;
+  OutputDir dir;
+  std::string name, partial;  // in dir
+  std::string display;        // DIR/name.partial, for messages
   int fd = -1;
   std::uint64_t offset = 0;  // bytes written to the file
   std::uint32_t data_crc = 0;
@@ -127,7 +129,7 @@ struct McapWriter::Impl {
       const ssize_t w = ::write(fd, p, n);
       if (w < 0) {
         if (errno == EINTR) continue;
-        throw std::runtime_error("cannot write " + partial + ": " + std::strerror(errno));
+        throw std::runtime_error("cannot write " + display + ": " + std::strerror(errno));
       }
       p += w;
       n -= static_cast<std::size_t>(w);
@@ -135,15 +137,16 @@ struct McapWriter::Impl {
   }
 };
 
-McapWriter::McapWriter(std::string path, const McapWriterOptions& options)
+McapWriter::McapWriter(const OutputDir& dir, std::string name, const McapWriterOptions& options)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.options = options;
-  m.path = std::move(path);
-  m.partial = m.path + ".partial";
-  m.fd = ::open(m.partial.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
-  if (m.fd < 0)
-    throw std::runtime_error("cannot create " + m.partial + ": " + std::strerror(errno));
+  m.dir = dir;
+  m.name = std::move(name);
+  m.partial = m.name + ".partial";
+  m.display = dir.display(m.partial);
+  dir.remove(m.name);  // a stale run.mcap of an earlier run must not look like this one's
+  m.fd = dir.create(m.partial);
   if (options.compression == McapCompression::Zstd) {
     m.zstd = ZSTD_createCCtx();
     if (!m.zstd) throw std::runtime_error("MCAP: cannot create a zstd context");
@@ -401,11 +404,10 @@ void McapWriter::finish() {
   // disk at the end of every run; the rename still means "complete" to any reader.
   if (::close(m.fd) != 0) {
     m.fd = -1;
-    throw std::runtime_error("cannot write " + m.partial + ": " + std::strerror(errno));
+    throw std::runtime_error("cannot write " + m.display + ": " + std::strerror(errno));
   }
   m.fd = -1;
-  if (std::rename(m.partial.c_str(), m.path.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + m.partial + ": " + std::strerror(errno));
+  m.dir.rename(m.partial, m.name);
   m.finished = true;
 }
 

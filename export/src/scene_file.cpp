@@ -2,7 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cmasim/recording/atomic_file.hpp"
+#include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/render/renderer.hpp"
 
 namespace cmasim::exports {
@@ -14,7 +14,7 @@ nlohmann::json vec(const Vec3& v) {
 
 }  // namespace
 
-void write_scene_file(const std::string& out_dir, const WorldSpec& spec) {
+void write_scene_file(const OutputDir& out, const WorldSpec& spec) {
   using nlohmann::json;
   json j;
   j["format"] = "cmasim-scene";
@@ -78,7 +78,7 @@ void write_scene_file(const std::string& out_dir, const WorldSpec& spec) {
     meshes.push_back({{"vertices", v}, {"triangles", t}});
   }
   j["meshes"] = meshes;
-  write_file_atomically(out_dir + "/scene.json", j.dump() + "\n");
+  out.write_atomically("scene.json", j.dump() + "\n");
 }
 
 }  // namespace cmasim::exports

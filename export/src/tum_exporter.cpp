@@ -17,9 +17,13 @@ namespace {
 // (about 4 KiB per body however many bodies).
 constexpr std::size_t kFlushBytes = 4096;
 
+// A file-safe stem, at most kMaxStem bytes: with "_<id>.txt.partial" it stays below the 255-byte
+// name limit however long the community's name is.
+constexpr std::size_t kMaxStem = 200;
+
 std::string safe_stem(const std::string& s) {
   std::string out;
-  for (char c : s) {
+  for (char c : s.substr(0, kMaxStem)) {
     const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
                     c == '-' || c == '_';
     out.push_back(ok ? c : '_');
@@ -46,28 +50,28 @@ std::string TumExporter::obstacle_file(int i) {
   return "obstacle_" + std::to_string(i) + ".txt";
 }
 
-TumExporter::TumExporter(const WorldSpec& spec, const std::string& out_dir) {
-  const std::string dir = out_dir + "/tum";
-  std::filesystem::create_directories(dir);
+TumExporter::TumExporter(const WorldSpec& spec, const OutputDir& out) : dir_(out.subdir("tum")) {
+  // Files of an earlier run (another world may have had other bodies) must not sit beside these.
+  dir_.clear(".txt");
+  dir_.clear(".txt.partial");
   for (std::size_t i = 0; i < spec.drones.size(); ++i)
-    bodies_.push_back({dir + "/" + drone_file(spec, static_cast<int>(i)), {}});
+    bodies_.push_back({drone_file(spec, static_cast<int>(i)), {}});
   for (std::size_t i = 0; i < spec.obstacles.size(); ++i)
-    bodies_.push_back({dir + "/" + obstacle_file(static_cast<int>(i)), {}});
+    bodies_.push_back({obstacle_file(static_cast<int>(i)), {}});
   for (Body& b : bodies_) {
     b.buffer.reserve(kFlushBytes + 256);
-    const std::string partial = b.path + ".partial";
-    const int fd =
-        ::open(partial.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
-    if (fd < 0) throw std::runtime_error("cannot create " + partial + ": " + std::strerror(errno));
-    ::close(fd);
+    ::close(dir_.create(b.name + ".partial"));
   }
 }
 
 void TumExporter::flush(Body& b) {
   if (b.buffer.empty()) return;
-  const std::string partial = b.path + ".partial";
-  const int fd = ::open(partial.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC | O_NOFOLLOW);
-  if (fd < 0) throw std::runtime_error("cannot open " + partial + ": " + std::strerror(errno));
+  // Opened per flush (a world may have 10^5 bodies, more than the open-file limit), relative to
+  // tum/'s fd and never through a link.
+  const std::string partial = b.name + ".partial";
+  const int fd = ::openat(dir_.fd(), partial.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC | O_NOFOLLOW);
+  if (fd < 0)
+    throw std::runtime_error("cannot open " + dir_.display(partial) + ": " + std::strerror(errno));
   const char* p = b.buffer.data();
   std::size_t n = b.buffer.size();
   while (n > 0) {
@@ -76,7 +80,7 @@ void TumExporter::flush(Body& b) {
     if (w < 0) {
       const int e = errno;
       ::close(fd);
-      throw std::runtime_error("cannot write " + partial + ": " + std::strerror(e));
+      throw std::runtime_error("cannot write " + dir_.display(partial) + ": " + std::strerror(e));
     }
     p += w;
     n -= static_cast<std::size_t>(w);
@@ -104,9 +108,7 @@ void TumExporter::finish() {
   finished_ = true;
   for (Body& b : bodies_) {
     flush(b);
-    const std::string partial = b.path + ".partial";
-    if (std::rename(partial.c_str(), b.path.c_str()) != 0)
-      throw std::runtime_error("cannot rename " + partial + ": " + std::strerror(errno));
+    dir_.rename(b.name + ".partial", b.name);
   }
 }
 

@@ -40,6 +40,8 @@ const char* outcome_name(RunOutcome o) {
       return "interrupted";
     case RunOutcome::Diverged:
       return "diverged";
+    case RunOutcome::RecordingFailed:
+      return "recording_failed";
   }
   return "?";
 }
@@ -59,6 +61,7 @@ void bind_run(py::module_& m) {
         if (frames && video) throw py::value_error("frames and video exclude each other");
         RunJobOptions job;
         job.out = out;
+        job.force = force;
         job.frames = frames;
         job.video = video;
         job.cameras = std::move(cameras);

@@ -9,10 +9,13 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
 #include "cmasim/batch/child_pool.hpp"
+#include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/recording/atomic_file.hpp"
 #include "cmasim/spec/diagnostics.hpp"
 #include "cmasim/spec/embedded_files.hpp"
@@ -149,13 +152,15 @@ void write_fail_file(const std::string& dir, const CampaignOptions& options, con
   text += "# Reproduce: cmasim run " + fail_file_name(r.seed) +
           "; check again: cmasim stress --replay " + fail_file_name(r.seed) + "\n";
   // The mesh path is relative to the project root (the binary embeds the file); give the
-  // output directory its own copy, so the failing world runs from there.
+  // output directory its own copy, so the failing world runs from there. Through the folder's
+  // fd, never through a link planted in the output folder.
   if (t.yaml.find(kSharedMesh) != std::string::npos) {
-    const std::filesystem::path target = std::filesystem::path(dir) / kSharedMesh;
-    std::filesystem::create_directories(target.parent_path());
     const EmbeddedFile* mesh = find_builtin_file(std::string(kBuiltinPrefix) + kSharedMesh);
     if (!mesh) throw std::runtime_error(std::string("no embedded ") + kSharedMesh);
-    write_file_atomically(target.string(), mesh->text);
+    const std::filesystem::path rel(kSharedMesh);
+    OutputDir target = OutputDir::open(dir);
+    for (const auto& part : rel.parent_path()) target = target.subdir(part.string());
+    target.write_atomically(rel.filename().string(), mesh->text);
   }
   write_file_atomically(dir + "/" + fail_file_name(r.seed), text);
 }

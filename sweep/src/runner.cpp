@@ -21,9 +21,10 @@
 #include "cmasim/export/mcap_exporter.hpp"
 #include "cmasim/export/scene_file.hpp"
 #include "cmasim/export/tum_exporter.hpp"
-#include "cmasim/recording/atomic_file.hpp"
+#include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/recording/run.hpp"
 #include "cmasim/render/paths_plot.hpp"
+#include "cmasim/render/png_io.hpp"
 #include "records.hpp"
 #include "sweep_impl.hpp"
 
@@ -91,12 +92,17 @@ Json base_record(const Sweep& sw, int index) {
   return r;
 }
 
-[[noreturn]] void child_main(const Sweep& sw, int index, const fs::path& dir) {
-  const int out =
-      ::open((dir / "stdout.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0644);
-  const int err =
-      ::open((dir / "stderr.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0644);
-  if (out < 0 || err < 0) ::_exit(kChildException);
+[[noreturn]] void child_main(const Sweep& sw, int index, const OutputDir& dir) {
+  ::signal(SIGINT, SIG_DFL);
+  ::signal(SIGTERM, SIG_DFL);
+  ::signal(SIGHUP, SIG_DFL);
+  int out = -1, err = -1;
+  try {
+    out = dir.create("stdout.log");
+    err = dir.create("stderr.log");
+  } catch (const std::exception&) {
+    ::_exit(kChildException);
+  }
   ::dup2(out, STDOUT_FILENO);
   ::dup2(err, STDERR_FILENO);
   ::close(out);
@@ -115,10 +121,10 @@ Json base_record(const Sweep& sw, int index) {
     if (!spec) ::_exit(kChildLoadError);
     // The outputs `cmasim run` writes for this world (its record: keys included).
     RunOptions o;
-    o.out_dir = dir.string();
+    o.out = dir;
     render::PathRecorder paths;
     o.observers.push_back(&paths);
-    exports::write_scene_file(o.out_dir, *spec);
+    exports::write_scene_file(o.out, *spec);
     std::unique_ptr<exports::McapExporter> mcap;
     std::unique_ptr<exports::TumExporter> tum;
     if (spec->record.mcap) {
@@ -127,20 +133,30 @@ Json base_record(const Sweep& sw, int index) {
       mo.compression = kind == McapCompressionKind::None  ? exports::McapCompression::None
                        : kind == McapCompressionKind::Lz4 ? exports::McapCompression::Lz4
                                                           : exports::McapCompression::Zstd;
-      mcap = std::make_unique<exports::McapExporter>(*spec, o.out_dir, mo);
+      mcap = std::make_unique<exports::McapExporter>(*spec, o.out, mo);
       o.sinks.push_back(mcap.get());
     }
     if (spec->record.tum) {
-      tum = std::make_unique<exports::TumExporter>(*spec, o.out_dir);
+      tum = std::make_unique<exports::TumExporter>(*spec, o.out);
       o.sinks.push_back(tum.get());
     }
+    // paths.png before summary.json, whose "complete": true then covers it too.
+    o.finishers.emplace_back([&]() -> std::string {
+      try {
+        const render::RgbaImage plot = render::draw_paths_plot(*spec, paths);
+        render::write_png(dir, "paths.png", plot.width, plot.height, plot.rgba.data(), 6);
+      } catch (const std::exception& e) {
+        return e.what();
+      }
+      return {};
+    });
     const RunResult r = run_world(*spec, o);
-    render::write_paths_plot((dir / "paths.png").string(), *spec, paths);
-    if (r.outcome == RunOutcome::Diverged)
+    if (r.outcome == RunOutcome::Diverged || r.outcome == RunOutcome::RecordingFailed)
       std::fprintf(stderr, "cmasim: error: %s\n", r.failure.c_str());
-    code = r.outcome == RunOutcome::Completed  ? kChildCompleted
-           : r.outcome == RunOutcome::Diverged ? kChildDiverged
-                                               : kChildInterrupted;
+    code = r.outcome == RunOutcome::Completed         ? kChildCompleted
+           : r.outcome == RunOutcome::Diverged        ? kChildDiverged
+           : r.outcome == RunOutcome::RecordingFailed ? kChildException
+                                                      : kChildInterrupted;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cmasim: error: %s\n", e.what());
   }
@@ -184,7 +200,7 @@ Json finish_record(const Sweep& sw, const batch::ForkedChild& c, int status, boo
   return r;
 }
 
-void write_manifest(const fs::path& out, const Sweep& sw) {
+void write_manifest(const OutputDir& out, const Sweep& sw) {
   Json m;
   m["format"] = kManifestFormat;
   m["spec"] = sw.spec_path();
@@ -192,14 +208,14 @@ void write_manifest(const fs::path& out, const Sweep& sw) {
   m["runs"] = sw.run_count();
   m["parameters"] = sw.parameters();
   m["metrics"] = sw.metrics();
-  write_file_atomically((out / "sweep.json").string(), m.dump(2) + "\n");
+  out.write_atomically("sweep.json", m.dump(2) + "\n");
 }
 
 std::string shard_name(int k, int n) {
   return "shard-" + std::to_string(k) + "-of-" + std::to_string(n) + ".json";
 }
 
-void write_shard(const fs::path& out, const Sweep& sw, int k, int n, bool complete,
+void write_shard(const OutputDir& out, const Sweep& sw, int k, int n, bool complete,
                  const std::vector<Json>& records) {
   Json j;
   j["format"] = kShardFormat;
@@ -214,8 +230,7 @@ void write_shard(const fs::path& out, const Sweep& sw, int k, int n, bool comple
   j["parameters"] = sw.parameters();
   j["metrics"] = sw.metrics();
   j["results"] = records;
-  fs::create_directories(out / "shards");
-  write_file_atomically((out / "shards" / shard_name(k, n)).string(), j.dump() + "\n");
+  out.subdir("shards").write_atomically(shard_name(k, n), j.dump() + "\n");
 }
 
 TableInfo table_info(const Sweep& sw) {
@@ -237,20 +252,21 @@ bool shard_complete(const std::string& out_dir, const std::string& fingerprint, 
 }
 
 void remove_stale_shards(const std::string& out_dir, const std::string& fingerprint) {
-  const fs::path dir = fs::path(out_dir) / "shards";
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return;
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const auto j = read_json(e.path());
-    if (!j || j->value("fingerprint", "") != fingerprint) fs::remove(e.path(), ec);
+  const OutputDir out = OutputDir::open(out_dir);
+  if (!out.exists("shards")) return;
+  const OutputDir shards = out.subdir("shards");  // never through a link
+  for (const std::string& name : shards.list()) {
+    const auto j = read_json(fs::path(shards.display(name)));
+    if (!j || j->value("fingerprint", "") != fingerprint) shards.remove_tree(name);
   }
 }
 
 void claim_output(const Sweep& sw, const std::string& out_dir, bool force, bool whole) {
-  const fs::path out(out_dir);
-  fs::create_directories(out / "runs");
+  // Every file goes through the folder's fd: no link inside --out is followed (docs/security.md).
+  const OutputDir out = OutputDir::open(out_dir);
+  out.subdir("runs");
   // One output directory holds one sweep: a different one is mixed in only when asked.
-  if (const auto m = read_json(out / "sweep.json")) {
+  if (const auto m = read_json(fs::path(out_dir) / "sweep.json")) {
     if (m->value("fingerprint", "") == sw.fingerprint()) return;
     if (!force)
       throw SpecChanged(
@@ -266,11 +282,11 @@ void claim_output(const Sweep& sw, const std::string& out_dir, bool force, bool 
 }
 
 SweepOutcome run_sweep(const Sweep& sw, const SweepOptions& o) {
-  const fs::path out(o.out_dir);
-  fs::create_directories(out / "runs");
   const int k = o.shard_index, n = o.shard_count;
-
   claim_output(sw, o.out_dir, o.force, n == 1);
+  const OutputDir out_dir = OutputDir::open(o.out_dir);
+  const OutputDir runs = out_dir.subdir("runs");
+  const fs::path out(o.out_dir);
 
   std::vector<int> todo;
   std::map<int, Json> done;
@@ -309,7 +325,7 @@ SweepOutcome run_sweep(const Sweep& sw, const SweepOptions& o) {
   };
   const auto checkpoint = [&](bool force_write) {
     if (!force_write && Clock::now() - last_write < std::chrono::seconds(1)) return;
-    write_shard(out, sw, k, n, false, records());
+    write_shard(out_dir, sw, k, n, false, records());
     last_write = Clock::now();
   };
   checkpoint(true);
@@ -326,22 +342,20 @@ SweepOutcome run_sweep(const Sweep& sw, const SweepOptions& o) {
   // A run's process writes its files into runs/<hash>/ and nothing into the pool's pipe, which
   // it holds open until it exits.
   const auto start = [&](int i) {
-    const fs::path dir = out / "runs" / sw.run(i).hash;
-    std::error_code ec;
-    fs::remove_all(dir, ec);  // what a killed earlier attempt left
-    fs::create_directories(dir);
+    runs.remove_tree(sw.run(i).hash);  // what a killed earlier attempt left (no link followed)
+    const OutputDir dir = runs.subdir(sw.run(i).hash);
     Json cell = base_record(sw, i);
     for (const char* key : {"status", "error", "derived", "summary", "run_wall_time"})
       cell.erase(key);
     cell["spec"] = sw.spec_path();
-    write_file_atomically((dir / "cell.json").string(), cell.dump(2) + "\n");
-    write_file_atomically((dir / "world.yaml").string(), sw.run_world_yaml(i));
+    dir.write_atomically("cell.json", cell.dump(2) + "\n");
+    dir.write_atomically("world.yaml", sw.run_world_yaml(i));
     return batch::fork_child(i, [&sw, i, dir](int) { child_main(sw, i, dir); });
   };
   const auto finished = [&](const batch::ForkedChild& c, int status, bool timed_out) {
-    const fs::path dir = out / "runs" / sw.run(c.index).hash;
-    Json r = finish_record(sw, c, status, timed_out, dir);
-    write_file_atomically((dir / "result.json").string(), r.dump(2) + "\n");
+    const OutputDir dir = runs.subdir(sw.run(c.index).hash);
+    Json r = finish_record(sw, c, status, timed_out, fs::path(dir.path()));
+    dir.write_atomically("result.json", r.dump(2) + "\n");
     failed += r["status"] != "ok";
     done[c.index] = std::move(r);
     checkpoint(false);
@@ -353,7 +367,7 @@ SweepOutcome run_sweep(const Sweep& sw, const SweepOptions& o) {
   outcome.failed = failed;
   outcome.complete = !interrupted && outcome.finished == outcome.runs;
   const std::vector<Json> recs = records();
-  write_shard(out, sw, k, n, outcome.complete, recs);
+  write_shard(out_dir, sw, k, n, outcome.complete, recs);
   if (n == 1) write_tables(o.out_dir, table_info(sw), recs, outcome.complete);
   return outcome;
 }
@@ -400,6 +414,8 @@ MergeOutcome merge_sweep(const std::vector<std::string>& dirs, const std::string
   }
   MergeOutcome m;
   std::map<int, Json> records;
+  const OutputDir out = OutputDir::open(out_dir);
+  const OutputDir out_runs = out.subdir("runs");  // never through a link
   for (int k = 1; k <= n; ++k) {
     auto it = by_k.find(k);
     if (it == by_k.end() || !it->second->shard.value("complete", false))
@@ -412,12 +428,18 @@ MergeOutcome merge_sweep(const std::vector<std::string>& dirs, const std::string
                                     " holds run " + std::to_string(i) + ", which is not its own");
       records[i] = r;
       // The run's own directory comes along when the shards wrote elsewhere.
-      const fs::path from = it->second->dir / "runs" / r["hash"].get<std::string>();
-      const fs::path to = fs::path(out_dir) / "runs" / r["hash"].get<std::string>();
+      const std::string hash = r["hash"].get<std::string>();
+      if (!is_safe_path_component(hash))
+        throw std::invalid_argument("shard " + std::to_string(k) + "/" + std::to_string(n) +
+                                    " names a run folder that is not one safe name: '" + hash +
+                                    "'");
+      const fs::path from = it->second->dir / "runs" / hash;
+      const fs::path to = fs::path(out_runs.display(hash));
       std::error_code ec;
-      if (fs::exists(from, ec) && !fs::exists(to, ec) &&
+      if (fs::exists(from, ec) && !out_runs.exists(hash) &&
           fs::weakly_canonical(from, ec) != fs::weakly_canonical(to, ec)) {
-        fs::create_directories(to.parent_path());
+        // Into out/runs/, opened above without following a link; links inside the copied
+        // run are copied as links, never followed.
         fs::copy(from, to, fs::copy_options::recursive | fs::copy_options::copy_symlinks);
       }
     }
@@ -436,7 +458,6 @@ MergeOutcome merge_sweep(const std::vector<std::string>& dirs, const std::string
   m.runs = info.runs_total;
   m.finished = static_cast<int>(recs.size());
   m.complete = m.missing.empty() && m.finished == m.runs;
-  fs::create_directories(out_dir);
   // The merged directory is a sweep directory like any other (resume works on it).
   Json manifest;
   manifest["format"] = kManifestFormat;
@@ -446,7 +467,7 @@ MergeOutcome merge_sweep(const std::vector<std::string>& dirs, const std::string
   manifest["parameters"] = info.parameters;
   manifest["metrics"] = info.metrics;
   if (!read_json(fs::path(out_dir) / "sweep.json"))
-    write_file_atomically((fs::path(out_dir) / "sweep.json").string(), manifest.dump(2) + "\n");
+    out.write_atomically("sweep.json", manifest.dump(2) + "\n");
   write_tables(out_dir, info, recs, m.complete);
   return m;
 }

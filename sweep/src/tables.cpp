@@ -7,7 +7,7 @@
 #include <map>
 #include <set>
 
-#include "cmasim/recording/atomic_file.hpp"
+#include "cmasim/outdir/output_dir.hpp"
 #include "records.hpp"
 
 namespace cmasim::sweep {

@@ -71,13 +71,14 @@ std::vector<std::vector<std::string>> csv_rows(const fs::path& p) {
 // A run of the export world with TUM and MCAP sinks, into `dir`.
 RunResult run_with_exports(const WorldSpec& spec, const fs::path& dir,
                            exports::McapCompression c = exports::McapCompression::Zstd) {
-  exports::write_scene_file(dir.string(), spec);
-  exports::TumExporter tum(spec, dir.string());
+  const OutputDir out = OutputDir::open(dir.string());
+  exports::write_scene_file(out, spec);
+  exports::TumExporter tum(spec, out);
   exports::McapExportOptions mo;
   mo.compression = c;
-  exports::McapExporter mcap(spec, dir.string(), mo);
+  exports::McapExporter mcap(spec, out, mo);
   RunOptions options;
-  options.out_dir = dir.string();
+  options.out = out;
   options.sinks = {&tum, &mcap};
   return run_world(spec, options);
 }
@@ -172,7 +173,7 @@ TEST(McapWriter, MagicHeaderChunksSummaryAndFooter) {
     exports::McapWriterOptions o;
     o.compression = c;
     o.chunk_bytes = 4096;  // several chunks
-    exports::McapWriter w(path, o);
+    exports::McapWriter w(OutputDir::open(dir.string()), "w.mcap", o);
     const auto s = w.add_schema("s", "jsonschema", "{}");
     const auto a = w.add_channel(s, "/a", "json");
     const auto b = w.add_channel(s, "/b", "json");
@@ -208,7 +209,7 @@ TEST(McapWriter, AnUnfinishedFileKeepsItsPartialName) {
   const fs::path dir = fresh_dir("partial");
   const std::string path = (dir / "w.mcap").string();
   {
-    exports::McapWriter w(path, {});
+    exports::McapWriter w(OutputDir::open(dir.string()), "w.mcap", {});
     w.add_channel(0, "/a", "json");
   }
   EXPECT_TRUE(fs::exists(path + ".partial"));

@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "cmasim/export/base64.hpp"
-#include "cmasim/recording/atomic_file.hpp"
+#include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/web/replay.hpp"
 #include "replay_template.hpp"
 

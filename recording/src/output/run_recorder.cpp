@@ -28,7 +28,7 @@ constexpr double kMaxMetricsRateHz = 30.0;
 // trajectory.csv analysis, fixed so that the figures do not depend on the record rate.
 constexpr double kFlightRateHz = 60.0;
 
-RunRecorder::RunRecorder(const WorldSpec& spec, const std::string& out_dir, bool hash,
+RunRecorder::RunRecorder(const WorldSpec& spec, const OutputDir& out, bool hash,
                          std::vector<RecordSink*> sinks)
     : spec_(spec),
       proximity_(spec, proximity_range(spec)),
@@ -59,8 +59,8 @@ RunRecorder::RunRecorder(const WorldSpec& spec, const std::string& out_dir, bool
     drones_[i].id = static_cast<int>(i);
     drones_[i].community = spec.drones[i].community;
   }
-  if (!out_dir.empty() || hash || !sinks.empty())
-    writer_ = std::make_unique<TrajectoryWriter>(spec, out_dir, std::move(sinks));
+  if (out.valid() || hash || !sinks.empty())
+    writer_ = std::make_unique<TrajectoryWriter>(spec, out, std::move(sinks));
 }
 
 void RunRecorder::on_start(const WorldSpec& /*spec*/, const SimState& state) {
@@ -176,8 +176,8 @@ void RunRecorder::sample_metrics(const SimState& state) {
   }
 }
 
-void RunRecorder::finish() {
-  if (writer_) writer_->finish();
+std::string RunRecorder::finish() {
+  return writer_ ? writer_->finish() : std::string();
 }
 
 void RunRecorder::fill(RunResult& result, const SimState& state) {

@@ -1,7 +1,7 @@
 #include "output/trajectory_writer.hpp"
 
 #include <algorithm>
-#include <filesystem>
+#include <array>
 
 #include "output/fixed_format.hpp"
 
@@ -71,7 +71,7 @@ std::string csv_field(const std::string& s) {
 
 }  // namespace
 
-TrajectoryWriter::TrajectoryWriter(const WorldSpec& spec, const std::string& out_dir,
+TrajectoryWriter::TrajectoryWriter(const WorldSpec& spec, const OutputDir& out,
                                    std::vector<RecordSink*> sinks)
     : spec_(spec), sinks_(std::move(sinks)) {
   for (const VehicleModel& m : spec.models)
@@ -90,12 +90,9 @@ TrajectoryWriter::TrajectoryWriter(const WorldSpec& spec, const std::string& out
     f.events.reserve(events);
   }
 
-  const bool files = !out_dir.empty();
-  if (files) std::filesystem::create_directories(out_dir);
-  const auto path = [&](const char* name) { return files ? out_dir + "/" + name : std::string(); };
-  trajectory_ = std::make_unique<OutputFile>(path("trajectory.csv"), /*hash=*/true);
-  obstacles_ = std::make_unique<OutputFile>(path("obstacles.csv"), /*hash=*/true);
-  events_ = std::make_unique<OutputFile>(path("events.csv"), /*hash=*/false);
+  trajectory_ = std::make_unique<OutputFile>(out, "trajectory.csv", /*hash=*/true);
+  obstacles_ = std::make_unique<OutputFile>(out, "obstacles.csv", /*hash=*/true);
+  events_ = std::make_unique<OutputFile>(out, "events.csv", /*hash=*/false);
   trajectory_->append(
       "t,drone,community,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx_B,wy_B,wz_B,vsx,vsy,vsz,status");
   for (int r = 0; r < rotor_columns_; ++r) trajectory_->append(",rpm" + std::to_string(r));
@@ -109,18 +106,16 @@ TrajectoryWriter::TrajectoryWriter(const WorldSpec& spec, const std::string& out
 }
 
 TrajectoryWriter::~TrajectoryWriter() {
-  try {
-    finish();
-  } catch (...) {
-    // Already reported by finish() when called explicitly; a destructor must not throw.
-  }
+  finish();
 }
 
 void TrajectoryWriter::add_event(double t, const ContactEvent& e) {
+  if (failed()) return;
   frames_[current_].events.push_back({t, e});
 }
 
 void TrajectoryWriter::add_frame(const SimState& state) {
+  if (failed()) return;  // nothing more can be written; the run is being stopped
   Frame& f = frames_[current_];
   f.has_rows = true;
   f.t = state.t;
@@ -132,7 +127,7 @@ void TrajectoryWriter::add_frame(const SimState& state) {
 
 void TrajectoryWriter::publish_current() {
   std::unique_lock lock(mutex_);
-  if (error_) std::rethrow_exception(error_);
+  if (failed()) return;
   ++ready_;
   const int frames = static_cast<int>(frames_.size());
   // Wall time only paces the hand-over; the bytes written do not depend on it.
@@ -142,8 +137,8 @@ void TrajectoryWriter::publish_current() {
     last_wake_ = now;
   }
   // The next frame to fill must be free: wait while the writer still holds every other one.
-  frame_free_.wait(lock, [&] { return ready_ < frames || error_; });
-  if (error_) std::rethrow_exception(error_);
+  frame_free_.wait(lock, [&] { return ready_ < frames || failed(); });
+  if (failed()) return;
   current_ = (current_ + 1) % frames;
   frames_[current_].has_rows = false;
   frames_[current_].events.clear();
@@ -160,9 +155,10 @@ void TrajectoryWriter::run() {
     }
     try {
       write(frames_[index]);
-    } catch (...) {
+    } catch (const std::exception& e) {
       std::lock_guard lock(mutex_);
-      error_ = std::current_exception();
+      error_ = e.what();
+      failed_.store(true);
       frame_free_.notify_all();
       return;
     }
@@ -223,8 +219,8 @@ void TrajectoryWriter::write_rows(const Frame& f) {
   }
 }
 
-void TrajectoryWriter::finish() {
-  if (finished_) return;
+std::string TrajectoryWriter::finish() {
+  if (finished_) return error_;
   finished_ = true;
   {
     // Hand over the last (possibly events-only) frame and let the writer drain.
@@ -234,9 +230,19 @@ void TrajectoryWriter::finish() {
     frame_ready_.notify_one();
   }
   thread_.join();
-  if (error_) std::rethrow_exception(error_);
-  for (OutputFile* f : {trajectory_.get(), obstacles_.get(), events_.get()}) f->commit();
-  for (RecordSink* s : sinks_) s->finish();
+  if (!error_.empty()) return error_;
+  const std::array<OutputFile*, 3> files = {trajectory_.get(), obstacles_.get(), events_.get()};
+  try {
+    for (OutputFile* f : files) f->sync();
+    // The sinks complete their files first: if one fails, the CSV files keep their .partial
+    // names too, so no file of a failed recording looks complete.
+    for (RecordSink* s : sinks_) s->finish();
+    for (OutputFile* f : files) f->rename();
+  } catch (const std::exception& e) {
+    error_ = e.what();
+    failed_.store(true);
+  }
+  return error_;
 }
 
 }  // namespace cmasim

@@ -4,8 +4,16 @@
 #include <assimp/scene.h>
 
 #include <assimp/Importer.hpp>
+#include <cctype>
+#include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "loader/yaml_parse.hpp"
 
 #include "cmasim/spec/embedded_files.hpp"
 
@@ -18,11 +26,234 @@ std::string resolve_path(const std::string& base_dir, const std::string& relativ
   return p.lexically_normal().string();
 }
 
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+// Counts `word` at the start of a line (after blanks), as OBJ's "v " and "f " lines.
+struct LineCounts {
+  std::size_t v = 0, f = 0, polygon_triangles = 0;
+};
+
+LineCounts count_obj(std::string_view t) {
+  LineCounts c;
+  std::size_t i = 0;
+  while (i < t.size()) {
+    while (i < t.size() && (t[i] == ' ' || t[i] == '\t')) ++i;
+    const std::size_t start = i;
+    std::size_t end = t.find('\n', i);
+    if (end == std::string_view::npos) end = t.size();
+    if (end - start >= 2 && t[start] == 'v' && (t[start + 1] == ' ' || t[start + 1] == '\t')) {
+      ++c.v;
+    } else if (end - start >= 2 && t[start] == 'f' &&
+               (t[start + 1] == ' ' || t[start + 1] == '\t')) {
+      ++c.f;
+      std::size_t corners = 0;
+      bool in_token = false;
+      for (std::size_t k = start + 1; k < end; ++k) {
+        const bool blank = t[k] == ' ' || t[k] == '\t' || t[k] == '\r';
+        if (!blank && !in_token) ++corners;
+        in_token = !blank;
+      }
+      if (corners >= 3) c.polygon_triangles += corners - 2;
+    }
+    i = end + 1;
+  }
+  return c;
+}
+
+std::size_t count_word(std::string_view t, std::string_view word) {
+  std::size_t n = 0;
+  for (std::size_t at = t.find(word); at != std::string_view::npos; at = t.find(word, at + 1)) ++n;
+  return n;
+}
+
+// The size in bytes of a PLY scalar type, 0 if `type` is not one.
+std::uint64_t ply_type_bytes(std::string_view type) {
+  if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
+  if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
+  if (type == "int" || type == "uint" || type == "int32" || type == "uint32" || type == "float" ||
+      type == "float32")
+    return 4;
+  if (type == "double" || type == "float64") return 8;
+  return 0;
+}
+
+// Reads a PLY header strictly: "ply", one "format", comments, and "element NAME COUNT" lines
+// each followed by "property TYPE NAME" or "property list TYPE TYPE NAME" lines, up to
+// "end_header". Any other line (assimp's PLY reader loops for minutes on some garbled headers)
+// makes it false. Gives the vertex and face counts, whether the body is binary, where the
+// header ends, and the fewest bytes a binary body with these counts takes (`min_body`, lists
+// empty); every element count is at most kMaxMeshVertices.
+bool ply_header(std::string_view t, std::uint64_t& vertices, std::uint64_t& faces, bool& binary,
+                std::size_t& header_end, std::uint64_t& min_body) {
+  const std::size_t end = t.find("end_header");
+  if (end == std::string_view::npos || end > 65536) return false;
+  header_end = end;
+  const std::string header(t.substr(0, end));
+  std::istringstream in(header);
+  std::string line;
+  bool formats = false, in_element = false;
+  std::uint64_t count = 0, element_bytes = 0;
+  min_body = 0;
+  for (int n = 0; std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    for (const char c : line)
+      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f)
+        return false;
+    std::istringstream ls(line);
+    std::vector<std::string> w;
+    for (std::string x; ls >> x;) w.push_back(x);
+    if (n == 0) {
+      if (w.size() != 1 || w[0] != "ply") return false;
+      continue;
+    }
+    if (w.empty()) return false;
+    if (w[0] == "comment" || w[0] == "obj_info") continue;
+    if (w[0] == "format") {
+      if (formats || w.size() != 3 || w[2] != "1.0") return false;
+      if (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian")
+        return false;
+      binary = w[1] != "ascii";
+      formats = true;
+    } else if (w[0] == "element") {
+      if (w.size() != 3) return false;
+      const auto [p, ec] = std::from_chars(w[2].data(), w[2].data() + w[2].size(), count);
+      if (ec != std::errc() || p != w[2].data() + w[2].size() || count > kMaxMeshVertices)
+        return false;
+      if (in_element) min_body += count * element_bytes;
+      if (w[1] == "vertex") vertices = count;
+      if (w[1] == "face") faces = count;
+      in_element = true;
+      element_bytes = 0;
+    } else if (w[0] == "property") {
+      if (!in_element) return false;
+      if (w.size() == 3 && ply_type_bytes(w[1]) > 0) {
+        element_bytes += ply_type_bytes(w[1]);
+      } else if (w.size() == 5 && w[1] == "list" && ply_type_bytes(w[2]) > 0 &&
+                 ply_type_bytes(w[3]) > 0) {
+        element_bytes += ply_type_bytes(w[2]);  // the list's length; the list may be empty
+      } else {
+        return false;
+      }
+    } else {
+      return false;
+    }
+  }
+  if (in_element) min_body += count * element_bytes;
+  return formats;
+}
+
+}  // namespace
+
+std::string check_mesh_file(const std::string& path, std::uint64_t size, std::string_view head,
+                            std::string_view text) {
+  const std::string ext = lower_extension(path);
+  const std::string name = "mesh '" + path + "'";
+  const auto too_many = [&](const char* what, std::uint64_t n, std::uint64_t limit) {
+    return name + " declares " + std::to_string(n) + " " + what + ", more than the " +
+           std::to_string(limit) + " allowed";
+  };
+  if (ext == ".stl") {
+    const bool ascii =
+        head.size() >= 5 && head.substr(0, 5) == "solid" &&
+        count_word(text.substr(0, std::min<std::size_t>(text.size(), 4096)), "facet") > 0;
+    if (!ascii) {
+      if (size < 84) return name + " is a binary STL shorter than its 84-byte header";
+      std::uint32_t n = 0;
+      std::memcpy(&n, head.data() + 80, 4);  // little-endian, as STL is
+      if (n > kMaxMeshTriangles) return too_many("triangles", n, kMaxMeshTriangles);
+      if (size < 84 + 50ull * n)
+        return name + " declares " + std::to_string(n) + " triangles but holds only " +
+               std::to_string((size - 84) / 50);
+      return {};
+    }
+    const std::size_t facets = count_word(text, "facet normal");
+    if (facets > kMaxMeshTriangles) return too_many("triangles", facets, kMaxMeshTriangles);
+    return {};
+  }
+  if (ext == ".obj") {
+    const LineCounts c = count_obj(text);
+    if (c.v > kMaxMeshVertices) return too_many("vertices", c.v, kMaxMeshVertices);
+    if (c.polygon_triangles > kMaxMeshTriangles)
+      return too_many("triangles", c.polygon_triangles, kMaxMeshTriangles);
+    return {};
+  }
+  if (ext == ".ply") {
+    std::uint64_t v = 0, f = 0, min_body = 0;
+    bool binary = false;
+    std::size_t header_end = 0;
+    // A vertex count above the limit is named as such (the strict header check refuses it too).
+    if (const std::size_t at = text.substr(0, 65536).find("element vertex ");
+        at != std::string_view::npos) {
+      std::uint64_t n = 0;
+      const std::string_view rest = text.substr(at + 15, 24);
+      std::from_chars(rest.data(), rest.data() + rest.size(), n);
+      if (n > kMaxMeshVertices) return too_many("vertices", n, kMaxMeshVertices);
+    }
+    if (!ply_header(text, v, f, binary, header_end, min_body))
+      return name +
+             " has no valid PLY header (ply, format, element and property lines and "
+             "end_header in the first 64 KiB; element counts at most " +
+             std::to_string(kMaxMeshVertices) + ")";
+    if (v > kMaxMeshVertices) return too_many("vertices", v, kMaxMeshVertices);
+    if (f > kMaxMeshTriangles) return too_many("faces", f, kMaxMeshTriangles);
+    // A binary body holds at least every element's fixed-size properties (each list at least its
+    // length): a header that claims more than the file holds is a lie.
+    if (binary && size - header_end < min_body)
+      return name + " declares " + std::to_string(v) + " vertices and " + std::to_string(f) +
+             " faces, more than its " + std::to_string(size) + " bytes can hold";
+    return {};
+  }
+  if (ext == ".dae") {
+    // Collada: every array states its count; their sum bounds what assimp allocates.
+    std::uint64_t total = 0;
+    for (std::size_t at = text.find("count=\""); at != std::string_view::npos;
+         at = text.find("count=\"", at + 7)) {
+      std::uint64_t n = 0;
+      const char* b = text.data() + at + 7;
+      const auto [p, ec] = std::from_chars(b, text.data() + text.size(), n);
+      if (ec != std::errc() || n > 9 * kMaxMeshTriangles)
+        return too_many("values", n, 9 * kMaxMeshTriangles);
+      total += n;
+      if (total > 30 * kMaxMeshTriangles) return too_many("values", total, 30 * kMaxMeshTriangles);
+    }
+    return {};
+  }
+  return name + ": unsupported mesh format '" + ext +
+         "'; use OBJ, STL (ASCII or binary), PLY or Collada (.dae)";
+}
+
 std::string read_mesh(const std::string& path, double scale, MeshData& out) {
-  const EmbeddedFile* builtin = find_builtin_file(path);
-  std::error_code ec;
-  if (!builtin && !std::filesystem::is_regular_file(path, ec))
-    return "mesh file '" + path + "' not found";
+  // An embedded (shipped) mesh is read from the binary, through the same checks.
+  if (const EmbeddedFile* builtin = find_builtin_file(path))
+    return read_mesh_text(path, builtin->text, scale, out);
+  // Bounded before assimp allocates anything: the file's size, then its format's own counts.
+  std::string error;
+  std::uint64_t size = 0;
+  if (!stat_regular_file(path, kMaxMeshFileBytes, size, error)) return "mesh file " + error;
+  // A binary STL is judged by its 84-byte header and its size alone, before the rest is read
+  // (a 2.1M-triangle file is refused without reading its 105 MB).
+  if (lower_extension(path) == ".stl") {
+    char head[84] = {};
+    std::ifstream in(path, std::ios::binary);
+    in.read(head, sizeof head);
+    const std::string_view h(head, static_cast<std::size_t>(in.gcount()));
+    if (h.substr(0, 5) != "solid")
+      if (std::string e = check_mesh_file(path, size, h, h); !e.empty()) return e;
+  }
+  std::string text;
+  if (!read_whole_file(path, kMaxMeshFileBytes, text, error)) return "mesh file " + error;
+  return read_mesh_text(path, text, scale, out);
+}
+
+std::string read_mesh_text(const std::string& path, std::string_view text, double scale,
+                           MeshData& out) {
+  if (std::string e = check_mesh_file(path, text.size(), text, text); !e.empty()) return e;
   Assimp::Importer importer;
   // Points and lines are dropped; quads and polygons become triangles. The scale is applied
   // below rather than through aiProcess_GlobalScale, so it is exact for every format.
@@ -30,15 +261,32 @@ std::string read_mesh(const std::string& path, double scale, MeshData& out) {
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   // The world is z up: keep a Collada file's own axes instead of turning Z_UP files Y-up.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const unsigned flags = aiProcess_Triangulate | aiProcess_PreTransformVertices |
-                         aiProcess_JoinIdenticalVertices | aiProcess_SortByPType;
-  // An embedded mesh is read from memory; its extension tells assimp the format.
-  const std::string ext = std::filesystem::path(path).extension().string();
-  const std::string hint = ext.empty() ? std::string() : ext.substr(1);
-  const aiScene* scene = builtin
-                             ? importer.ReadFileFromMemory(
-                                   builtin->text.data(), builtin->text.size(), flags, hint.c_str())
-                             : importer.ReadFile(path, flags);
+  // From memory, so the file is read once and is the one checked; the extension names the format.
+  // In two steps: the import, checked by ValidateDataStructure (a face with no index, an index
+  // past the vertices), then the processing. In between, every mesh's primitive types are set
+  // from its faces, and a face without vertices is refused: either (a PLY face list with a count
+  // of 0 gives both) makes Debian's assimp assert, and abort, in Triangulate (seed
+  // tests/fuzz/mesh_seeds/ply_zero_index_face.ply).
+  const aiScene* scene = importer.ReadFileFromMemory(
+      text.data(), text.size(), aiProcess_ValidateDataStructure, lower_extension(path).c_str() + 1);
+  if (scene != nullptr) {
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+      aiMesh* mesh = scene->mMeshes[m];  // owned by the importer; not const data
+      unsigned types = 0;
+      for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+        const unsigned n = mesh->mFaces[f].mNumIndices;
+        if (n == 0)
+          return "cannot load mesh '" + path + "': face " + std::to_string(f) + " has no vertices";
+        types |= n == 1   ? aiPrimitiveType_POINT
+                 : n == 2 ? aiPrimitiveType_LINE
+                 : n == 3 ? aiPrimitiveType_TRIANGLE
+                          : aiPrimitiveType_POLYGON;
+      }
+      mesh->mPrimitiveTypes = types;
+    }
+    scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_PreTransformVertices |
+                                         aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+  }
   if (scene == nullptr) {
     return "cannot load mesh '" + path + "': " + importer.GetErrorString();
   }
@@ -92,12 +340,36 @@ int MeshCache::get(const std::string& resolved_path, double scale, std::string& 
     error = it->second;
     return -1;
   }
-  MeshData mesh;
-  error = read_mesh(resolved_path, scale, mesh);
-  if (!error.empty()) {
-    failed_[key] = error;
-    return -1;
+  // The file is read once; each scale is a scaled copy of its vertices.
+  auto raw = unscaled_.find(resolved_path);
+  if (raw == unscaled_.end()) {
+    if (auto bad = unreadable_.find(resolved_path); bad != unreadable_.end()) {
+      error = bad->second;
+      failed_[key] = error;
+      return -1;
+    }
+    MeshData loaded;
+    error = read_mesh(resolved_path, 1.0, loaded);
+    if (!error.empty()) {
+      unreadable_[resolved_path] = error;
+      failed_[key] = error;
+      return -1;
+    }
+    raw = unscaled_.emplace(resolved_path, std::move(loaded)).first;
   }
+  MeshData mesh = raw->second;
+  mesh.scale = scale;
+  for (Vec3& p : mesh.vertices) {
+    p *= scale;
+    if (!p.allFinite()) {
+      error =
+          "mesh '" + resolved_path + "' has a non-finite vertex at scale " + std::to_string(scale);
+      failed_[key] = error;
+      return -1;
+    }
+  }
+  mesh.aabb_min = scale * mesh.aabb_min;
+  mesh.aabb_max = scale * mesh.aabb_max;
   meshes_->push_back(std::move(mesh));
   const int idx = static_cast<int>(meshes_->size()) - 1;
   index_[key] = idx;

@@ -34,8 +34,9 @@ struct McapExportOptions {
 
 class McapExporter final : public RecordSink {
  public:
-  // Opens DIR/run.mcap.partial and writes the schemas and channels. Throws std::runtime_error.
-  McapExporter(const WorldSpec& spec, const std::string& out_dir, const McapExportOptions& options);
+  // Creates run.mcap.partial in `out` and writes the schemas and channels. Throws
+  // std::runtime_error.
+  McapExporter(const WorldSpec& spec, const OutputDir& out, const McapExportOptions& options);
   ~McapExporter() override;
 
   void write(const RecordedFrame& frame) override;  // writer thread

@@ -16,6 +16,8 @@
 #include <utility>
 #include <vector>
 
+#include "cmasim/outdir/output_dir.hpp"
+
 namespace cmasim::exports {
 
 enum class McapCompression : std::uint8_t { None, Zstd, Lz4 };
@@ -31,8 +33,9 @@ struct McapWriterOptions {
 
 class McapWriter {
  public:
-  // Opens `<path>.partial` and writes the magic and header. Throws std::runtime_error.
-  McapWriter(std::string path, const McapWriterOptions& options);
+  // Creates `<name>.partial` in `dir` (exclusively, no link followed) and writes the magic and
+  // header. Throws std::runtime_error.
+  McapWriter(const OutputDir& dir, std::string name, const McapWriterOptions& options);
   ~McapWriter();  // without finish(): closes the .partial file as it is
   McapWriter(const McapWriter&) = delete;
   McapWriter& operator=(const McapWriter&) = delete;

@@ -5,13 +5,14 @@
 // run can be replayed even after its world file changed or moved.
 #include <string>
 
+#include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/spec/world_spec.hpp"
 
 namespace cmasim::exports {
 
 inline constexpr int kSceneFormatVersion = 1;
 
-// Throws std::runtime_error.
-void write_scene_file(const std::string& out_dir, const WorldSpec& spec);
+// Writes scene.json into `out` atomically. Throws std::runtime_error.
+void write_scene_file(const OutputDir& out, const WorldSpec& spec);
 
 }  // namespace cmasim::exports

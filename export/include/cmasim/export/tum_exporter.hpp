@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/recording/record_sink.hpp"
 #include "cmasim/spec/world_spec.hpp"
 
@@ -16,8 +17,9 @@ namespace cmasim::exports {
 
 class TumExporter final : public RecordSink {
  public:
-  // Creates DIR/tum/ and an empty .partial file per body. Throws std::runtime_error.
-  TumExporter(const WorldSpec& spec, const std::string& out_dir);
+  // Creates tum/ in `out` (never through a link) and an empty .partial file per body (stale
+  // .txt files of an earlier run removed). Throws std::runtime_error.
+  TumExporter(const WorldSpec& spec, const OutputDir& out);
   void write(const RecordedFrame& frame) override;
   void finish() override;
 
@@ -27,10 +29,11 @@ class TumExporter final : public RecordSink {
 
  private:
   struct Body {
-    std::string path;  // final name
+    std::string name;  // final name in tum/
     std::string buffer;
   };
   void flush(Body& b);
+  OutputDir dir_;             // tum/
   std::vector<Body> bodies_;  // drones, then obstacles
   bool finished_ = false;
 };

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cmasim/engine/simulation.hpp"
+#include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/recording/record_sink.hpp"
 #include "cmasim/spec/observer.hpp"
 #include "cmasim/spec/world_spec.hpp"
@@ -30,7 +31,10 @@ class SimInspector {
 };
 
 struct RunOptions {
-  std::string out_dir;                      // created if missing; empty: write no files
+  // Where results go: `out` if valid (opened once by the caller and shared with renderers),
+  // else `out_dir`, opened with OutputDir::open (throws OutputDirError); both empty: no files.
+  OutputDir out;
+  std::string out_dir;
   bool hash_without_files = false;          // out_dir empty: still compute the sha256 fields
   const std::atomic<bool>* stop = nullptr;  // polled every tick (e.g. set by SIGINT)
   std::vector<SimObserver*> observers;      // extra observers (renderers), after the recorder
@@ -45,9 +49,21 @@ struct RunOptions {
   bool progress = false;  // a progress line on stderr for long runs
   // Extra numbers for summary.json (e.g. frames rendered), evaluated when it is written.
   std::vector<std::pair<std::string, std::function<double()>>> summary_numbers;
+  std::vector<std::pair<std::string, std::function<long long()>>> summary_integers;
+  // Polled every tick: a non-empty message (e.g. "rendering failed: disk full") stops the run
+  // as RecordingFailed.
+  std::function<std::string()> recording_error;
+  // Called once after the run, before summary.json is written (e.g. writing paths.png); a
+  // non-empty return is a failed write: the run becomes RecordingFailed.
+  std::vector<std::function<std::string()>> finishers;
 };
 
-enum class RunOutcome { Completed, Interrupted, Diverged };
+// Completed: ran to its end (or all goals reached). Interrupted: `stop` was set. Diverged: the
+// physics failed, or a body left the arena. RecordingFailed: an output could not be written;
+// the CSV files keep their `.partial` names and summary.json, if it could be written at all,
+// says "complete": false with the error in "failure".
+enum class RunOutcome { Completed, Interrupted, Diverged, RecordingFailed };
+const char* to_string(RunOutcome outcome);  // "completed", "interrupted", ...
 
 // Flight quality of one drone or a community's members pooled (docs/output.md; NaN is null in
 // JSON): quantiles of |a| and |jerk| from the velocity sampled at 60 Hz while in flight (t = 0
@@ -110,9 +126,11 @@ struct RunResult {
   std::vector<CommunityResult> communities;
 };
 
-// Runs `spec` to its end. Throws std::runtime_error on I/O failures, std::invalid_argument for
-// a world with an external planner and no options.external_planner, and whatever the external
-// planner throws (the run then ends like an interrupted one: summary.json says incomplete).
+// Runs `spec` to its end. Throws OutputDirError if the output folder cannot be opened,
+// std::runtime_error if the output files cannot be created, std::invalid_argument for a world
+// with an external planner and no options.external_planner, and whatever the external planner
+// throws (the run then ends like an interrupted one: summary.json says incomplete). Write errors
+// after the start are a RecordingFailed outcome, never an exception.
 RunResult run_world(const WorldSpec& spec, const RunOptions& options);
 
 }  // namespace cmasim

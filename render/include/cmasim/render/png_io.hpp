@@ -5,12 +5,17 @@
 #include <string>
 #include <vector>
 
+#include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/render/image.hpp"
 
 namespace cmasim::render {
 
-// Writes an 8-bit RGB file from RGBA rows (top-down; alpha is dropped). zlib_level 1 trades size
-// for speed (~3x faster than 6). Throws RenderError.
+// Writes an 8-bit RGB file from RGBA rows (top-down; alpha is dropped) to `name` in `dir`
+// (through `name.tmp`, created exclusively without following links, then renamed). zlib_level 1
+// trades size for speed (~3x faster than 6). Throws RenderError.
+void write_png(const OutputDir& dir, const std::string& name, int width, int height,
+               const std::uint8_t* rgba, int zlib_level = 1);
+// The same into the folder of `path`, opened as an OutputDir (its last component not a link).
 void write_png(const std::string& path, int width, int height, const std::uint8_t* rgba,
                int zlib_level = 1);
 inline void write_png(const std::string& path, const RgbaImage& image, int zlib_level = 1) {
