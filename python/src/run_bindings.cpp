@@ -32,20 +32,6 @@ class SignalCheck final : public SimInspector {
   std::optional<py::error_already_set> error;
 };
 
-const char* outcome_name(RunOutcome o) {
-  switch (o) {
-    case RunOutcome::Completed:
-      return "completed";
-    case RunOutcome::Interrupted:
-      return "interrupted";
-    case RunOutcome::Diverged:
-      return "diverged";
-    case RunOutcome::RecordingFailed:
-      return "recording_failed";
-  }
-  return "?";
-}
-
 }  // namespace
 
 void bind_run(py::module_& m) {
@@ -120,7 +106,7 @@ void bind_run(py::module_& m) {
         if (!r.render_error.empty())
           throw std::runtime_error("rendering failed: " + r.render_error);
         py::dict d;
-        d["outcome"] = outcome_name(r.run.outcome);
+        d["outcome"] = to_string(r.run.outcome);
         d["failure"] = r.run.failure;
         return d;
       },
