@@ -30,21 +30,27 @@ if(TARGET cmasim)
                          ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
   endforeach()
 endif()
+# strace and `ulimit -v` do not work under the sanitizers (LeakSanitizer needs ptrace, ASan
+# reserves terabytes of address space): these two run in the normal build only.
 if(TARGET cmasim)
   # Nothing opened for writing outside --out (strace; Mesa's shader cache included).
-  add_test(NAME loader.writes_only_out
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/writes_only_out_test.sh $<TARGET_FILE:cmasim>)
+  if(NOT CMASIM_SANITIZE)
+    add_test(NAME loader.writes_only_out
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/writes_only_out_test.sh $<TARGET_FILE:cmasim>)
+    set_tests_properties(loader.writes_only_out PROPERTIES TIMEOUT 600
+                         ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
+  endif()
   # Disk full at every file in turn, on a tiny tmpfs (root only; skipped otherwise): the CSVs,
   # paths.png and the summary, then the same with run.mcap and tum/.
   add_test(NAME loader.disk_full
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_full_test.sh $<TARGET_FILE:cmasim>)
   add_test(NAME loader.disk_full.exports
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_full_test.sh $<TARGET_FILE:cmasim> exports)
-  set_tests_properties(loader.writes_only_out loader.disk_full loader.disk_full.exports
+  set_tests_properties(loader.disk_full loader.disk_full.exports
                        PROPERTIES TIMEOUT 600 ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
   set_tests_properties(loader.disk_full loader.disk_full.exports PROPERTIES SKIP_RETURN_CODE 77)
 endif()
-if(TARGET cmasim)
+if(TARGET cmasim AND NOT CMASIM_SANITIZE)
   # The documented memory bound of the loader, under `ulimit -v` (docs/security.md).
   foreach(case numbers lists maps big)
     add_test(NAME loader.memory_bound.${case}
