@@ -16,7 +16,6 @@
 
 #include "cmasim/batch/child_pool.hpp"
 #include "cmasim/outdir/output_dir.hpp"
-#include "cmasim/recording/atomic_file.hpp"
 #include "cmasim/spec/diagnostics.hpp"
 #include "cmasim/spec/embedded_files.hpp"
 #include "cmasim/spec/world_loader.hpp"

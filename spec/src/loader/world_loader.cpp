@@ -130,26 +130,6 @@ void check_fixed_obstacles(Diagnostics& diag, const std::vector<ObstacleSpec>& f
   }
 }
 
-// The smallest half-extent of an obstacle's shape [m]: the physics substeps so that no moving
-// obstacle crosses more than a quarter of it per substep (BulletWorld::step).
-double smallest_half_extent(const ObstacleSpec& o, const std::vector<MeshData>& meshes) {
-  switch (o.shape) {
-    case ShapeKind::Sphere:
-      return o.radius;
-    case ShapeKind::Box:
-      return 0.5 * o.size.minCoeff();
-    case ShapeKind::Cylinder:
-      return std::min(o.radius, 0.5 * o.height);
-    case ShapeKind::Mesh:
-      if (o.mesh >= 0 && o.mesh < static_cast<int>(meshes.size())) {
-        const MeshData& m = meshes[o.mesh];
-        return 0.5 * (m.aabb_max - m.aabb_min).minCoeff();
-      }
-      break;
-  }
-  return 0.0;
-}
-
 // Speeds the substep cap resolves: at most kMaxSubstepsPerStep substeps of a quarter of the
 // smallest half-extent each, per physics step; a spin whose surface moves faster is refused
 // too. Faster bodies tunnel through walls or lose and gain energy at random (issue 13).
@@ -159,10 +139,10 @@ void check_obstacle_speeds(Diagnostics& diag, const WorldSpec& w) {
     const ObstacleSpec& o = w.obstacles[i];
     if (o.mass == 0.0) continue;
     const double limit =
-        kMaxSubstepsPerStep * 0.25 * smallest_half_extent(o, w.meshes) * w.physics.rate_hz;
+        kMaxSubstepsPerStep * 0.25 * o.geometry.smallest_half_extent * w.physics.rate_hz;
     // stableNorm: 1e300 m/s is reported as 1e300, not as an overflowed inf.
     const double speed = o.v_WO_W.stableNorm();
-    const double surface = o.w_WO_W.stableNorm() * obstacle_bounding_radius(o, w.meshes);
+    const double surface = o.w_WO_W.stableNorm() * o.geometry.bounding_radius;
     const std::string which = o.from_random ? "an obstacle of this random block" : "the obstacle";
     if (!(speed <= limit)) {
       ++reported;
@@ -191,28 +171,26 @@ void warn_fixed_overlaps(Diagnostics& diag, const std::vector<ObstacleSpec>& fix
                          const WorldSpec& w) {
   if (fixed.size() < 2) return;
   double smallest = 0.25;
-  for (const ObstacleSpec& o : fixed)
-    smallest = std::min(smallest, obstacle_bounding_radius(o, w.meshes));
+  for (const ObstacleSpec& o : fixed) smallest = std::min(smallest, o.geometry.bounding_radius);
   SphereGrid grid(std::max(2.0 * std::max(smallest, 1e-3), w.arena.size.maxCoeff() / 5e5));
   // The world-axis box of an obstacle at its start: centre and half extents (a mesh's from its
   // vertices' box, not its bounding sphere).
   const auto world_box = [&](const ObstacleSpec& o, Vec3& centre, Vec3& half) {
-    if (o.shape == ShapeKind::Mesh && o.mesh >= 0 && o.mesh < static_cast<int>(w.meshes.size())) {
-      const MeshData& m = w.meshes[o.mesh];
+    if (o.shape == ShapeKind::Mesh) {
       const Eigen::Matrix3d R = o.q_WO.toRotationMatrix();
-      centre = o.p_WO + R * (0.5 * (m.aabb_min + m.aabb_max));
-      half = R.cwiseAbs() * (0.5 * (m.aabb_max - m.aabb_min));
+      centre = o.p_WO + R * o.geometry.box_centre_O;
+      half = R.cwiseAbs() * o.geometry.box_half_O;
       return;
     }
     centre = o.p_WO;
-    half = world_half_extents(o, w.meshes);
+    half = world_half_extents(o, o.q_WO);
   };
   // Static pieces may interlock: only pairs with a moving obstacle are checked, so the grid
   // holds the moving ones alone (thousands of static boxes stacked on one spot cost nothing).
   // Each pair is reported once, at the later obstacle of the two.
   for (std::size_t i = 0; i < fixed.size(); ++i)
     if (fixed[i].mass != 0.0)
-      grid.add(fixed[i].p_WO, obstacle_bounding_radius(fixed[i], w.meshes), static_cast<int>(i));
+      grid.add(fixed[i].p_WO, fixed[i].geometry.bounding_radius, static_cast<int>(i));
   // Bounding spheres that overlap where the boxes do not (a lattice of rotated boxes) cost a
   // test each: the check is bounded, and says so when it stops early.
   constexpr std::uint64_t kMaxWork = 20'000'000;
@@ -225,7 +203,7 @@ void warn_fixed_overlaps(Diagnostics& diag, const std::vector<ObstacleSpec>& fix
       break;
     }
     const ObstacleSpec& o = fixed[i];
-    const double r = obstacle_bounding_radius(o, w.meshes);
+    const double r = o.geometry.bounding_radius;
     Vec3 c, h;
     world_box(o, c, h);
     grid.any_overlap(o.p_WO, r - 1e-9, [&](int index) {
