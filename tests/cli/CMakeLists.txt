@@ -1,5 +1,7 @@
 # Tests of the installed and documented command line.
-if(TARGET cmasim)
+# Not in the sanitizer build: its installed libraries are instrumented, and the test's consumer
+# programs (built as a user of the package would, without -fsanitize) cannot link them.
+if(TARGET cmasim AND NOT CMASIM_SANITIZE)
   # cmake --install into a temporary prefix; the binary and programs built against the package
   # run with the source and build trees hidden (needs root for the private mount namespace).
   add_test(NAME cli.installed_binary_runs_alone
