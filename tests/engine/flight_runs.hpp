@@ -4,8 +4,8 @@
 #include <optional>
 #include <string>
 
-#include "cmasim/recording/run.hpp"
 #include "cmasim/planner/config.hpp"
+#include "cmasim/recording/run.hpp"
 
 namespace cmasim::test {
 
