@@ -244,6 +244,26 @@ TEST(CmaEvasion, ACollisionCourseOutsideTheFieldIsBrakedFor) {
   EXPECT_GE(miss_distance(k.agents[0].p_W, out1[0].v_setpoint_W, c, v_o, 2.0), 0.61);
 }
 
+// Closest surface distance over 4 s of a kinematic run at 48 Hz (the vehicle flies its setpoint:
+// p += v dt; the obstacle flies its velocity) between k's first vehicle and first obstacle, whose
+// surfaces touch at centre distance `contact`. `each` sees every tick's output before the move.
+template <class Each = void (*)(const PlanOutput&)>
+double kinematic_clearance(
+    Tick& k, CmaPlanner& p, double contact, Each each = [](const PlanOutput&) {}) {
+  double worst = std::numeric_limits<double>::infinity();
+  const double dt = 1.0 / 48;
+  for (int n = 0; n < 48 * 4; ++n) {
+    const auto out = k.run(p, dt);
+    each(out[0]);
+    k.agents[0].p_W += out[0].v_setpoint_W * dt;
+    k.agents[0].v_W = out[0].v_setpoint_W;
+    k.obstacles[0].p_W += k.obstacles[0].v_W * dt;
+    k.t += dt;
+    worst = std::min(worst, (k.agents[0].p_W - k.obstacles[0].p_W).norm() - contact);
+  }
+  return worst;
+}
+
 // Closest surface distance over a kinematic run (p += v dt) of one vehicle parked at its goal
 // while a sphere (r 0.5) comes straight at it at 1 m/s from 2 m away.
 double parked_clearance(const PlannerConfig& c) {
@@ -253,17 +273,7 @@ double parked_clearance(const PlannerConfig& c) {
   k.goals = {Vec3(5, 5, 5)};
   k.obstacles = {sphere_at({7, 5, 5}, 0.5, {-1, 0, 0})};
   CmaPlanner p(c, 1);
-  double worst = std::numeric_limits<double>::infinity();
-  const double dt = 1.0 / 48;
-  for (int n = 0; n < 48 * 4; ++n) {
-    const auto out = k.run(p, dt);
-    k.agents[0].p_W += out[0].v_setpoint_W * dt;
-    k.agents[0].v_W = out[0].v_setpoint_W;
-    k.obstacles[0].p_W += k.obstacles[0].v_W * dt;
-    k.t += dt;
-    worst = std::min(worst, (k.agents[0].p_W - k.obstacles[0].p_W).norm() - 0.56);
-  }
-  return worst;
+  return kinematic_clearance(k, p, 0.56);
 }
 
 TEST(CmaEvasion, AVehicleParkedAtItsGoalDodgesAnObstacleThatClosesIn) {
@@ -291,21 +301,12 @@ double chased_clearance(const PlannerConfig& c, double* braked_at) {
   k.goals = {Vec3(20, 0, 2)};
   k.obstacles = {sphere_at({-3, 0.05, 2}, 0.4, {2, 0, 0})};
   CmaPlanner p(c, 1);
-  double worst = std::numeric_limits<double>::infinity();
   *braked_at = 0.0;
-  const double dt = 1.0 / 48;
-  for (int n = 0; n < 48 * 4; ++n) {
-    const auto out = k.run(p, dt);
-    if (out[0].status == PlanStatus::Braking && *braked_at == 0.0)
+  return kinematic_clearance(k, p, 0.46, [&](const PlanOutput& out) {
+    if (out.status == PlanStatus::Braking && *braked_at == 0.0)
       *braked_at = (k.agents[0].p_W - k.obstacles[0].p_W).norm();
-    EXPECT_LE(out[0].v_setpoint_W.norm(), c.vmax * (1 + 1e-12));
-    k.agents[0].p_W += out[0].v_setpoint_W * dt;
-    k.agents[0].v_W = out[0].v_setpoint_W;
-    k.obstacles[0].p_W += k.obstacles[0].v_W * dt;
-    k.t += dt;
-    worst = std::min(worst, (k.agents[0].p_W - k.obstacles[0].p_W).norm() - 0.46);
-  }
-  return worst;
+    EXPECT_LE(out.v_setpoint_W.norm(), c.vmax * (1 + 1e-12));
+  });
 }
 
 TEST(CmaEvasion, AChaserFasterThanVmaxIsSeenBeforeItsFieldAndSteppedAsideFrom) {
