@@ -6,6 +6,7 @@
 # Usage: cli_hostile_test.sh CMASIM [SECTION]. SECTION is one of args, links, force, signals,
 # stress (default: all of them); ctest runs each as its own test, in parallel.
 set -uo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"  # before any cd: the shared test data lies beside
 cmasim="$1"
 section="${2:-all}"
 want() { [[ "$section" == all || "$section" == "$1" ]]; }
@@ -20,16 +21,7 @@ fail() {
 }
 
 tiny="$work/tiny.yaml"
-cat >"$tiny" <<'EOF'
-name: tiny
-duration: 0.2
-arena: {size: [4, 4, 3]}
-obstacles:
-  - {shape: sphere, radius: 0.2, position: [2, 2, 1.5], velocity: [0.5, 0, 0]}
-communities:
-  - {name: a, model: crazyflie2, count: 1, start: [1, 1, 1], goal: [3, 3, 1]}
-render: {width: 64, height: 48, fps: 10}
-EOF
+cp "$here/../data/tiny_render.yaml" "$tiny"
 mkfifo "$work/fifo.yaml"
 ln -s loop_b "$work/loop_a"
 ln -s loop_a "$work/loop_b"

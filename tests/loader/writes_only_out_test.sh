@@ -7,6 +7,7 @@
 # (a child's stdout). The Mesa shader cache (~/.cache/mesa_shader_cache) is the classic offender.
 # Usage: writes_only_out_test.sh CMASIM
 set -uo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"  # before any cd: the shared test data lies beside
 cmasim="$1"
 if ! command -v strace >/dev/null; then
   echo "strace missing (tools/install-deps.sh installs it)" >&2
@@ -14,16 +15,7 @@ if ! command -v strace >/dev/null; then
 fi
 work="$(mktemp -d /tmp/cmasim-writes.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
-cat >"$work/w.yaml" <<'YAML'
-name: w
-duration: 0.3
-arena: {size: [4, 4, 3]}
-obstacles:
-  - {shape: sphere, radius: 0.2, position: [2, 2, 1.5], velocity: [0.5, 0, 0]}
-communities:
-  - {name: a, model: crazyflie2, count: 1, start: [1, 1, 1], goal: [3, 3, 1]}
-render: {width: 64, height: 48, fps: 10}
-YAML
+cp "$here/../data/tiny_render.yaml" "$work/w.yaml"
 failures=0
 check() {  # check NAME OUTDIR -- ARGS...
   local name="$1" out="$2"
