@@ -42,7 +42,7 @@ endif()
 # end, cmake/Layers.cmake): planner (Eigen only) <- verify; planner <- spec (WorldSpec, SimState,
 # loader) <- render; spec <- engine (the only Bullet user) <- recording <- stress <- cli;
 # python (the cmasim module) beside cli; outdir (the output folder, POSIX only) under spec,
-# render and recording.
+# render and recording; spec <- perception (depth sensors, blobs, OpenCV inside) <- run_job.
 add_subdirectory(outdir)
 add_subdirectory(planner)
 add_subdirectory(verify)
@@ -53,6 +53,7 @@ add_subdirectory(stress)
 add_subdirectory(batch)
 if(CMASIM_BUILD_RENDER)
   add_subdirectory(render)
+  add_subdirectory(perception)
   add_subdirectory(export)
   add_subdirectory(web)
   add_subdirectory(sweep)

@@ -36,6 +36,7 @@ int run_and_record(const WorldSpec& spec, const RecordRequest& req) {
   if (req.mcap_compression == "zstd") job.mcap_compression = McapCompressionKind::Zstd;
   if (req.mcap_compression == "lz4") job.mcap_compression = McapCompressionKind::Lz4;
   job.tum = req.tum;
+  job.depth = req.depth;
   job.progress = true;
   job.stop = &install_stop_handlers();
 
@@ -63,6 +64,7 @@ int run_and_record(const WorldSpec& spec, const RecordRequest& req) {
               << ", drone-obstacle contacts " << c.drone_obstacle_contacts
               << ", drone-drone contacts " << c.drone_drone_contacts << '\n';
   }
+  if (!jr.perception_report.empty()) std::cout << "  " << jr.perception_report << '\n';
   for (const std::string& o : jr.outputs) std::cout << "  " << o << '\n';
   std::cout << "  results in " << req.out << "/\n";
   switch (r.outcome) {

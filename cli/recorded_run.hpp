@@ -27,6 +27,7 @@ struct RecordRequest {
   bool mcap = false;
   std::string mcap_compression;  // none, zstd, lz4; empty: record.mcap_compression
   bool tum = false;
+  bool depth = false;  // every sensor's depth frames (world with `sensors:`)
 };
 
 // Runs `spec` into `req.out`; prints a short report and returns the exit code.

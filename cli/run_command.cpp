@@ -22,6 +22,7 @@ struct RunArgs {
   bool mcap = false;
   std::string mcap_compression;
   bool tum = false;
+  bool depth = false;
   bool time_stamp = false;
 };
 
@@ -53,6 +54,8 @@ void register_run_command(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"none", "zstd", "lz4"}));
   cmd->add_flag("--tum", args->tum,
                 "Also write DIR/tum/<community>_<id>.txt for evo (as record.tum: true)");
+  cmd->add_flag("--depth", args->depth,
+                "Write every sensor's depth frames to DIR/depth/<sensor>/NNNNNN.png (16-bit, mm)");
   cmd->add_flag("--time-stamp", args->time_stamp, "Draw the simulated time on rendered frames");
   cmd->callback([args, world, duration, seed, &exit_code] {
     if (!world_argument_ok(world, args->world)) {
@@ -93,6 +96,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
     req.mcap = args->mcap;
     req.mcap_compression = args->mcap_compression;
     req.tum = args->tum;
+    req.depth = args->depth;
     exit_code = run_and_record(*spec, req);
   });
 }

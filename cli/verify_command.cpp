@@ -19,6 +19,7 @@
 #include "cmasim/render/png_io.hpp"
 #include "cmasim/render/render_error.hpp"
 #include "commands.hpp"
+#include "verify_perception.hpp"
 #include "verify_plot.hpp"
 
 namespace cmasim::cli {
@@ -42,6 +43,7 @@ struct VerifyArgs {
   bool no_cma = false;
   double map_cell = -1;
   std::string cma_variant = "cma";
+  PerceptionFigureArgs perception;  // --figure11, --figure12 (verify_perception.cpp)
 };
 
 // Through the output folder's fd: exclusive .tmp, no link followed, renamed when whole.
@@ -518,6 +520,7 @@ void register_verify_command(CLI::App& app, int& exit_code) {
                   "CMA planner rate [Hz]; sets the step per tick (default: the planner's 48)");
   cmd->add_option("--seed", args->seed, "seed of every random draw")->capture_default_str();
   cmd->add_flag("--figure4", args->figure4, "Fig. 4: one obstacle, optimizations on vs off");
+  add_perception_figure_flags(cmd, args->perception);
   cmd->add_flag("--check", args->check, "exit 1 if an acceptance check fails");
   cmd->add_option("--map", args->map, "Moving AI .map file (with --scen)");
   cmd->add_option("--scen", args->scen, "Moving AI .scen file (with --map)");
@@ -549,7 +552,9 @@ void register_verify_command(CLI::App& app, int& exit_code) {
       return;
     }
     try {
-      if (!args->map.empty()) {
+      if (run_perception_figures(args->perception, args->out, o, args->check, exit_code)) {
+        // done: the perception figures run alone
+      } else if (!args->map.empty()) {
         exit_code = run_movingai_files(*args, o);
       } else if (args->figure4) {
         exit_code = run_figure4(*args, o);

@@ -8,6 +8,8 @@
 #   recording, render  <-  export (MCAP, TUM)  <-  web (replay page);  batch (processes, Slurm,
 #   GNU parallel: no world)  <-  sweep (also recording, render, export)  <-  cli
 #   recording, render, export  <-  run_job (what `cmasim run` does)  <-  cli, python (the module)
+#   spec  <-  perception (depth sensors, blob pipeline, tracker; OpenCV PRIVATE)  <-  run_job
+#   perception, verify  <-  perception_figures (Figs. 11, 12)  <-  cli
 #
 # In particular render reaches spec and never engine: it reads snapshots and cannot step one.
 
@@ -89,6 +91,15 @@ function(cmasim_check_layers)
   cmasim_forbid_links(cmasim_recording cmasim_render cmasim_stress cmasim_verify)
   cmasim_forbid_links(cmasim_render cmasim_engine cmasim_recording cmasim_stress ${bullet})
   cmasim_forbid_links(cmasim_stress cmasim_render)
+  # Perception reads a world and its state and answers the engine through ObstacleSource: it
+  # never steps one, and nothing below it sees the sensors or OpenCV.
+  cmasim_forbid_links(cmasim_perception cmasim_engine cmasim_recording cmasim_stress
+                      cmasim_verify ${bullet})
+  foreach(runtime cmasim_planner cmasim_verify cmasim_spec cmasim_engine cmasim_recording
+                  cmasim_render cmasim_export)
+    cmasim_forbid_links(${runtime} cmasim_perception cmasim_perception_figures cmasim_opencv)
+  endforeach()
+  cmasim_forbid_links(cmasim_run_job cmasim_perception_figures)
   # The tools on top: no runtime library reaches them (stress may spawn through batch), and
   # batch/ knows nothing of worlds.
   foreach(runtime cmasim_planner cmasim_verify cmasim_spec cmasim_engine cmasim_recording

@@ -10,7 +10,8 @@ set_target_properties(cmasim_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cmasim)
 target_include_directories(cmasim_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cmasim_python PRIVATE cmasim_run_job cmasim_recording cmasim_engine
-                                            cmasim_render cmasim_spec cmasim_planner)
+                                            cmasim_perception cmasim_render cmasim_spec
+                                            cmasim_planner)
 cmasim_defaults(cmasim_python)
 
 # The pure-Python part, copied at build time (edits reach the build tree on the next build).

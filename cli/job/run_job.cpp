@@ -1,11 +1,13 @@
 #include "run_job.hpp"
 
 #include <memory>
+#include <sstream>
 
 #include "cmasim/export/mcap_exporter.hpp"
 #include "cmasim/export/scene_file.hpp"
 #include "cmasim/export/tum_exporter.hpp"
 #include "cmasim/outdir/output_dir.hpp"
+#include "cmasim/perception/perception_system.hpp"
 #include "cmasim/recording/flight_series.hpp"
 #include "cmasim/render/flight_plot.hpp"
 #include "cmasim/render/frame_recorder.hpp"
@@ -17,9 +19,9 @@ namespace {
 
 // What an earlier run leaves in its folder; any of them needs force to be replaced.
 bool holds_results(const OutputDir& dir) {
-  for (const char* f :
-       {"summary.json", "trajectory.csv", "trajectory.csv.partial", "paths.png", "flight.png",
-        "frames", "scene.json", "run.mcap", "run.mcap.partial", "tum"})
+  for (const char* f : {"summary.json", "trajectory.csv", "trajectory.csv.partial", "paths.png",
+                        "flight.png", "frames", "scene.json", "run.mcap", "run.mcap.partial", "tum",
+                        "perception.csv", "perception.csv.partial", "depth"})
     if (dir.exists(f)) return true;
   return false;
 }
@@ -37,6 +39,23 @@ void remove_earlier_results(const OutputDir& out) {
   for (const char* suffix : {".mp4", ".mp4.partial", ".ffmpeg.log"}) out.clear(suffix);
   for (const char* f : {"run.mcap", "run.mcap.partial"}) out.remove(f);
   for (const char* suffix : {".txt", ".txt.partial"}) out.clear_subdir("tum", suffix);
+  for (const char* f : {"perception.csv", "perception.csv.partial"}) out.remove(f);
+  if (out.exists("depth")) {
+    const OutputDir depth_dir = out.subdir("depth");
+    for (const std::string& sensor : depth_dir.list()) {
+      depth_dir.clear_subdir(sensor, ".png");
+      depth_dir.clear_subdir(sensor, ".png.tmp");
+    }
+  }
+}
+
+std::string perception_line(const perception::PerceptionSystem& p) {
+  const perception::PerceptionStats s = p.stats();
+  std::ostringstream o;
+  o << "perception: " << s.frames << " frames, detection rate " << s.detection_rate()
+    << ", false blobs " << s.false_blobs << ", p95 position error " << s.p95_error_m * 1000
+    << " mm";
+  return o.str();
 }
 
 }  // namespace
@@ -62,6 +81,8 @@ RunJobResult run_job(const WorldSpec& spec, const RunJobOptions& job) {
   } catch (const std::exception& e) {
     throw RunSetupError(e.what());
   }
+  if (job.depth && spec.sensors.empty())
+    throw RunSetupError("--depth needs a world with 'sensors' (docs/perception.md)");
 
   RunOptions options;
   options.out = out;
@@ -130,6 +151,36 @@ RunJobResult run_job(const WorldSpec& spec, const RunJobOptions& job) {
       return fr->failed() ? "rendering failed: " + fr->error() : std::string();
     };
   }
+  // Depth sensors: they see the run (perception.csv, depth frames) and give the `obstacles:
+  // perceived` communities what they plan on.
+  std::unique_ptr<perception::PerceptionSystem> perception;
+  if (!spec.sensors.empty()) {
+    perception::PerceptionOptions po;
+    po.out = out;
+    po.write_depth = job.depth;
+    try {
+      perception = std::make_unique<perception::PerceptionSystem>(spec, po);
+    } catch (const std::exception& e) {
+      throw RunSetupError(e.what());
+    }
+    const perception::PerceptionSystem* p = perception.get();
+    options.obstacle_source = perception.get();
+    options.observers.push_back(perception.get());
+    options.summary_integers.emplace_back("perception_frames", [p] { return p->stats().frames; });
+    options.summary_numbers.emplace_back("perception_detection_rate",
+                                         [p] { return p->stats().detection_rate(); });
+    options.summary_integers.emplace_back("perception_false_blobs",
+                                          [p] { return p->stats().false_blobs; });
+    options.summary_numbers.emplace_back("perception_p95_error_m",
+                                         [p] { return p->stats().p95_error_m; });
+    options.summary_numbers.emplace_back("perception_wall_s", [p] { return p->sense_wall_s(); });
+    std::function<std::string()> before = std::move(options.recording_error);
+    options.recording_error = [p, before]() -> std::string {
+      if (before)
+        if (std::string e = before(); !e.empty()) return e;
+      return p->error().empty() ? std::string() : "perception output failed: " + p->error();
+    };
+  }
   if (job.paths) {
     // Before summary.json, whose "complete": true then covers them too.
     options.finishers.emplace_back([&]() -> std::string {
@@ -155,6 +206,7 @@ RunJobResult run_job(const WorldSpec& spec, const RunJobOptions& job) {
     result.outputs = frames->outputs();
     if (frames->failed()) result.render_error = frames->error();
   }
+  if (perception) result.perception_report = perception_line(*perception);
   return result;
 }
 

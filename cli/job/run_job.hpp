@@ -4,8 +4,10 @@
 // and maps the outcome to an exit code) and the Python module's cmasim.run. One output guard
 // (--force), one set of summary keys, one behaviour when a recorder fails (the run stops, the
 // outcome is recording_failed). Beside the CSV files and summary.json it writes scene.json (for
-// cmasim view), paths.png and flight.png, and run.mcap and tum/ when asked, all through one
-// OutputDir (no link inside the folder is followed, nothing is written outside it).
+// cmasim view), paths.png and flight.png, run.mcap and tum/ when asked, and, for a world with
+// `sensors:`, perception.csv and (asked) depth/ from the perception layer, which also gives the
+// `obstacles: perceived` communities their obstacles; all through one OutputDir (no link inside the
+// folder is followed, nothing is written outside it).
 #include <atomic>
 #include <optional>
 #include <stdexcept>
@@ -32,8 +34,9 @@ struct RunJobOptions {
   bool mcap = false;        // also run.mcap (or when the world's record.mcap says so)
   std::optional<McapCompressionKind> mcap_compression;  // overrides record.mcap_compression
   bool tum = false;                                     // also tum/*.txt (or record.tum)
-  bool progress = false;                                // a progress line on stderr (on a terminal)
-  const std::atomic<bool>* stop = nullptr;              // polled every tick
+  bool depth = false;     // every sensor's frames to out/depth/<sensor>/NNNNNN.png (16-bit mm)
+  bool progress = false;  // a progress line on stderr (on a terminal)
+  const std::atomic<bool>* stop = nullptr;  // polled every tick
   ExternalPlanner* external_planner = nullptr;
   std::vector<SimInspector*> inspectors;
 };
@@ -52,6 +55,9 @@ struct RunJobResult {
   std::int64_t frames = 0;   // frames rendered per camera
   int frame_width = 0, frame_height = 0;
   std::vector<std::string> outputs;  // the frame folders or videos written
+  // A world with sensors: one line on what they saw (frames, detection rate, false blobs, p95
+  // position error); empty otherwise.
+  std::string perception_report;
 };
 
 // True if `dir` holds an earlier run's results (then overwriting them needs force).

@@ -75,7 +75,8 @@ struct CommunityRuntime {
   double plan_rate_hz = 0.0;
   std::int64_t plans_done = 0;
   std::int64_t next_plan_tick = 0;
-  bool planned = false;  // planned this tick
+  bool planned = false;    // planned this tick
+  bool perceived = false;  // plans on ObstacleSource::obstacles(c), not the truth
 };
 
 class Simulation::Impl {
@@ -97,6 +98,7 @@ class Simulation::Impl {
   bool finished = false;
   std::vector<ExternalSetpoints*> external;  // per community; nullptr for built-in planners
   ExternalPlanner* external_source = nullptr;
+  ObstacleSource* obstacle_source = nullptr;
 };
 
 Simulation::Simulation(const WorldSpec& spec, const SimulationOptions& options)
@@ -146,6 +148,7 @@ Simulation::Simulation(const WorldSpec& spec, const SimulationOptions& options)
     rt.period_s = 1.0 / cs.planner.rate;
     rt.physics_rate_hz = spec.physics.rate_hz;
     rt.plan_rate_hz = cs.planner.rate;
+    rt.perceived = cs.obstacle_input.kind == ObstacleInputKind::Perceived;
   }
 
   // The snapshot's fixed parts.
@@ -192,6 +195,17 @@ void Simulation::set_external_setpoints(int community, std::span<const Vec3> v_s
             : "no community " + std::to_string(community));
   }
   impl_->external[community]->set(v_setpoint_W);
+}
+
+void Simulation::set_obstacle_source(ObstacleSource* source) {
+  Impl& I = *impl_;
+  I.obstacle_source = source;
+  if (source == nullptr) return;
+  // The perceived communities' planners are prepared for as many obstacles as the source gives.
+  for (CommunityRuntime& rt : I.communities)
+    if (rt.perceived)
+      rt.planner->prepare(planner::ArenaBounds{Vec3::Zero(), spec_.arena.size}, spec_.drones.size(),
+                          std::max(spec_.obstacles.size(), source->capacity()));
 }
 
 std::int64_t Simulation::next_plan_tick(int community) const {
@@ -249,6 +263,8 @@ void Simulation::plan() {
   const WorldSpec& spec = spec_;
   const int n_drones = static_cast<int>(state_.drones.size());
   const int n_obstacles = static_cast<int>(state_.obstacles.size());
+  // Depth sensors, if any, see the state the last step produced: frames due, blobs, tracks.
+  if (I.obstacle_source != nullptr) I.obstacle_source->sense(spec, state_);
   // One snapshot for every community due this tick; compute all, then commit all.
   bool snapshot_ready = false;
   for (CommunityRuntime& c : I.communities) {
@@ -268,7 +284,12 @@ void Simulation::plan() {
       }
       snapshot_ready = true;
     }
-    const planner::Snapshot snap{state_.t, I.snapshot_agents, I.snapshot_obstacles,
+    const std::size_t ci = static_cast<std::size_t>(&c - I.communities.data());
+    const std::span<const planner::ObstacleState> obstacles =
+        !c.perceived ? std::span<const planner::ObstacleState>(I.snapshot_obstacles)
+        : I.obstacle_source != nullptr ? I.obstacle_source->obstacles(static_cast<int>(ci))
+                                       : std::span<const planner::ObstacleState>();
+    const planner::Snapshot snap{state_.t, I.snapshot_agents, obstacles,
                                  planner::ArenaBounds{Vec3::Zero(), spec.arena.size}};
     c.planner->plan(snap, planner::CommunityTask{c.members, c.goals_W, c.tolerance}, c.period_s,
                     c.outputs);

@@ -7,6 +7,7 @@
 
 #include "bindings.hpp"
 #include "cmasim/engine/simulation.hpp"
+#include "cmasim/perception/perception_system.hpp"
 #include "cmasim/render/camera.hpp"
 #include "cmasim/render/frame_recorder.hpp"
 #include "cmasim/render/renderer.hpp"
@@ -22,6 +23,14 @@ constexpr int kSignalCheckTicks = 1024;
 // shared_ptr to it), so a view outlives its Simulation safely.
 struct Core {
   explicit Core(std::shared_ptr<const WorldSpec> s) : spec(std::move(s)), sim(*spec) {
+    // Depth sensors see the world and give `obstacles: perceived` communities what they plan
+    // on, as in cmasim.run (without files: perception.csv and depth frames are cmasim.run's).
+    if (!spec->sensors.empty()) {
+      sensing =
+          std::make_unique<perception::PerceptionSystem>(*spec, perception::PerceptionOptions{});
+      sim.set_obstacle_source(sensing.get());
+      sim.add_observer(sensing.get());
+    }
     q_drones.resize(4 * spec->drones.size());
     q_obstacles.resize(4 * spec->obstacles.size());
     refresh_quaternions();
@@ -44,6 +53,7 @@ struct Core {
   }
 
   std::shared_ptr<const WorldSpec> spec;
+  std::unique_ptr<perception::PerceptionSystem> sensing;  // declared before sim: outlives it
   Simulation sim;
   std::vector<double> q_drones, q_obstacles;
   std::unique_ptr<render::Renderer> rgb_renderer, depth_renderer;

@@ -156,6 +156,10 @@ RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
     if (c.external_planner && c.count > 0 && options.external_planner == nullptr)
       throw std::invalid_argument("community '" + c.name +
                                   "' has an external planner and nothing gives it setpoints");
+    if (c.obstacle_input.kind == ObstacleInputKind::Perceived && c.count > 0 &&
+        options.obstacle_source == nullptr)
+      throw std::invalid_argument("community '" + c.name +
+                                  "' plans on perceived obstacles and no perception is attached");
   }
   const OutputDir out = options.out.valid()       ? options.out
                         : options.out_dir.empty() ? OutputDir()
@@ -164,6 +168,7 @@ RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
     for (const char* f : kRunFiles) out.remove(f);
   Simulation sim(spec, options.simulation);
   sim.set_external_planner(options.external_planner);
+  sim.set_obstacle_source(options.obstacle_source);
   RunRecorder recorder(spec, out, options.hash_without_files, options.sinks);
   sim.add_observer(&recorder);
   for (SimObserver* o : options.observers) sim.add_observer(o);

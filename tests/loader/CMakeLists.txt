@@ -3,7 +3,8 @@ cmasim_add_test(loader_tests
           planner_keys_test.cpp model_test.cpp shipped_worlds_test.cpp
           spawn_checks_test.cpp sphere_grid_test.cpp run_size_test.cpp fuzz_regressions_test.cpp
           shape_geometry_test.cpp
-          alias_test.cpp text_check_test.cpp hostile_input_test.cpp ${CMASIM_ALLOCATION_HOOK}
+          alias_test.cpp text_check_test.cpp hostile_input_test.cpp sensor_keys_test.cpp
+          ${CMASIM_ALLOCATION_HOOK}
   LIBS cmasim_spec yaml-cpp)
 # The grid and size tests reach into the loader's internal headers.
 target_include_directories(loader_tests PRIVATE ${PROJECT_SOURCE_DIR}/spec/src)

@@ -5,6 +5,7 @@
 
 #include "loader/obstacle_reader.hpp"
 #include "loader/planner_reader.hpp"
+#include "loader/sensor_reader.hpp"
 #include "loader/spawn_checks.hpp"
 #include "loader/sphere_grid.hpp"
 
@@ -103,12 +104,14 @@ std::vector<YAML::Node> read_communities(Reader& r, const YAML::Node& seq,
     }
     c.planner = world.planner;
     c.external_planner = world.external_planner;
+    c.obstacle_input = world.obstacle_input;
     c.planner_loc = world_planner_loc;
     if (const YAML::Node p = n["planner"]; p.IsDefined()) {
       const PlannerChoice choice =
           read_planner(r, p, PlannerChoice{world.planner, world.external_planner});
       c.planner = choice.config;
       c.external_planner = choice.external;
+      c.obstacle_input = read_obstacle_input(r, p, world.obstacle_input, world);
       c.planner_loc = r.loc(p);
     }
     c.model = -1;

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "loader/sensor_reader.hpp"
+
 namespace cmasim::loader {
 namespace {
 
@@ -145,6 +147,7 @@ PlannerChoice read_planner(Reader& r, const YAML::Node& block, const PlannerChoi
     }
   }
   for (const std::string& g : groups) all_keys.push_back(g);
+  for (std::string_view k : obstacle_input_keys()) all_keys.push_back(k);  // sensor_reader.cpp
 
   std::vector<Leaf> leaves;
   std::set<std::string> seen;
@@ -152,7 +155,7 @@ PlannerChoice read_planner(Reader& r, const YAML::Node& block, const PlannerChoi
   std::map<std::string, YAML::Node> written;  // key -> value node, for locating problems
   std::set<std::string> in_error;
   for (const Leaf& leaf : leaves) {
-    if (leaf.key == "type") continue;
+    if (leaf.key == "type" || is_obstacle_input_key(leaf.key)) continue;  // read elsewhere
     const ParamDesc* p = find_param(leaf.key);
     if (choice.external && p != nullptr && leaf.key != "rate" && leaf.key != "vmax") {
       r.error(leaf.key_node, "'planner." + leaf.key +

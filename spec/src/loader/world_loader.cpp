@@ -16,6 +16,7 @@
 #include "loader/random_placement.hpp"
 #include "loader/render_reader.hpp"
 #include "loader/run_size.hpp"
+#include "loader/sensor_reader.hpp"
 #include "loader/spawn_checks.hpp"
 #include "loader/yaml_parse.hpp"
 #include "loader/yaml_reader.hpp"
@@ -27,7 +28,7 @@ using namespace loader;
 
 constexpr std::string_view kWorldKeys[] = {"name",   "seed",      "duration",    "physics",
                                            "arena",  "obstacles", "communities", "planner",
-                                           "record", "render"};
+                                           "record", "render",    "sensors"};
 constexpr std::string_view kPhysicsKeys[] = {"rate", "gravity"};
 constexpr std::string_view kArenaKeys[] = {"size", "restitution", "friction"};
 constexpr double kMaxRateHz = 100000.0;
@@ -398,6 +399,7 @@ std::unique_ptr<const WorldSpec> load_world_tree(const YAML::Node& root,
                      " Hz");
     bool fits = check_steps(diag, *w, duration_loc);
     if (r.require(root, "arena", "the world")) read_arena(r, root["arena"], w->arena);
+    if (const YAML::Node n = root["sensors"]; n.IsDefined()) read_sensors(r, n, *w);
 
     w->planner = planner::default_planner_config(planner::PlannerType::Straight);
     SourceLoc planner_loc = w->loc;
@@ -405,6 +407,7 @@ std::unique_ptr<const WorldSpec> load_world_tree(const YAML::Node& root,
       const PlannerChoice choice = read_planner(r, n, PlannerChoice{w->planner, false});
       w->planner = choice.config;
       w->external_planner = choice.external;
+      w->obstacle_input = read_obstacle_input(r, n, w->obstacle_input, *w);
       planner_loc = r.loc(n);
     }
     if (w->planner.rate > w->physics.rate_hz)

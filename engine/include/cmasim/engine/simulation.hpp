@@ -5,11 +5,14 @@
 // physics -> record. The state a step produces is sensed at the end of that step, because the
 // observers must see it; the next tick plans from it (the first tick from the state the
 // constructor sensed). So step() runs these private stages, each a function of the same name:
-//   plan    - if a planner tick is due (every 1 / planner.rate), build ONE snapshot of all
-//             drones and obstacles, let every community's planner compute all its members'
-//             setpoints from it, then commit them all (results do not depend on drone order);
-//             a community with `planner: {type: external}` asks the ExternalPlanner hook
-//             instead (cmasim/engine/external_planner.hpp);
+//   plan    - first the ObstacleSource, if one is set (depth sensors, cmasim/spec/
+//             obstacle_source.hpp), sees the state; then, if a planner tick is due (every
+//             1 / planner.rate), build ONE snapshot of all drones and obstacles, let every
+//             community's planner compute all its members' setpoints from it, then commit them all
+//             (results do not depend on drone order); a community with `planner: {type: external}`
+//             asks the ExternalPlanner hook instead (cmasim/engine/external_planner.hpp); a
+//             community with `obstacles: perceived` gets the source's obstacles in its snapshot
+//             instead of the truth;
 //   control - the cascaded controller turns each setpoint into rotor speed commands;
 //   physics - motors follow their commands with a first-order lag, clamped to [0, max_rpm];
 //             each rotor's thrust acts at its hub (summed into a force and a torque about the
@@ -34,6 +37,7 @@
 
 #include "cmasim/engine/external_planner.hpp"
 #include "cmasim/spec/observer.hpp"
+#include "cmasim/spec/obstacle_source.hpp"
 #include "cmasim/spec/sim_state.hpp"
 #include "cmasim/spec/world_spec.hpp"
 
@@ -78,6 +82,11 @@ class Simulation {
   // at its next planner tick. Throws std::invalid_argument, changing nothing, if the community
   // is not external, the count is wrong, or a setpoint is not finite or faster than its vmax.
   void set_external_setpoints(int community, std::span<const Vec3> v_setpoint_W);
+  // Where `obstacles: perceived` communities get their obstacles (obstacle_source.hpp): it
+  // senses at the start of every tick's plan stage. Set it before the first step; not owned, it
+  // must outlive the simulation. Without one such communities plan on no obstacles (run_world
+  // refuses that).
+  void set_obstacle_source(ObstacleSource* source);
   // The tick at which community `community`'s planner runs next (>= state().tick: it runs at
   // the start of that tick's step). For stepping exactly one planner period at a time.
   std::int64_t next_plan_tick(int community) const;

@@ -46,6 +46,9 @@ struct RunOptions {
   // The setpoints of communities with `planner: {type: external}` (Python); required when the
   // world has one. Not owned.
   ExternalPlanner* external_planner = nullptr;
+  // What `obstacles: perceived` communities plan on (the perception layer, attached by
+  // run_job); required when the world has one. Not owned.
+  ObstacleSource* obstacle_source = nullptr;
   bool progress = false;  // a progress line on stderr for long runs
   // Extra numbers for summary.json (e.g. frames rendered), evaluated when it is written.
   std::vector<std::pair<std::string, std::function<double()>>> summary_numbers;
@@ -128,9 +131,10 @@ struct RunResult {
 
 // Runs `spec` to its end. Throws OutputDirError if the output folder cannot be opened,
 // std::runtime_error if the output files cannot be created, std::invalid_argument for a world
-// with an external planner and no options.external_planner, and whatever the external planner
-// throws (the run then ends like an interrupted one: summary.json says incomplete). Write errors
-// after the start are a RecordingFailed outcome, never an exception.
+// with an external planner and no options.external_planner (or perceived obstacles and no
+// options.obstacle_source), and whatever the external planner throws (the run then ends like an
+// interrupted one: summary.json says incomplete). Write errors after the start are a
+// RecordingFailed outcome, never an exception.
 RunResult run_world(const WorldSpec& spec, const RunOptions& options);
 
 }  // namespace cmasim

@@ -138,6 +138,19 @@ enum class Formation : std::uint8_t {
   None,  // every member seeks the same goal point
 };
 
+// Where a community's planner gets its obstacles from (`planner: {obstacles: ..., sensor: ...}`).
+// Truth: the simulated obstacles themselves. Perceived: what depth sensors see of them
+// (docs/perception.md); the physics still uses the truth.
+enum class ObstacleInputKind : std::uint8_t { Truth, Perceived };
+enum class PerceivedShape : std::uint8_t { Cylinder, Sphere };
+struct ObstacleInput {
+  ObstacleInputKind kind = ObstacleInputKind::Truth;
+  std::vector<int> sensors;  // indices into WorldSpec::sensors (Perceived only)
+  PerceivedShape shape = PerceivedShape::Cylinder;
+  double margin = 0.05;  // added to a perceived obstacle's radius sqrt(A / pi) [m]
+  SourceLoc loc;
+};
+
 struct CommunitySpec {
   std::string name;
   int model = 0;  // index into WorldSpec::models
@@ -151,6 +164,7 @@ struct CommunitySpec {
   // `planner: {type: external}`: the setpoints come from outside the simulator (Python, see
   // docs/python.md); `planner` then holds its rate and vmax (the rest: straight defaults).
   bool external_planner = false;
+  ObstacleInput obstacle_input;  // resolved like `planner`
   SourceLoc loc;
   SourceLoc planner_loc;
 };
@@ -193,6 +207,32 @@ struct RenderSpec {
   SourceLoc loc;
 };
 
+// A depth sensor (`sensors:`), docs/perception.md. The only type is a Kinect V1.
+enum class SensorType : std::uint8_t { KinectV1 };
+enum class SensorNoise : std::uint8_t { Realistic, Ideal };
+// A depth slice [near, far] (the paper's Eq. 6): pixels whose depth lies in it form a class mask.
+struct DepthSlice {
+  double near_m = 0.0;
+  double far_m = 0.0;
+  bool enabled = false;
+};
+struct SensorSpec {
+  std::string name;
+  SensorType type = SensorType::KinectV1;
+  Vec3 position_W = Vec3::Zero();
+  Vec3 look_at_W = Vec3::Zero();
+  double rate_hz = 30.0;  // frames per second of simulated time
+  SensorNoise noise = SensorNoise::Realistic;
+  bool shadows = true;             // projector shadows (a second depth image from the projector)
+  int edge_fattening_px = 0;       // 0..2: foreground grows by this many pixels at edges
+  double lateral_jitter_px = 0.0;  // sigma of a per-pixel lateral resampling offset [px]
+  std::uint64_t seed = 0;          // the sensor's noise stream (default: world seed, index)
+  DepthSlice obstacle_slice{0.8, 4.0, true};  // obstacle class
+  DepthSlice vehicle_slice;                   // vehicle class (off unless given)
+  int min_blob_px = 9;                        // smaller connected components are dropped as speckle
+  SourceLoc loc;
+};
+
 struct WorldSpec {
   std::string name;      // `name:` or the file's stem
   std::string file;      // the world file, as given ("<embedded>/default.yaml" for the default)
@@ -208,6 +248,8 @@ struct WorldSpec {
   std::vector<DroneSpec> drones;   // communities expanded in order
   planner::PlannerConfig planner;  // the default planner
   bool external_planner = false;   // the default planner is `external` (see CommunitySpec)
+  ObstacleInput obstacle_input;    // the default planner's obstacle input
+  std::vector<SensorSpec> sensors;
   RecordSpec record;
   RenderSpec render;
   SourceLoc loc;  // the document itself

@@ -1,0 +1,84 @@
+// perception_bench: targets of issue 12, measured in Release by `make bench`.
+//  1. One 640 x 480 frame: camera render, projector render, noise, slicing and blobs together,
+//     p95 <= 20 ms (300 frames of the paper's field with 4 obstacles and the vehicle, realistic
+//     noise, shadows on).
+//  2. The default world with one 30 Hz ceiling sensor (its drones planning on the truth; the
+//     sensor's cost is what is measured) keeps >= 10x real time.
+// Exit 1 if a target is missed.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "cmasim/perception/blob_detector.hpp"
+#include "cmasim/perception/depth_sensor.hpp"
+#include "cmasim/perception/paper_setup.hpp"
+#include "cmasim/perception/perception_system.hpp"
+#include "cmasim/recording/run.hpp"
+#include "cmasim/spec/world_loader.hpp"
+
+using namespace cmasim;
+using namespace cmasim::perception;
+using Clock = std::chrono::steady_clock;
+
+int main() {
+  bool ok = true;
+  {
+    paper::Setup s;
+    s.noise = SensorNoise::Realistic;
+    s.shadows = true;
+    s.obstacles_xy = {{0.5, 0.5}, {1.2, 0.9}, {1.9, 1.3}, {0.9, 1.4}};
+    s.vehicle = true;
+    s.vehicle_xy = {0.3, 0.9};
+    const WorldSpec w = paper::make_world(s);
+    DepthSensor sensor(w, 0);
+    BlobDetector det(sensor.spec(), sensor.intrinsics(), sensor.pose_WC(), sensor.background());
+    SimState st;
+    for (const ObstacleSpec& o : w.obstacles)
+      st.obstacles.push_back({o.p_WO, o.q_WO, Vec3::Zero(), Vec3::Zero()});
+    DepthFrame f;
+    std::vector<double> ms;
+    std::size_t blobs = 0;
+    for (int k = 0; k < 320; ++k) {
+      const auto t0 = Clock::now();
+      sensor.capture(st, k, f);
+      blobs += det.detect(f.z_m, {}).size();
+      const double dt = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      if (k >= 20) ms.push_back(dt);  // the first frames size buffers and warm caches
+    }
+    std::sort(ms.begin(), ms.end());
+    const double p50 = ms[ms.size() / 2],
+                 p95 = ms[static_cast<std::size_t>(0.95 * (ms.size() - 1))];
+    std::printf(
+        "kinect frame (2 renders + shadows + noise + slices + blobs), 640x480: p50 %.2f ms, "
+        "p95 %.2f ms (target <= 20 ms), %.1f blobs/frame\n",
+        p50, p95, static_cast<double>(blobs) / 320);
+    ok = ok && p95 <= 20.0;
+  }
+  {
+    LoadOptions lo;
+    Diagnostics diag;
+    auto loaded = load_default_world(lo, diag);
+    if (!loaded) return 2;
+    auto spec = std::make_unique<WorldSpec>(*loaded);
+    SensorSpec s;
+    s.name = "ceiling";
+    s.position_W = Vec3(12, 9, 3.9);  // 4 m range: sees the lower part of the 10 m room
+    s.look_at_W = Vec3(12, 9, 0);
+    spec->sensors.push_back(s);
+    PerceptionOptions po;  // no files
+    PerceptionSystem p(*spec, po);
+    RunOptions ro;
+    ro.observers.push_back(&p);
+    ro.obstacle_source = &p;
+    const RunResult r = run_world(*spec, ro);
+    const double rtf = r.sim_time / r.loop_wall_time;
+    std::printf(
+        "default world + one 30 Hz sensor: %.1f s simulated, %.2fx real time (target >= 10x), "
+        "%lld frames, sensing %.2f s\n",
+        r.sim_time, rtf, static_cast<long long>(p.stats().frames), p.sense_wall_s());
+    ok = ok && rtf >= 10.0;
+  }
+  return ok ? 0 : 1;
+}
