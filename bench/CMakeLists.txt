@@ -1,6 +1,6 @@
 # Benchmarks. Performance targets are checked here (make bench), never in unit tests.
 add_subdirectory(swarm)
-foreach(area planner recording render)
+foreach(area planner recording render perception_caster)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -16,7 +16,7 @@ function(cmasim_add_test name)
 endfunction()
 
 # CMASIM_TEST_AREAS limits the build to some areas (e.g. -DCMASIM_TEST_AREAS=engine).
-set(CMASIM_TEST_AREAS "planner;engine;loader;render;verify;cli;stress;export;sweep" CACHE STRING "Test areas to build")
+set(CMASIM_TEST_AREAS "planner;engine;loader;render;verify;cli;stress;export;sweep;perception_caster" CACHE STRING "Test areas to build")
 foreach(area IN LISTS CMASIM_TEST_AREAS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})

@@ -1,0 +1,15 @@
+# cmasim_depth_caster: the CPU depth caster (issue 12). Z-depth images of a WorldSpec + SimState
+# through a pinhole camera, by ray casting the analytic shapes and rasterising meshes
+# (cmasim/perception/depth_caster.hpp). It reads snapshots like render/, but needs no OpenGL: it
+# links the spec library alone (checked below). Included from perception/CMakeLists.txt.
+add_library(cmasim_depth_caster STATIC
+  src/arena_depth.cpp src/convex_shapes.cpp src/depth_caster.cpp src/mesh_raster.cpp
+  src/screen_rect.cpp)
+target_include_directories(cmasim_depth_caster
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(cmasim_depth_caster PUBLIC cmasim_spec)
+cmasim_defaults(cmasim_depth_caster)
+cmasim_install_library(cmasim_depth_caster depth_caster)
+cmasim_forbid_links(cmasim_depth_caster cmasim_render cmasim_engine cmasim_recording
+                    PkgConfig::OSMESA PkgConfig::BULLET)

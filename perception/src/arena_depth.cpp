@@ -1,0 +1,92 @@
+// The arena: six rectangles, each a plane x_a = 0 or x_a = size_a with its normal into the room.
+#include "arena_depth.hpp"
+
+#include <algorithm>
+
+namespace cmasim::perception::detail {
+namespace {
+
+// The eye strictly inside the box: every ray leaves it through exactly one face, the one whose
+// plane it meets first. For the ray t d (unit Z in C, d = R (a, b, 1) in W) that is
+// t = min_a (bound_a - e_a) / d_a, bound_a = size_a if d_a > 0, else 0; equivalently
+// 1/t = max_a max(d_a / (size_a - e_a), -d_a / e_a), where the wrong side's term is negative.
+// Branch-free, one division a pixel (the compiler vectorises the inner loop).
+void cast_from_inside(const CastFrame& f, const Eigen::Vector3d& size,
+                      const Eigen::Isometry3d& T_WC) {
+  const Eigen::Vector3d e = T_WC.translation();
+  const Eigen::Matrix3d& R = T_WC.linear();
+  double up[3], down[3];  // 1 / (size_a - e_a) > 0, -1 / e_a < 0
+  for (int a = 0; a < 3; ++a) {
+    up[a] = 1.0 / (size[a] - e[a]);
+    down[a] = -1.0 / e[a];
+  }
+  const double rx0 = R(0, 0), rx1 = R(1, 0), rx2 = R(2, 0);
+  const double near = f.near_m;
+  const int w = f.k.width;
+  for (int j = 0; j < f.k.height; ++j) {
+    const double b = f.ray_y[j];
+    const double c0 = R(0, 1) * b + R(0, 2), c1 = R(1, 1) * b + R(1, 2), c2 = R(2, 1) * b + R(2, 2);
+    float* z = f.z + static_cast<std::size_t>(j) * static_cast<std::size_t>(w);
+    const double* ray_x = f.ray_x;
+    for (int i = 0; i < w; ++i) {
+      const double a = ray_x[i];
+      const double d0 = rx0 * a + c0, d1 = rx1 * a + c1, d2 = rx2 * a + c2;
+      const double s0 = std::max(d0 * up[0], d0 * down[0]);
+      const double s1 = std::max(d1 * up[1], d1 * down[1]);
+      const double s2 = std::max(d2 * up[2], d2 * down[2]);
+      const double t = 1.0 / std::max(s0, std::max(s1, s2));
+      z[i] = t >= near ? static_cast<float>(t) : 0.0f;
+    }
+  }
+}
+
+// The general case (the eye on or outside the box): the faces whose front the eye sees, each
+// tested per pixel.
+void cast_from_anywhere(const CastFrame& f, const Eigen::Vector3d& size,
+                        const Eigen::Isometry3d& T_WC) {
+  const Eigen::Vector3d eye = T_WC.translation();
+  const Eigen::Matrix3d& R = T_WC.linear();
+  // Faces whose front side the eye is on: face (axis a, at 0) faces +a, (a, at size) faces -a.
+  struct Face {
+    int axis;
+    double at;
+  };
+  Face faces[6];
+  int n = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (eye[a] > 0.0) faces[n++] = {a, 0.0};
+    if (eye[a] < size[a]) faces[n++] = {a, size[a]};
+  }
+  const Eigen::Vector3d cx = R.col(0), cy = R.col(1), cz = R.col(2);
+  for (int j = 0; j < f.k.height; ++j) {
+    const Eigen::Vector3d row = cy * f.ray_y[j] + cz;
+    float* z = f.z + static_cast<std::size_t>(j) * static_cast<std::size_t>(f.k.width);
+    for (int i = 0; i < f.k.width; ++i) {
+      const Eigen::Vector3d d = cx * f.ray_x[i] + row;  // ray in W, unit Z in C
+      double best = 0.0;
+      for (int k = 0; k < n; ++k) {
+        const int a = faces[k].axis;
+        const double t = (faces[k].at - eye[a]) / d[a];
+        if (!(t >= f.near_m) || (best > 0.0 && t >= best)) continue;
+        const Eigen::Vector3d p = eye + t * d;
+        const int b = (a + 1) % 3, c = (a + 2) % 3;
+        if (p[b] < 0.0 || p[b] > size[b] || p[c] < 0.0 || p[c] > size[c]) continue;
+        best = t;
+      }
+      if (best > 0.0) keep_nearer(z[i], best);
+    }
+  }
+}
+
+}  // namespace
+
+void cast_arena(const CastFrame& f, const Eigen::Vector3d& size, const Eigen::Isometry3d& T_WC) {
+  const Eigen::Vector3d e = T_WC.translation();
+  if ((e.array() > 0.0).all() && (e.array() < size.array()).all()) {
+    cast_from_inside(f, size, T_WC);
+  } else {
+    cast_from_anywhere(f, size, T_WC);
+  }
+}
+
+}  // namespace cmasim::perception::detail
