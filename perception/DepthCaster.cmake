@@ -10,6 +10,11 @@ target_include_directories(cmasim_depth_caster
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cmasim_depth_caster PUBLIC cmasim_spec)
 cmasim_defaults(cmasim_depth_caster)
+# The pixel loops are written branch-free for the vectoriser: -fno-trapping-math lets it turn
+# their selects and min/max into vector code (nothing here reads floating-point exception
+# flags), and the dynamic cost model lets -O2 (RelWithDebInfo, the default build) vectorise
+# loops of any length as -O3 does. Results are bit-identical either way.
+target_compile_options(cmasim_depth_caster PRIVATE -fno-trapping-math -fvect-cost-model=dynamic)
 cmasim_install_library(cmasim_depth_caster depth_caster)
 cmasim_forbid_links(cmasim_depth_caster cmasim_render cmasim_engine cmasim_recording
                     PkgConfig::OSMESA PkgConfig::BULLET)

@@ -60,19 +60,20 @@ const WorldSpec& default_world() {
 const char* const kField30 = R"(
 name: field30
 seed: 3
+duration: 10
 arena: {size: [2.4, 1.8, 2.5]}
 obstacles:
   - {random: {count: 10, shape: sphere, radius: [0.05, 0.15], speed: [0.3, 1.0], region: [[0, 0, 0], [2.4, 1.8, 1.0]]}}
   - {random: {count: 10, shape: box, size: [0.1, 0.3], speed: [0.3, 1.0], region: [[0, 0, 0], [2.4, 1.8, 1.0]]}}
   - {random: {count: 10, shape: cylinder, radius: [0.05, 0.12], height: [0.1, 0.5], speed: [0.3, 1.0], region: [[0, 0, 0], [2.4, 1.8, 1.0]]}}
 communities:
-  - {name: a, model: crazyflie2, count: 2, start: [0.4, 0.4, 1.2], spacing: 0.5, goal: [2, 1.4, 1.2]}
+  - {name: a, model: crazyflie2, count: 2, start: [0.4, 0.4, 1.2], spacing: 0.5, goal: [1.6, 1.2, 1.2]}
 )";
 
 // The paper's set-up (its Section 2.5): a 4 x 3 grid of static 5 x 5 cm obstacles 16 cm tall, and
 // the vehicle, a 10 cm cylinder of 2.5 cm radius, moving.
 std::string paper_field_yaml() {
-  std::string y = "name: paper_field\nseed: 1\narena: {size: [2.4, 1.8, 2.5]}\nobstacles:\n";
+  std::string y = "name: paper_field\nseed: 1\nduration: 10\narena: {size: [2.4, 1.8, 2.5]}\nobstacles:\n";
   for (int j = 0; j < 3; ++j) {
     for (int i = 0; i < 4; ++i) {
       y += "  - {shape: box, size: [0.05, 0.05, 0.16], position: [" +

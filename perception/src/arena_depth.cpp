@@ -2,6 +2,8 @@
 #include "arena_depth.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace cmasim::perception::detail {
 namespace {
@@ -40,40 +42,31 @@ void cast_from_inside(const CastFrame& f, const Eigen::Vector3d& size,
   }
 }
 
-// The general case (the eye on or outside the box): the faces whose front the eye sees, each
-// tested per pixel.
-void cast_from_anywhere(const CastFrame& f, const Eigen::Vector3d& size,
-                        const Eigen::Isometry3d& T_WC) {
-  const Eigen::Vector3d eye = T_WC.translation();
+// Anywhere else (the eye on or outside the box): the faces a ray enters through are seen from
+// behind (culled); the one it leaves through is seen from the front. So a pixel reads the exit
+// point tf of the slab intersection [tn, tf] of its ray with the box, if there is one.
+void cast_from_outside(const CastFrame& f, const Eigen::Vector3d& size,
+                       const Eigen::Isometry3d& T_WC) {
+  const Eigen::Vector3d e = T_WC.translation();
   const Eigen::Matrix3d& R = T_WC.linear();
-  // Faces whose front side the eye is on: face (axis a, at 0) faces +a, (a, at size) faces -a.
-  struct Face {
-    int axis;
-    double at;
-  };
-  Face faces[6];
-  int n = 0;
-  for (int a = 0; a < 3; ++a) {
-    if (eye[a] > 0.0) faces[n++] = {a, 0.0};
-    if (eye[a] < size[a]) faces[n++] = {a, size[a]};
-  }
-  const Eigen::Vector3d cx = R.col(0), cy = R.col(1), cz = R.col(2);
+  const double near = f.near_m;
   for (int j = 0; j < f.k.height; ++j) {
-    const Eigen::Vector3d row = cy * f.ray_y[j] + cz;
+    const double b = f.ray_y[j];
+    const Eigen::Vector3d row = R.col(1) * b + R.col(2);
     float* z = f.z + static_cast<std::size_t>(j) * static_cast<std::size_t>(f.k.width);
     for (int i = 0; i < f.k.width; ++i) {
-      const Eigen::Vector3d d = cx * f.ray_x[i] + row;  // ray in W, unit Z in C
-      double best = 0.0;
-      for (int k = 0; k < n; ++k) {
-        const int a = faces[k].axis;
-        const double t = (faces[k].at - eye[a]) / d[a];
-        if (!(t >= f.near_m) || (best > 0.0 && t >= best)) continue;
-        const Eigen::Vector3d p = eye + t * d;
-        const int b = (a + 1) % 3, c = (a + 2) % 3;
-        if (p[b] < 0.0 || p[b] > size[b] || p[c] < 0.0 || p[c] > size[c]) continue;
-        best = t;
+      const Eigen::Vector3d d = R.col(0) * f.ray_x[i] + row;  // ray in W, unit Z in C
+      double tn = -std::numeric_limits<double>::infinity(), tf = -tn;
+      for (int a = 0; a < 3; ++a) {
+        const double inv = 1.0 / d[a];  // +-inf for a ray parallel to the faces
+        const double t0 = -e[a] * inv, t1 = (size[a] - e[a]) * inv;
+        // NaN (the eye on a face's plane, the ray in it): that face pair does not bound it.
+        if (!std::isnan(t0) && !std::isnan(t1)) {
+          tn = std::max(tn, std::min(t0, t1));
+          tf = std::min(tf, std::max(t0, t1));
+        }
       }
-      if (best > 0.0) keep_nearer(z[i], best);
+      z[i] = tn <= tf && tf >= near && std::isfinite(tf) ? static_cast<float>(tf) : 0.0f;
     }
   }
 }
@@ -85,7 +78,7 @@ void cast_arena(const CastFrame& f, const Eigen::Vector3d& size, const Eigen::Is
   if ((e.array() > 0.0).all() && (e.array() < size.array()).all()) {
     cast_from_inside(f, size, T_WC);
   } else {
-    cast_from_anywhere(f, size, T_WC);
+    cast_from_outside(f, size, T_WC);
   }
 }
 

@@ -7,9 +7,8 @@
 namespace cmasim::perception::detail {
 
 // The box [0, size] seen from inside: each face only from the side its normal points into the
-// room (the renderer's room quads, back faces culled). T_WC: the camera's pose in W. With the
-// eye strictly inside the box, every pixel of f.z is overwritten (the arena comes first);
-// otherwise the faces are merged into what f.z holds.
+// room (the renderer's room quads, back faces culled). T_WC: the camera's pose in W. Writes every
+// pixel of f.z (0 where no face is seen): the arena comes first.
 void cast_arena(const CastFrame& f, const Eigen::Vector3d& size, const Eigen::Isometry3d& T_WC);
 
 }  // namespace cmasim::perception::detail

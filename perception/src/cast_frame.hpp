@@ -20,6 +20,9 @@ struct CastFrame {
   const double* ray_x = nullptr;  // k.width entries
   const double* ray_y = nullptr;  // k.height entries
   float* z = nullptr;             // k.width * k.height, rows top-down; 0 = nothing yet
+  // Scratch for the row spans of one primitive at a time (k.height entries each).
+  int* span_i0 = nullptr;
+  int* span_i1 = nullptr;
 };
 
 // Pixels [i0, i1] x [j0, j1], inclusive; empty when i0 > i1 or j0 > j1.
@@ -49,10 +52,31 @@ inline PixelRect pixels_covering(const Intrinsics& k, double u0, double u1, doub
   return {lo(u0, k.width), hi(u1, k.width), lo(v0, k.height), hi(v1, k.height)};
 }
 
-// Keeps the nearer of what the z-buffer holds and a surface at Z-depth t (0 = nothing yet).
-inline void keep_nearer(float& z, double t) {
+// The pixels a primitive may cover: in each row j of [j0, j1], columns [i0[j], i1[j]]
+// (inclusive; empty where i0[j] > i1[j]). The arrays are a CastFrame's scratch.
+struct PixelSpans {
+  int j0 = 0, j1 = -1;
+  const int* i0 = nullptr;
+  const int* i1 = nullptr;
+  bool empty() const { return j0 > j1; }
+};
+
+// A rectangle as spans, in f's scratch.
+inline PixelSpans spans_of(const CastFrame& f, const PixelRect& r) {
+  if (r.empty()) return {};
+  for (int j = r.j0; j <= r.j1; ++j) {
+    f.span_i0[j] = r.i0;
+    f.span_i1[j] = r.i1;
+  }
+  return {r.j0, r.j1, f.span_i0, f.span_i1};
+}
+
+// What a z-buffer pixel holding `old` (0 = nothing yet) holds after a surface at Z-depth t:
+// the nearer of the two, where t >= near (anything less, or NaN, is no surface). A select,
+// not a branch, so that pixel loops vectorise.
+inline float merged(float old, double t, double near) {
   const float f = static_cast<float>(t);
-  if (z == 0.0f || f < z) z = f;
+  return t >= near && (old == 0.0f || f < old) ? f : old;
 }
 
 }  // namespace cmasim::perception::detail

@@ -19,91 +19,93 @@ inline void slab(double o, double d, double h, double& tn, double& tf) {
   tf = std::min(tf, std::max(t1, t2));
 }
 
-// Visits every pixel of rect with the ray direction in B (d_B = R_BC d_C, affine in the ray).
-template <typename PerPixel>
-void for_each_ray_B(const CastFrame& f, const PixelRect& rect, const Eigen::Matrix3d& R_BC,
-                    PerPixel&& per_pixel) {
-  const Eigen::Vector3d cx = R_BC.col(0), cy = R_BC.col(1), cz = R_BC.col(2);
+// Casts every pixel of the spans: depth(dx, dy, dz) gets the ray direction in B (d_B = R_BC d_C,
+// affine in the pixel) and returns the entry depth, or anything below near_m (0) for none.
+// Everything per pixel is a select, not a branch: the loop vectorises.
+template <typename Depth>
+void cast_rays_B(const CastFrame& f, const PixelSpans& rect, const Eigen::Matrix3d& R_BC,
+                 Depth&& depth) {
+  const double ax = R_BC(0, 0), ay = R_BC(1, 0), az = R_BC(2, 0);
+  const double near = f.near_m;
+  const double* ray_x = f.ray_x;
   for (int j = rect.j0; j <= rect.j1; ++j) {
-    const Eigen::Vector3d row = cy * f.ray_y[j] + cz;
+    const double b = f.ray_y[j];
+    const double rx = R_BC(0, 1) * b + R_BC(0, 2), ry = R_BC(1, 1) * b + R_BC(1, 2),
+                 rz = R_BC(2, 1) * b + R_BC(2, 2);
     float* z = f.z + static_cast<std::size_t>(j) * static_cast<std::size_t>(f.k.width);
-    for (int i = rect.i0; i <= rect.i1; ++i) {
-      const double a = f.ray_x[i];
-      per_pixel(Eigen::Vector3d(cx.x() * a + row.x(), cx.y() * a + row.y(), cx.z() * a + row.z()),
-                z[i]);
+    for (int i = rect.i0[j]; i <= rect.i1[j]; ++i) {
+      const double a = ray_x[i];
+      z[i] = merged(z[i], depth(ax * a + rx, ay * a + ry, az * a + rz), near);
     }
   }
 }
 
 }  // namespace
 
-void cast_sphere(const CastFrame& f, const PixelRect& rect, const Eigen::Vector3d& c_C, double r) {
+void cast_sphere(const CastFrame& f, const PixelSpans& rect, const Eigen::Vector3d& c_C, double r) {
   // |t d - c|^2 = r^2: dd t^2 - 2 dc t + q = 0 with q = |c|^2 - r^2 > 0 outside the sphere.
-  // The entry root is q / (dc + sqrt(dc^2 - dd q)) (no cancellation).
+  // The entry root is q / (dc + sqrt(dc^2 - dd q)) (no cancellation); dc <= 0: behind the eye.
   const double q = c_C.squaredNorm() - r * r;
   if (!(q > 0.0)) return;  // the eye is inside: only back faces, culled
   const double X = c_C.x(), Y = c_C.y(), Z = c_C.z();
+  const double near = f.near_m;
   for (int j = rect.j0; j <= rect.j1; ++j) {
     const double b = f.ray_y[j];
     const double row_dd = b * b + 1.0, row_dc = b * Y + Z;
     float* z = f.z + static_cast<std::size_t>(j) * static_cast<std::size_t>(f.k.width);
-    for (int i = rect.i0; i <= rect.i1; ++i) {
+    for (int i = rect.i0[j]; i <= rect.i1[j]; ++i) {
       const double a = f.ray_x[i];
       const double dc = a * X + row_dc;
       const double disc = dc * dc - (a * a + row_dd) * q;
-      if (disc < 0.0 || dc <= 0.0) continue;
-      const double t = q / (dc + std::sqrt(disc));
-      if (t >= f.near_m) keep_nearer(z[i], t);
+      const double t = q / (dc + std::sqrt(std::max(disc, 0.0)));
+      z[i] = merged(z[i], disc >= 0.0 && dc > 0.0 ? t : 0.0, near);
     }
   }
 }
 
-void cast_box(const CastFrame& f, const PixelRect& rect, const Eigen::Isometry3d& T_BC,
+void cast_box(const CastFrame& f, const PixelSpans& rect, const Eigen::Isometry3d& T_BC,
               const Eigen::Vector3d& half_B) {
   const Eigen::Vector3d o = T_BC.translation();
   if ((o.cwiseAbs() - half_B).maxCoeff() <= 0.0) return;  // the eye is inside
-  for_each_ray_B(f, rect, T_BC.linear(), [&](const Eigen::Vector3d& d, float& z) {
+  const double ox = o.x(), oy = o.y(), oz = o.z();
+  const double hx = half_B.x(), hy = half_B.y(), hz = half_B.z();
+  cast_rays_B(f, rect, T_BC.linear(), [=](double dx, double dy, double dz) {
     double tn = -kInf, tf = kInf;
-    slab(o.x(), d.x(), half_B.x(), tn, tf);
-    slab(o.y(), d.y(), half_B.y(), tn, tf);
-    slab(o.z(), d.z(), half_B.z(), tn, tf);
-    if (tn <= tf && tn >= f.near_m) keep_nearer(z, tn);
+    slab(ox, dx, hx, tn, tf);
+    slab(oy, dy, hy, tn, tf);
+    slab(oz, dz, hz, tn, tf);
+    return tn <= tf ? tn : 0.0;
   });
 }
 
-void cast_cylinder(const CastFrame& f, const PixelRect& rect, const Eigen::Isometry3d& T_BC,
+void cast_cylinder(const CastFrame& f, const PixelSpans& rect, const Eigen::Isometry3d& T_BC,
                    double r, double half_height) {
   const Eigen::Vector3d o = T_BC.translation();
   const double c = o.x() * o.x() + o.y() * o.y() - r * r;
   if (c <= 0.0 && std::abs(o.z()) <= half_height) return;  // the eye is inside
-  for_each_ray_B(f, rect, T_BC.linear(), [&](const Eigen::Vector3d& d, float& z) {
+  const double ox = o.x(), oy = o.y(), oz = o.z();
+  // A ray parallel to the axis (A = 0 below) meets the side nowhere: inside the circle it is
+  // unbounded by it, outside it misses.
+  const double parallel_lo = c <= 0.0 ? -kInf : kInf;
+  cast_rays_B(f, rect, T_BC.linear(), [=](double dx, double dy, double dz) {
     double tn = -kInf, tf = kInf;
-    slab(o.z(), d.z(), half_height, tn, tf);
-    // Side: A t^2 + 2 B t + c = 0 (the infinite cylinder x^2 + y^2 = r^2).
-    const double A = d.x() * d.x() + d.y() * d.y();
-    const double B = o.x() * d.x() + o.y() * d.y();
-    if (A > 0.0) {
-      const double disc = B * B - A * c;
-      if (disc < 0.0) return;
-      const double s = std::sqrt(disc);
-      // Roots (-B -+ s) / A, each from the form without cancellation.
-      double t0, t1;
-      if (B <= 0.0) {
-        const double q = -B + s;
-        if (!(q > 0.0)) return;  // B = 0 and a grazing ray through the eye: nothing
-        t1 = q / A;
-        t0 = c / q;
-      } else {
-        const double q = -B - s;
-        t0 = q / A;
-        t1 = c / q;
-      }
-      tn = std::max(tn, t0);
-      tf = std::min(tf, t1);
-    } else if (c > 0.0) {
-      return;  // parallel to the axis, outside the circle
-    }
-    if (tn <= tf && tn >= f.near_m) keep_nearer(z, tn);
+    slab(oz, dz, half_height, tn, tf);
+    // Side: A t^2 + 2 B t + c = 0 (the infinite cylinder x^2 + y^2 = r^2). Its roots are q / A
+    // and c / q with q = -(B + sign(B) sqrt(B^2 - A c)), both free of cancellation. A miss
+    // (no real root, or the degenerate q = 0) sets the entry to +inf. Selects only: the loop
+    // vectorises.
+    const double A = dx * dx + dy * dy, B = ox * dx + oy * dy;
+    const double disc = B * B - A * c;
+    const double s = std::sqrt(std::max(disc, 0.0));
+    const double q = B <= 0.0 ? s - B : -B - s;
+    const double r1 = q / A, r2 = c / q;
+    double lo = disc >= 0.0 && q != 0.0 ? std::min(r1, r2) : kInf;
+    double hi = std::max(r1, r2);
+    lo = A > 0.0 ? lo : parallel_lo;
+    hi = A > 0.0 ? hi : kInf;
+    tn = std::max(tn, lo);
+    tf = std::min(tf, hi);
+    return tn <= tf && tn < kInf ? tn : 0.0;
   });
 }
 

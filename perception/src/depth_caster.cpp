@@ -19,6 +19,7 @@ namespace {
 
 using detail::CastFrame;
 using detail::PixelRect;
+using detail::PixelSpans;
 using pinhole::Intrinsics;
 using pinhole::pixel_centre;
 using pinhole::ray_C;
@@ -114,11 +115,14 @@ struct DepthCaster::Impl {
   const WorldSpec& spec;
   CastFrame frame;
   std::vector<double> ray_x, ray_y;
+  std::vector<int> span_i0, span_i1;  // CastFrame's row-span scratch
   std::vector<Body> fixed_bodies, moving_bodies;
   std::vector<Pose> fixed_poses;  // the static bodies' poses baked into `background`
+  std::vector<Pose> drawn_poses;  // those of the last background drawn (kept or not)
   std::vector<float> background;
   std::vector<Eigen::Vector3d> mesh_scratch;
   Eigen::Matrix4d background_T_WC = Eigen::Matrix4d::Zero();
+  Eigen::Matrix4d last_T_WC = Eigen::Matrix4d::Zero();  // the pose of the last cast
   bool background_valid = false;
 
   Impl(const WorldSpec& s, const Intrinsics& k, const DepthCasterOptions& o) : spec(s) {
@@ -140,6 +144,10 @@ struct DepthCaster::Impl {
     for (int j = 0; j < k.height; ++j) ray_y[j] = ray_C(k, 0.0, pixel_centre(0, j).v).y();
     frame.ray_x = ray_x.data();
     frame.ray_y = ray_y.data();
+    span_i0.resize(static_cast<std::size_t>(k.height));
+    span_i1.resize(static_cast<std::size_t>(k.height));
+    frame.span_i0 = span_i0.data();
+    frame.span_i1 = span_i1.data();
     background.assign(static_cast<std::size_t>(k.width) * static_cast<std::size_t>(k.height), 0.0f);
     for (std::size_t i = 0; i < spec.obstacles.size(); ++i) {
       Body b = obstacle_body(spec, spec.obstacles[i]);
@@ -152,6 +160,7 @@ struct DepthCaster::Impl {
       moving_bodies.push_back(b);
     }
     fixed_poses.resize(fixed_bodies.size());
+    drawn_poses.resize(fixed_bodies.size());
     std::size_t max_vertices = 0;
     for (const MeshData& m : spec.meshes) max_vertices = std::max(max_vertices, m.vertices.size());
     mesh_scratch.resize(max_vertices);
@@ -176,24 +185,23 @@ struct DepthCaster::Impl {
     if (b.primitive == Primitive::Sphere) {
       const Vec3 c_C = T_CB.translation();
       const PixelRect rect = detail::sphere_rect(frame, c_C, b.half.x());
-      if (!rect.empty()) detail::cast_sphere(frame, rect, c_C, b.half.x());
+      if (!rect.empty()) detail::cast_sphere(frame, detail::spans_of(frame, rect), c_C, b.half.x());
       return;
     }
-    const PixelRect rect = detail::box_rect(frame, T_CB, b.box_centre_B, b.box_half_B);
-    if (rect.empty()) return;
-    switch (b.primitive) {
-      case Primitive::Box:
-        detail::cast_box(frame, rect, T_CB.inverse(Eigen::Isometry), b.half);
-        break;
-      case Primitive::Cylinder:
-        detail::cast_cylinder(frame, rect, T_CB.inverse(Eigen::Isometry), b.half.x(), b.half.z());
-        break;
-      case Primitive::Mesh:
+    if (b.primitive == Primitive::Mesh) {  // culled by its box; each triangle finds its pixels
+      if (!detail::box_rect(frame, T_CB, b.box_centre_B, b.box_half_B).empty()) {
         detail::raster_mesh(frame, spec.meshes[static_cast<std::size_t>(b.mesh)], T_CB,
                             mesh_scratch.data());
-        break;
-      case Primitive::Sphere:
-        break;
+      }
+      return;
+    }
+    const PixelSpans spans = detail::box_spans(frame, T_CB, b.box_centre_B, b.box_half_B);
+    if (spans.empty()) return;
+    const Eigen::Isometry3d T_BC = T_CB.inverse(Eigen::Isometry);
+    if (b.primitive == Primitive::Box) {
+      detail::cast_box(frame, spans, T_BC, b.half);
+    } else {
+      detail::cast_cylinder(frame, spans, T_BC, b.half.x(), b.half.z());
     }
   }
 
@@ -205,17 +213,15 @@ struct DepthCaster::Impl {
     return true;
   }
 
-  void rebuild_background(const SimState& state, const Eigen::Isometry3d& T_WC,
-                          const Eigen::Isometry3d& T_CW) {
-    std::fill(background.begin(), background.end(), 0.0f);
-    frame.z = background.data();
+  // The arena and the static bodies into z (every pixel written).
+  void draw_background(const SimState& state, const Eigen::Isometry3d& T_WC,
+                       const Eigen::Isometry3d& T_CW, float* z) {
+    frame.z = z;
     detail::cast_arena(frame, spec.arena.size, T_WC);
     for (std::size_t i = 0; i < fixed_bodies.size(); ++i) {
-      fixed_poses[i] = pose_of(fixed_bodies[i], state);
-      draw(fixed_bodies[i], fixed_poses[i], T_CW);
+      drawn_poses[i] = pose_of(fixed_bodies[i], state);
+      draw(fixed_bodies[i], drawn_poses[i], T_CW);
     }
-    background_T_WC = T_WC.matrix();
-    background_valid = true;
   }
 
   void cast(const SimState& state, const Eigen::Isometry3d& T_WC, std::span<float> z_out) {
@@ -223,8 +229,20 @@ struct DepthCaster::Impl {
       throw std::invalid_argument("DepthCaster::cast: z_out must hold width * height floats");
     }
     const Eigen::Isometry3d T_CW = T_WC.inverse(Eigen::Isometry);
-    if (!background_current(state, T_WC)) rebuild_background(state, T_WC, T_CW);
-    std::memcpy(z_out.data(), background.data(), background.size() * sizeof(float));
+    if (background_current(state, T_WC)) {
+      std::memcpy(z_out.data(), background.data(), background.size() * sizeof(float));
+    } else {
+      draw_background(state, T_WC, T_CW, z_out.data());
+      // Kept for the next cast if the camera stands still (it has the pose of the last cast, or
+      // nothing is kept yet); a camera that moves every frame would only pay for the copy.
+      if (!background_valid || T_WC.matrix() == last_T_WC) {
+        std::memcpy(background.data(), z_out.data(), background.size() * sizeof(float));
+        std::copy(drawn_poses.begin(), drawn_poses.end(), fixed_poses.begin());
+        background_T_WC = T_WC.matrix();
+        background_valid = true;
+      }
+    }
+    last_T_WC = T_WC.matrix();
     frame.z = z_out.data();
     for (const Body& b : moving_bodies) draw(b, pose_of(b, state), T_CW);
     frame.z = nullptr;

@@ -3,7 +3,7 @@
 // are affine in the pixel's (a, b); d passes through the triangle in front of the eye iff all
 // three have the sign of det = v0 . (v1 x v2), and the Z-depth of the hit is det / (E0 + E1 + E2)
 // (1/Z is affine in screen space: perspective-correct by construction, exact for the plane).
-// The near plane only bounds the triangle's screen rectangle and rejects hits below near_m.
+// The near plane only bounds the triangle's screen spans and rejects hits below near_m.
 #include "mesh_raster.hpp"
 
 #include "screen_rect.hpp"
@@ -24,19 +24,19 @@ void raster_triangle(const CastFrame& f, const Eigen::Vector3d& v0, const Eigen:
   }
   const double abs_det = std::abs(det);
   const Eigen::Vector3d tri[3] = {v0, v1, v2};
-  const PixelRect rect = polygon_rect(f, tri, 3);
+  const PixelSpans rect = polygon_spans(f, tri, 3);
+  const double near = f.near_m;
+  const double a0 = e0.x(), a1 = e1.x(), a2 = e2.x();
   for (int j = rect.j0; j <= rect.j1; ++j) {
     const double b = f.ray_y[j];
     const double r0 = e0.y() * b + e0.z(), r1 = e1.y() * b + e1.z(), r2 = e2.y() * b + e2.z();
     float* z = f.z + static_cast<std::size_t>(j) * static_cast<std::size_t>(f.k.width);
-    for (int i = rect.i0; i <= rect.i1; ++i) {
+    for (int i = rect.i0[j]; i <= rect.i1[j]; ++i) {
       const double a = f.ray_x[i];
-      const double w0 = e0.x() * a + r0, w1 = e1.x() * a + r1, w2 = e2.x() * a + r2;
-      if (w0 < 0.0 || w1 < 0.0 || w2 < 0.0) continue;
+      const double w0 = a0 * a + r0, w1 = a1 * a + r1, w2 = a2 * a + r2;
       const double sum = w0 + w1 + w2;
-      if (!(sum > 0.0)) continue;
-      const double t = abs_det / sum;
-      if (t >= f.near_m) keep_nearer(z[i], t);
+      const bool inside = w0 >= 0.0 && w1 >= 0.0 && w2 >= 0.0 && sum > 0.0;
+      z[i] = merged(z[i], inside ? abs_det / sum : 0.0, near);
     }
   }
 }

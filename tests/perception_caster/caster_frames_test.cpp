@@ -106,6 +106,22 @@ TEST(CasterFrames, StaticObstacleFollowsItsStatePose) {
   EXPECT_EQ(r.z, r.fresh(kDown));
 }
 
+TEST(CasterFrames, ACameraThatMovesEveryFrameLeavesTheKeptBackgroundAlone) {
+  Rig r;
+  r.c.cast(r.s, kDown, r.z);  // kept
+  r.s.obstacles[5].p_WO += Vec3(0.3, 0.2, 0.0);
+  for (int f = 0; f < 3; ++f) {  // drawn from poses that change every cast, not kept
+    Eigen::Isometry3d T = kOther;
+    T.translation().x() += 0.01 * f;
+    r.c.cast(r.s, T, r.z);
+    ASSERT_EQ(r.z, r.fresh(T)) << "cast " << f;
+  }
+  r.c.cast(r.s, kDown, r.z);  // the kept image is stale: the static body moved since
+  EXPECT_EQ(r.z, r.fresh(kDown));
+  r.c.cast(r.s, kDown, r.z);  // and now from the image kept by the cast before
+  EXPECT_EQ(r.z, r.fresh(kDown));
+}
+
 TEST(CasterFrames, SameInputsGiveIdenticalBytes) {
   const WorldSpec w = busy_world();
   const Intrinsics k = test::kinect_intrinsics();

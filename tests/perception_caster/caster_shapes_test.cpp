@@ -94,6 +94,19 @@ TEST(CasterFloor, ObliqueViewOfTheRoomMatchesTheFacesItLeavesThrough) {
   expect_clean(c, k.width * k.height);
 }
 
+TEST(CasterFloor, FromOutsideTheRoomItsNearFacesAreSeenFromBehindAndCulled) {
+  // An eye above and beside a 4 x 3 x 2.5 m room: the ceiling and the near walls face away
+  // (culled), the floor and the far walls' insides show, rays that miss the room read 0.
+  const WorldSpec w = room(Vec3(4, 3, 2.5));
+  const Intrinsics k = test::kinect_intrinsics();
+  const Eigen::Isometry3d T_WC = test::looking_at(Vec3(-1.0, -0.5, 5.0), Vec3(2, 1.5, 0));
+  const auto z = test::cast_once(w, initial_state(w), T_WC, k);
+  const ImageCheck c =
+      check_image(z, k, [&](const Vec3& d) { return test::ref_arena(d, T_WC, w.arena.size); });
+  expect_clean(c, k.width * k.height / 10);
+  EXPECT_LT(c.hits, k.width * k.height);  // some rays miss the room
+}
+
 // A sphere on the ray through pixel (400, 300), 1.5 m from the eye: that pixel reads the entry
 // point, (1.5 - r) along the ray, and the whole image matches the reference.
 TEST(CasterSphere, CentreDepthIsDistanceMinusRadiusAndSilhouetteIsExact) {
@@ -194,6 +207,20 @@ TEST(CasterCylinder, UprightAndTiltedCylindersMatchTheReference) {
   w.obstacles.push_back(
       cylinder(Vec3(12.0, 10.0, 0.3), 0.1, 1.2, Quat(Eigen::AngleAxisd(1.5707963, Vec3::UnitX()))));
   expect_matches_reference(w, T_WC);
+}
+
+TEST(CasterCylinder, ARayAlongTheAxisReadsTheCap) {
+  // An odd-sized image has a pixel centre on the optical axis; straight above an upright
+  // cylinder, that pixel's ray runs along the axis, never meeting the side.
+  const Intrinsics k{500.0, 500.0, 160.5, 120.5, 321, 241};
+  const Eigen::Isometry3d T_WC = test::looking_down(Vec3(12, 9, 3.0));
+  WorldSpec w = room();
+  w.obstacles.push_back(cylinder(Vec3(12, 9, 0.5), 0.2, 1.0));  // top 2 m below the eye
+  const auto z = test::cast_once(w, initial_state(w), T_WC, k);
+  EXPECT_EQ(z[120 * 321 + 160], 2.0f);
+  const ImageCheck c =
+      check_image(z, k, [&](const Vec3& d) { return test::ref_world(d, w, T_WC); });
+  expect_clean(c, k.width * k.height);
 }
 
 // A box reaching from behind the camera to in front of it, a sphere and a cylinder straddling

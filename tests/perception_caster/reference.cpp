@@ -138,12 +138,28 @@ RefHit ref_mesh(const Eigen::Vector3d& d_C, const Eigen::Isometry3d& T_CB, const
 RefHit ref_arena(const Eigen::Vector3d& d_C, const Eigen::Isometry3d& T_WC,
                  const Eigen::Vector3d& size) {
   const Eigen::Vector3d d = T_WC.linear() * d_C, e = T_WC.translation();
-  double t = kInf;
+  // Each face by its plane, seen from the side its normal (into the room) points to: x_a = 0
+  // with normal +a, x_a = size_a with normal -a (n.p = -size_a).
+  RefHit h;
   for (int a = 0; a < 3; ++a) {
-    if (d[a] > 0.0) t = std::min(t, (size[a] - e[a]) / d[a]);
-    if (d[a] < 0.0) t = std::min(t, -e[a] / d[a]);
+    for (int s = 0; s < 2; ++s) {
+      const Eigen::Vector3d n = (s == 0 ? 1.0 : -1.0) * Eigen::Vector3d::Unit(a);
+      double t = 0.0;
+      if (!front_plane(e, d, n, s == 0 ? 0.0 : -size[a], t)) continue;
+      const Eigen::Vector3d p = e + t * d;
+      const int b = (a + 1) % 3, c = (a + 2) % 3;
+      const double m = std::min({p[b], size[b] - p[b], p[c], size[c] - p[c]});
+      if (m < 0.0) {
+        h.margin = std::min(h.margin, -m);
+        continue;
+      }
+      if (h.z == 0.0 || t < h.z) {
+        h.z = t;
+        h.margin = std::min(h.margin, m);
+      }
+    }
   }
-  return {t, kInf};
+  return h;  // t is Z: d_C has unit Z
 }
 
 Eigen::Isometry3d pose(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {

@@ -30,7 +30,8 @@ RefHit ref_cylinder(const Eigen::Vector3d& d_C, const Eigen::Isometry3d& T_CB, d
 // Both sides of every triangle (Moller-Trumbore); margin: distance to the nearest triangle edge
 // of the hit (only where it is a silhouette of the ray's neighbourhood can that matter).
 RefHit ref_mesh(const Eigen::Vector3d& d_C, const Eigen::Isometry3d& T_CB, const MeshData& mesh);
-// The arena [0, size] seen from an eye inside it: the face the ray leaves through.
+// The arena [0, size], each face seen only from the side its normal (into the room) points to;
+// margin: the distance of the hit from its face's edges (from inside, only at the room's edges).
 RefHit ref_arena(const Eigen::Vector3d& d_C, const Eigen::Isometry3d& T_WC,
                  const Eigen::Vector3d& size);
 
