@@ -92,9 +92,10 @@ function(cmasim_check_layers)
   cmasim_forbid_links(cmasim_render cmasim_engine cmasim_recording cmasim_stress ${bullet})
   cmasim_forbid_links(cmasim_stress cmasim_render)
   # Perception reads a world and its state and answers the engine through ObstacleSource: it
-  # never steps one, and nothing below it sees the sensors or OpenCV.
+  # never steps one, draws its depth with the CPU caster (no OpenGL), and nothing below it sees
+  # the sensors or OpenCV.
   cmasim_forbid_links(cmasim_perception cmasim_engine cmasim_recording cmasim_stress
-                      cmasim_verify ${bullet})
+                      cmasim_verify cmasim_render ${bullet})
   foreach(runtime cmasim_planner cmasim_verify cmasim_spec cmasim_engine cmasim_recording
                   cmasim_render cmasim_export)
     cmasim_forbid_links(${runtime} cmasim_perception cmasim_perception_figures cmasim_opencv)

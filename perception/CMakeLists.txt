@@ -1,7 +1,12 @@
-# cmasim_perception: the simulated Kinect V1 (camera and projector depth frames, noise, shadows),
-# the paper's depth-slice blob pipeline and the obstacle tracker, as the engine's ObstacleSource
-# (cmasim/spec/obstacle_source.hpp), and the validation figures (Figs. 11, 12). It links spec
-# (what a world is), never the engine: the engine asks it through the interface.
+# perception/: simulated depth sensors (issue 12).
+#
+# cmasim_depth_caster (DepthCaster.cmake): the CPU ray caster of Z-depth images, spec only.
+include(${CMAKE_CURRENT_SOURCE_DIR}/DepthCaster.cmake)
+
+# cmasim_perception: the simulated Kinect V1 (camera and projector depth frames through the
+# caster, noise, shadows), the paper's depth-slice blob pipeline and the obstacle tracker, as the
+# engine's ObstacleSource (cmasim/spec/obstacle_source.hpp). It links spec (what a world is) and
+# the caster, never the engine or the renderer: the engine asks it through the interface.
 #
 # OpenCV (Debian's libopencv-core-dev + libopencv-imgproc-dev, 4.6) is used here and nowhere
 # else; it is PRIVATE, so no OpenCV header reaches a public one. Debian ships no CMake config or
@@ -17,13 +22,13 @@ target_include_directories(cmasim_opencv SYSTEM INTERFACE ${CMASIM_OPENCV_INCLUD
 target_link_libraries(cmasim_opencv INTERFACE ${CMASIM_OPENCV_IMGPROC} ${CMASIM_OPENCV_CORE})
 
 add_library(cmasim_perception STATIC
-  src/blob_detector.cpp src/depth_noise.cpp src/depth_png.cpp src/depth_sensor.cpp
-  src/gl_depth_renderer.cpp src/kinect.cpp src/paper_setup.cpp src/perceived_obstacles.cpp
+  src/blob_detector.cpp src/caster_depth_renderer.cpp src/depth_noise.cpp src/depth_png.cpp
+  src/depth_sensor.cpp src/kinect.cpp src/paper_setup.cpp src/perceived_obstacles.cpp
   src/perception_evaluator.cpp src/perception_system.cpp src/tracker.cpp)
 target_include_directories(cmasim_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cmasim_perception PUBLIC cmasim_spec cmasim_outdir
-                                        PRIVATE cmasim_render cmasim_opencv PNG::PNG)
+target_link_libraries(cmasim_perception PUBLIC cmasim_spec cmasim_outdir cmasim_depth_caster
+                                        PRIVATE cmasim_opencv PNG::PNG)
 cmasim_defaults(cmasim_perception)
 
 # cmasim_perception_figures: the paper's Figs. 11 and 12 with the simulated Kinect (`cmasim

@@ -5,13 +5,9 @@
 namespace cmasim::perception {
 
 Intrinsics kinect_v1_intrinsics() {
-  Intrinsics k;
-  k.fx = k.fy = kinect_v1::kFocalPx;
-  k.cx = centre_to_continuous(kinect_v1::kCxPixelCentre);
-  k.cy = centre_to_continuous(kinect_v1::kCyPixelCentre);
-  k.width = kinect_v1::kWidth;
-  k.height = kinect_v1::kHeight;
-  return k;
+  return pinhole::from_integer_centre_convention(
+      kinect_v1::kFocalPx, kinect_v1::kFocalPx, kinect_v1::kCxPixelCentre,
+      kinect_v1::kCyPixelCentre, kinect_v1::kWidth, kinect_v1::kHeight);
 }
 
 Intrinsics kinect_v1_projector_intrinsics() {

@@ -10,14 +10,7 @@
 namespace cmasim::perception {
 namespace {
 
-TEST(PixelConvention, CentreToContinuousIsHalfAPixel) {
-  // Pixel i's centre is i in OpenNI/ROS and i + 0.5 in cmasim (pixel i covers [i, i+1)).
-  EXPECT_DOUBLE_EQ(centre_to_continuous(319.5), 320.0);
-  EXPECT_DOUBLE_EQ(centre_to_continuous(239.5), 240.0);
-  EXPECT_DOUBLE_EQ(continuous_to_centre(centre_to_continuous(123.25)), 123.25);
-  EXPECT_DOUBLE_EQ(centre_to_continuous(0.0), 0.5);  // the first pixel's centre
-}
-
+// The conversion from the pixel-centre convention itself: perception_caster_tests Pinhole.*.
 TEST(KinectIntrinsics, MatchThePublishedValues) {
   const Intrinsics k = kinect_v1_intrinsics();
   EXPECT_EQ(k.width, 640);
@@ -48,8 +41,8 @@ TEST(KinectIntrinsics, KnownPointProjectsWithinFiveHundredthsOfAPixel) {
     // centre at i), converted to ours once, at the end.
     const double u_ros = kinect_v1::kCxPixelCentre + 575.8157 * p_C.x() / p_C.z();
     const double v_ros = kinect_v1::kCyPixelCentre + 575.8157 * p_C.y() / p_C.z();
-    EXPECT_NEAR(hit.u, centre_to_continuous(u_ros), 0.05);
-    EXPECT_NEAR(hit.v, centre_to_continuous(v_ros), 0.05);
+    EXPECT_NEAR(hit.u, u_ros + 0.5, 0.05);
+    EXPECT_NEAR(hit.v, v_ros + 0.5, 0.05);
     // And back: Eq. 8 at the true depth returns the point.
     EXPECT_NEAR((back_project(k, hit.u, hit.v, p_C.z()) - p_C).norm(), 0.0, 1e-9);
   }

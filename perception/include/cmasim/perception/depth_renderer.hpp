@@ -3,7 +3,8 @@
 // simulated sensor measures starts here: Z-depth [m] along the optical axis z_C, rows
 // top-down, 0 where the ray hits nothing (the sensor's own range cut comes later). The scene is the
 // arena (floor, walls, ceiling), the obstacles and the drones at their true sizes, as `state` has
-// them.
+// them. make_depth_renderer() gives the CPU ray caster (depth_caster.hpp); another source (a GPU
+// renderer, a recorded frame) fits behind the same interface.
 #include <Eigen/Geometry>
 #include <memory>
 #include <span>
@@ -23,8 +24,8 @@ class DepthRenderer {
                       std::span<float> z_m) = 0;
 };
 
-// The renderer the sensors use, for images of intrinsics `k`. `spec` must outlive it. Throws
-// std::runtime_error.
+// The renderer the sensors use (the caster), for images of intrinsics `k`. `spec` must outlive
+// it. Throws std::invalid_argument for intrinsics it cannot draw.
 std::unique_ptr<DepthRenderer> make_depth_renderer(const WorldSpec& spec, const Intrinsics& k);
 
 }  // namespace cmasim::perception

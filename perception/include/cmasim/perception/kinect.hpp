@@ -2,28 +2,24 @@
 // The Kinect V1 depth camera as cmasim simulates it: intrinsics, range, structured-light
 // constants, and its pose. Everything a depth pixel means is defined here once.
 //
-// Pixel conventions. cmasim's images are continuous: pixel (i, j) covers [i, i+1) x [j, j+1),
-// so its centre is at (i + 0.5, j + 0.5). OpenNI, ROS CameraInfo and OpenCV put pixel i's centre
-// at the integer i ("pixel-centre convention"). The published Kinect principal point
-// (319.5, 239.5) is in the latter; in ours it is (320.0, 240.0), the image centre exactly.
-// centre_to_continuous() / continuous_to_centre() are the only place this +-0.5 appears.
+// Pixel conventions: continuous, pixel (i, j) covers [i, i+1) x [j, j+1); the camera model and
+// the one conversion from the pixel-centre convention of OpenNI/ROS/OpenCV
+// (pinhole::from_integer_centre_convention: the published principal point (319.5, 239.5) is
+// (320.0, 240.0) here) are in pinhole.hpp, shared with the depth caster.
 //
 // Frames: W world (z up); C the optical frame (x right, y down, z along the optical axis, as
 // OpenCV/ROS); P the IR projector's frame, C translated by +baseline along x_C.
 #include <Eigen/Geometry>
 
+#include "cmasim/perception/pinhole.hpp"
 #include "cmasim/spec/world_spec.hpp"
 
 namespace cmasim::perception {
 
-// A principal point or pixel coordinate from the pixel-centre convention (OpenNI/ROS/OpenCV:
-// pixel i's centre is at i) to cmasim's continuous convention (pixel i covers [i, i+1)).
-constexpr double centre_to_continuous(double c) {
-  return c + 0.5;
-}
-constexpr double continuous_to_centre(double c) {
-  return c - 0.5;
-}
+using pinhole::back_project;
+using pinhole::Intrinsics;
+using pinhole::PixelPoint;
+using pinhole::project;
 
 namespace kinect_v1 {
 inline constexpr int kWidth = 640;
@@ -45,11 +41,6 @@ inline constexpr double kRangeMaxM = 4.0;
 inline constexpr int kProjectorWidth = 768;
 }  // namespace kinect_v1
 
-// Pinhole intrinsics in cmasim's continuous convention: u = cx + fx X / Z, v = cy + fy Y / Z.
-struct Intrinsics {
-  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;
-  int width = 0, height = 0;
-};
 Intrinsics kinect_v1_intrinsics();
 
 // Pose of C in W: z_C along look_at - position; x_C = z_C x up normalised, y_C = z_C x x_C.
@@ -61,19 +52,5 @@ Eigen::Isometry3d sensor_pose_WC(const SensorSpec& s);
 Eigen::Isometry3d projector_pose_WP(const SensorSpec& s);
 // The projector's pinhole: as wide as kProjectorWidth, principal point at its image centre.
 Intrinsics kinect_v1_projector_intrinsics();
-
-struct PixelPoint {
-  double u = 0.0, v = 0.0;  // continuous pixel coordinates [px]
-};
-// Projection of a point p_C in C (z > 0) to continuous pixel coordinates.
-inline PixelPoint project(const Intrinsics& k, const Eigen::Vector3d& p_C) {
-  return {k.cx + k.fx * p_C.x() / p_C.z(), k.cy + k.fy * p_C.y() / p_C.z()};
-}
-
-// Back-projection (the paper's Eq. 7-8, with its typo Y = Z (u - cy) / fy corrected to v):
-// X = Z (u - cx) / fx, Y = Z (v - cy) / fy, in C, u and v continuous.
-inline Eigen::Vector3d back_project(const Intrinsics& k, double u, double v, double z) {
-  return {z * (u - k.cx) / k.fx, z * (v - k.cy) / k.fy, z};
-}
 
 }  // namespace cmasim::perception
