@@ -1,6 +1,6 @@
 // DepthCaster: the scene as a fixed list of bodies (compiled once from the WorldSpec, as the
 // renderer chooses each obstacle's and drone's shape), a cached background image per camera
-// pose (arena and static obstacles), and per cast one pass over each moving body's rectangle.
+// pose (arena and static obstacles), and per cast one pass over each moving body's row spans.
 #include "cmasim/perception/depth_caster.hpp"
 
 #include <algorithm>

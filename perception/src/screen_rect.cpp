@@ -11,11 +11,18 @@
 namespace cmasim::perception::detail {
 namespace {
 
+constexpr int kSmallRect = 256;  // [px]
+
 // The images of a convex body's hull points (its corners beyond the near plane and its edges'
 // crossings of it): a box gives at most 8 + 12.
 struct Bounds {
   static constexpr int kMax = 24;
-  std::array<PixelPoint, kMax> p;
+  // A point without default member initialisers: the arrays here are written before they are
+  // read, and zeroing them for every triangle of a mesh would cost more than the triangle.
+  struct Point {
+    double u, v;
+  };
+  Point p[kMax];
   int n = 0;
   double u0 = std::numeric_limits<double>::infinity(), u1 = -u0, v0 = u0, v1 = -u0;
   void add(const Intrinsics& k, const Eigen::Vector3d& x) {
@@ -24,7 +31,7 @@ struct Bounds {
     u1 = std::max(u1, q.u);
     v0 = std::min(v0, q.v);
     v1 = std::max(v1, q.v);
-    if (n < kMax) p[static_cast<std::size_t>(n++)] = q;
+    if (n < kMax) p[n++] = {q.u, q.v};
   }
   PixelRect rect(const Intrinsics& k) const {
     return n > 0 ? pixels_covering(k, u0, u1, v0, v1) : PixelRect{};
@@ -35,25 +42,27 @@ struct Bounds {
   PixelSpans spans(const CastFrame& f) {
     const PixelRect r = rect(f.k);
     if (r.empty()) return {};
+    // A small rectangle is cheaper to visit whole than to trim row by row.
+    if ((r.i1 - r.i0 + 1) * (r.j1 - r.j0 + 1) <= kSmallRect) return spans_of(f, r);
     if (!std::isfinite(u0) || !std::isfinite(u1) || !std::isfinite(v0) || !std::isfinite(v1)) {
       return spans_of(f, r);
     }
     // Convex hull, counter-clockwise (Andrew's monotone chain).
-    std::sort(p.begin(), p.begin() + n, [](const PixelPoint& a, const PixelPoint& b) {
+    std::sort(p, p + n, [](const Point& a, const Point& b) {
       return a.u < b.u || (a.u == b.u && a.v < b.v);
     });
-    auto cross = [](const PixelPoint& o, const PixelPoint& a, const PixelPoint& b) {
+    auto cross = [](const Point& o, const Point& a, const Point& b) {
       return (a.u - o.u) * (b.v - o.v) - (a.v - o.v) * (b.u - o.u);
     };
-    std::array<PixelPoint, 2 * kMax> h;
+    Point h[2 * kMax];
     int m = 0;
     for (int i = 0; i < n; ++i) {
       while (m >= 2 && cross(h[m - 2], h[m - 1], p[i]) <= 0.0) --m;
-      h[static_cast<std::size_t>(m++)] = p[static_cast<std::size_t>(i)];
+      h[m++] = p[i];
     }
     for (int i = n - 2, lower = m + 1; i >= 0; --i) {
       while (m >= lower && cross(h[m - 2], h[m - 1], p[i]) <= 0.0) --m;
-      h[static_cast<std::size_t>(m++)] = p[static_cast<std::size_t>(i)];
+      h[m++] = p[i];
     }
     if (m > 1) --m;  // the last point is the first again
     const int w = f.k.width;
@@ -61,8 +70,8 @@ struct Bounds {
       const double b0 = j, b1 = j + 1.0;
       double xl = std::numeric_limits<double>::infinity(), xr = -xl;
       for (int e = 0; e < m; ++e) {
-        const PixelPoint& a = h[static_cast<std::size_t>(e)];
-        const PixelPoint& c = h[static_cast<std::size_t>((e + 1) % m)];
+        const Point& a = h[e];
+        const Point& c = h[(e + 1) % m];
         if (a.v >= b0 && a.v <= b1) {
           xl = std::min(xl, a.u);
           xr = std::max(xr, a.u);

@@ -262,6 +262,41 @@ TEST(CasterClipping, ABodyAroundTheEyeIsNotSeenAndTheNearPlaneClips) {
   EXPECT_NEAR(z[240 * 640 + 320], 0.03, 1e-7);
 }
 
+// Forty tumbling bodies of every kind below, beside and just in front of a Kinect 2.10 m above
+// a 3 x 2.5 m floor, overlapping each other and the image's edges: every pixel of the image
+// against the closed forms (this is where screen spans could lose a pixel).
+TEST(CasterClutter, FortyTumblingBodiesMatchTheReference) {
+  WorldSpec w = room(Vec3(3.0, 2.5, 2.5));
+  w.meshes.push_back(test::cube_mesh(0.25));
+  for (int i = 0; i < 40; ++i) {
+    const Vec3 p(0.6 + 0.45 * (i % 5), 0.5 + 0.2 * (i / 5), 0.1 + 0.23 * (i % 9));
+    const Quat q(Eigen::AngleAxisd(0.37 * i, Vec3(1.0, 0.3 * (i % 4), 0.5).normalized()));
+    const double s = 0.06 + 0.03 * (i % 7);
+    ObstacleSpec o;
+    switch (i % 4) {
+      case 0:
+        o = sphere(p, s);
+        break;
+      case 1:
+        o = box(p, Vec3(s, 2.0 * s, 0.7 * s), q);
+        break;
+      case 2:
+        o = cylinder(p, 0.5 * s, 3.0 * s, q);
+        break;
+      default:
+        o.shape = ShapeKind::Mesh;
+        o.mesh = 0;
+        o.p_WO = p;
+        o.q_WO = q;
+    }
+    w.obstacles.push_back(o);
+  }
+  const auto z = expect_matches_reference(w, test::looking_down(Vec3(1.5, 1.25, 2.1)));
+  int near = 0;  // pixels nearer than the floor: the bodies fill much of the image
+  for (float v : z) near += v < 2.09f;
+  EXPECT_GT(near, 640 * 480 / 4);
+}
+
 // The small world's two vehicle models (the quadrotor mesh, and a disc of r = 0.25 m, 8 cm high)
 // in a big room, one drone of each under the camera.
 WorldSpec drone_world() {

@@ -187,7 +187,12 @@ RefHit ref_world(const Eigen::Vector3d& d_C, const WorldSpec& w, const Eigen::Is
         b = ref_cylinder(d_C, T_CO, o.radius, o.height);
         break;
       case ShapeKind::Mesh:
-        continue;
+        if (o.mesh < 0 || o.mesh >= static_cast<int>(w.meshes.size())) {
+          b = ref_box(d_C, T_CO, o.size);  // as the renderer draws a missing mesh
+        } else {
+          b = ref_mesh(d_C, T_CO, w.meshes[static_cast<std::size_t>(o.mesh)]);
+        }
+        break;
     }
     if (b.z > 0.0 && b.z < near_m) b.z = 0.0;
     h = nearer(h, b);

@@ -38,7 +38,8 @@ RefHit ref_arena(const Eigen::Vector3d& d_C, const Eigen::Isometry3d& T_WC,
 // The nearer of two hits (0 = none).
 RefHit nearer(const RefHit& a, const RefHit& b);
 
-// The arena and every sphere, box and cylinder obstacle of `w` at its spec pose, seen from T_WC;
+// The arena and every obstacle of `w` (a mesh obstacle by its triangles, or the box of its size
+// if its mesh is missing) at its spec pose, seen from T_WC;
 // a body's hit nearer than near_m is dropped (a near plane clips it away).
 RefHit ref_world(const Eigen::Vector3d& d_C, const WorldSpec& w, const Eigen::Isometry3d& T_WC,
                  double near_m = 0.0);

@@ -21,10 +21,18 @@
 // cmasim/perception/pinhole.hpp), rows top-down; 0 where no surface at z_C >= near_m is hit.
 // Surfaces nearer than near_m are clipped away as by a GL near plane (what is behind shows).
 //
-// Cost: the arena and the static obstacles (mass 0) are cast once per camera pose and kept;
-// each cast copies that image and visits, for each moving body, only the pixels inside the
-// screen rectangle of its bounding box (clipped at the near plane). Meshes are rasterised with a
-// z-buffer (homogeneous edge functions, exact plane depth per pixel). Single-threaded.
+// Cost: the background (arena and static obstacles, mass 0) is drawn for a camera pose and kept
+// while the camera stands still (a camera that moves every cast, like a Kinect projector turned
+// by a random sub-pixel angle each frame, redraws it: the arena from inside is one division a
+// pixel). Each moving body then visits only the pixels within a pixel of its projected bounding
+// box's convex hull, row by row (clipped at the near plane); meshes are rasterised triangle by
+// triangle (homogeneous edge functions, exact plane depth per pixel). Pixel loops are
+// branch-free and vectorised. Single-threaded. bench/perception_caster measures it: well under
+// a millisecond a Kinect frame on the default world (Release, 2 cores).
+//
+// Use behind another interface (e.g. a sensor's depth renderer taking its own Intrinsics type
+// with the same six fields): DepthCaster(spec, pinhole::Intrinsics{k.fx, k.fy, k.cx, k.cy,
+// k.width, k.height}), then cast(state, T_WC, z).
 #include <Eigen/Geometry>
 #include <memory>
 #include <span>
