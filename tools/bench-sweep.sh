@@ -17,7 +17,7 @@ seconds() {  # the wall seconds of a command
   t1=$(date +%s.%N)
   awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }'
 }
-best() { sort -n | head -1; }
+best() { grep . | sort -n | head -1; }  # (the here-string ends in an empty line)
 echo "== local backend throughput (best of $repeat): 20 runs, --jobs 1 vs --jobs 2 (target >= 1.8x)"
 printf '%-28s %10s %10s %8s\n' "campaign" "jobs 1 [s]" "jobs 2 [s]" "speed-up"
 for what in sweep stress; do

@@ -20,7 +20,7 @@ constexpr Rgba kMedian{200, 40, 40, 255};
 constexpr double kText = 12.0, kTitle = 14.0;  // font sizes [px]
 
 double value_of(const Json& r, const std::string& m) {
-  if (r["status"] != "ok") return NAN;
+  if (record_status(r) != "ok") return NAN;
   const Json& d = r["derived"];
   const Json* at = nullptr;
   if (d.is_object() && d.contains(m)) {

@@ -13,6 +13,14 @@ using Json = nlohmann::ordered_json;
 inline constexpr const char* kShardFormat = "cmasim-sweep-shard-1";
 inline constexpr const char* kManifestFormat = "cmasim-sweep-1";
 
+// A record's "status" ("ok", "failed", "diverged", ...), or "" when it has none. Compared
+// as a std::string: json == "literal" trips GCC 12's -Warray-bounds at -O3 (a false positive
+// inside nlohmann's binary-type comparison), which breaks the Release build under -Werror.
+inline std::string record_status(const Json& r) {
+  const auto it = r.find("status");
+  return it != r.end() && it->is_string() ? it->get<std::string>() : std::string();
+}
+
 // What the tables need to know about the sweep besides its records.
 struct TableInfo {
   std::string spec;  // the spec file, as given

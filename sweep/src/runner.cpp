@@ -189,11 +189,11 @@ Json finish_record(const Sweep& sw, const batch::ForkedChild& c, int status, boo
     r["status"] = "failed";
     why = "the run's process exited with status " + std::to_string(WEXITSTATUS(status));
   }
-  if (summary && r["status"] != "crashed" && r["status"] != "timeout") {
+  if (summary && record_status(r) != "crashed" && record_status(r) != "timeout") {
     r["summary"] = *summary;
     r["derived"] = derived_metrics(*summary);
   }
-  if (r["status"] != "ok") {
+  if (record_status(r) != "ok") {
     const std::string tail = tail_of(dir / "stderr.log");
     r["error"] = why.empty() ? tail : tail.empty() ? why : why + "; stderr: " + tail;
   }
@@ -317,7 +317,7 @@ SweepOutcome run_sweep(const Sweep& sw, const SweepOptions& o) {
   const auto t0 = Clock::now();
   auto last_write = Clock::now();
   int failed = 0;
-  for (const auto& [i, r] : done) failed += r["status"] != "ok";
+  for (const auto& [i, r] : done) failed += record_status(r) != "ok";
   const auto records = [&] {
     std::vector<Json> v;
     for (const auto& [i, r] : done) v.push_back(r);
@@ -356,7 +356,7 @@ SweepOutcome run_sweep(const Sweep& sw, const SweepOptions& o) {
     const OutputDir dir = runs.subdir(sw.run(c.index).hash);
     Json r = finish_record(sw, c, status, timed_out, fs::path(dir.path()));
     dir.write_atomically("result.json", r.dump(2) + "\n");
-    failed += r["status"] != "ok";
+    failed += record_status(r) != "ok";
     done[c.index] = std::move(r);
     checkpoint(false);
   };
@@ -453,7 +453,7 @@ MergeOutcome merge_sweep(const std::vector<std::string>& dirs, const std::string
   std::vector<Json> recs;
   for (auto& [i, r] : records) {
     recs.push_back(r);
-    m.failed += r["status"] != "ok";
+    m.failed += record_status(r) != "ok";
   }
   m.runs = info.runs_total;
   m.finished = static_cast<int>(recs.size());

@@ -279,7 +279,7 @@ std::string sweep_markdown(const TableInfo& info, const std::vector<Json>& recor
   int failed = 0;
   for (const Json& r : records) {
     worlds.insert(r["world"].get<std::string>());
-    failed += r["status"] != "ok";
+    failed += record_status(r) != "ok";
   }
   const bool show_world = worlds.size() > 1;
   // Parameters that take more than one value are the table's key columns.
@@ -341,7 +341,7 @@ std::string sweep_markdown(const TableInfo& info, const std::vector<Json>& recor
     int n = static_cast<int>(g.records.size()), nf = 0, clean = 0, reached = 0;
     long long dobs = 0, ddr = 0;
     for (const Json* r : g.records) {
-      if ((*r)["status"] != "ok") {
+      if (record_status(*r) != "ok") {
         ++nf;
         continue;
       }
@@ -376,7 +376,7 @@ std::string sweep_markdown(const TableInfo& info, const std::vector<Json>& recor
       int succ = 0, ok = 0;
       long long contacts = 0;
       for (const Json* r : g.records) {
-        if ((*r)["status"] != "ok") continue;
+        if (record_status(*r) != "ok") continue;
         ++ok;
         succ += metric_value(*r, "success") == 1.0;
         if (const double c = metric_value(*r, "contacts"); std::isfinite(c))
