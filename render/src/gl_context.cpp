@@ -1,7 +1,7 @@
 // OSMesa context: one GL 3.3 core context, rebound to our own RGBA buffer.
 #include "cmasim/render/gl_context.hpp"
 
-#include <GL/osmesa.h>
+#include "gl_api.hpp"
 
 #include <cstdlib>
 #include <string>
@@ -36,7 +36,7 @@ GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
                          OSMESA_CONTEXT_MINOR_VERSION,
                          3,
                          0};
-  impl_->ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+  impl_->ctx = gl_api().OSMesaCreateContextAttribs(attribs, nullptr);
   if (impl_->ctx == nullptr) {
     throw RenderError("cannot create an OSMesa OpenGL 3.3 core context (GALLIUM_DRIVER=" +
                       std::string(std::getenv("GALLIUM_DRIVER")) + ")");
@@ -45,7 +45,7 @@ GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
 }
 
 GlContext::~GlContext() {
-  if (impl_->ctx != nullptr) OSMesaDestroyContext(impl_->ctx);
+  if (impl_->ctx != nullptr) gl_api().OSMesaDestroyContext(impl_->ctx);
 }
 
 void GlContext::bind(int width, int height) {
@@ -55,19 +55,19 @@ void GlContext::bind(int width, int height) {
   const std::size_t bytes = static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4;
   const bool same = width == width_ && height == height_;
   if (buffer_.size() < bytes) buffer_.resize(bytes);
-  if (same && OSMesaGetCurrentContext() == impl_->ctx) return;
-  if (!OSMesaMakeCurrent(impl_->ctx, buffer_.data(), GL_UNSIGNED_BYTE, width, height)) {
+  if (same && gl_api().OSMesaGetCurrentContext() == impl_->ctx) return;
+  if (!gl_api().OSMesaMakeCurrent(impl_->ctx, buffer_.data(), GL_UNSIGNED_BYTE, width, height)) {
     throw RenderError("OSMesaMakeCurrent failed for " + std::to_string(width) + "x" +
                       std::to_string(height));
   }
-  OSMesaPixelStore(OSMESA_Y_UP, 0);  // rows top-down in buffer_
-  glViewport(0, 0, width, height);
+  gl_api().OSMesaPixelStore(OSMESA_Y_UP, 0);  // rows top-down in buffer_
+  gl_api().glViewport(0, 0, width, height);
   width_ = width;
   height_ = height;
 }
 
 const char* GlContext::renderer_name() const {
-  return reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  return reinterpret_cast<const char*>(gl_api().glGetString(GL_RENDERER));
 }
 
 }  // namespace cmasim::render

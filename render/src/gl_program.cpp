@@ -1,7 +1,5 @@
 #include "gl_program.hpp"
 
-#include <GL/glext.h>
-
 #include <string>
 
 #include "cmasim/render/render_error.hpp"
@@ -10,15 +8,15 @@ namespace cmasim::render {
 namespace {
 
 GLuint compile(GLenum type, const char* src) {
-  const GLuint s = glCreateShader(type);
-  glShaderSource(s, 1, &src, nullptr);
-  glCompileShader(s);
+  const GLuint s = gl_api().glCreateShader(type);
+  gl_api().glShaderSource(s, 1, &src, nullptr);
+  gl_api().glCompileShader(s);
   GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  gl_api().glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
   if (!ok) {
     char log[2048] = {};
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    glDeleteShader(s);
+    gl_api().glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    gl_api().glDeleteShader(s);
     throw RenderError(std::string("shader compile failed: ") + log);
   }
   return s;
@@ -29,18 +27,18 @@ GLuint compile(GLenum type, const char* src) {
 GLuint build_program(const char* vertex_src, const char* fragment_src) {
   const GLuint vs = compile(GL_VERTEX_SHADER, vertex_src);
   const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment_src);
-  const GLuint p = glCreateProgram();
-  glAttachShader(p, vs);
-  glAttachShader(p, fs);
-  glLinkProgram(p);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
+  const GLuint p = gl_api().glCreateProgram();
+  gl_api().glAttachShader(p, vs);
+  gl_api().glAttachShader(p, fs);
+  gl_api().glLinkProgram(p);
+  gl_api().glDeleteShader(vs);
+  gl_api().glDeleteShader(fs);
   GLint ok = 0;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  gl_api().glGetProgramiv(p, GL_LINK_STATUS, &ok);
   if (!ok) {
     char log[2048] = {};
-    glGetProgramInfoLog(p, sizeof log, nullptr, log);
-    glDeleteProgram(p);
+    gl_api().glGetProgramInfoLog(p, sizeof log, nullptr, log);
+    gl_api().glDeleteProgram(p);
     throw RenderError(std::string("shader link failed: ") + log);
   }
   return p;

@@ -1,6 +1,6 @@
 #pragma once
 // Shader program helpers. Needs a current GL context.
-#include <GL/gl.h>
+#include "gl_api.hpp"
 
 namespace cmasim::render {
 

@@ -1,9 +1,6 @@
 // Renderer: uploads the static scene once, then draws each frame with a few instanced calls.
 #include "cmasim/render/renderer.hpp"
 
-#include <GL/gl.h>
-#include <GL/glext.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -121,42 +118,43 @@ struct Renderer::Impl {
     MeshGpu g;
     g.cull = cull;
     g.index_count = static_cast<GLsizei>(m.indices.size());
-    glGenVertexArrays(1, &g.vao);
-    glBindVertexArray(g.vao);
-    glGenBuffers(1, &g.vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.vertices.size() * sizeof(float)),
-                 m.vertices.data(), GL_STATIC_DRAW);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
-                          reinterpret_cast<const void*>(3 * sizeof(float)));
-    glGenBuffers(1, &g.ebo);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-                 static_cast<GLsizeiptr>(m.indices.size() * sizeof(std::uint32_t)),
-                 m.indices.data(), GL_STATIC_DRAW);
-    glBindBuffer(GL_ARRAY_BUFFER, instance_vbo);
+    gl_api().glGenVertexArrays(1, &g.vao);
+    gl_api().glBindVertexArray(g.vao);
+    gl_api().glGenBuffers(1, &g.vbo);
+    gl_api().glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+    gl_api().glBufferData(GL_ARRAY_BUFFER,
+                          static_cast<GLsizeiptr>(m.vertices.size() * sizeof(float)),
+                          m.vertices.data(), GL_STATIC_DRAW);
+    gl_api().glEnableVertexAttribArray(0);
+    gl_api().glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+    gl_api().glEnableVertexAttribArray(1);
+    gl_api().glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                                   reinterpret_cast<const void*>(3 * sizeof(float)));
+    gl_api().glGenBuffers(1, &g.ebo);
+    gl_api().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
+    gl_api().glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                          static_cast<GLsizeiptr>(m.indices.size() * sizeof(std::uint32_t)),
+                          m.indices.data(), GL_STATIC_DRAW);
+    gl_api().glBindBuffer(GL_ARRAY_BUFFER, instance_vbo);
     for (int k = 0; k < 5; ++k) {
-      glEnableVertexAttribArray(2 + k);
-      glVertexAttribDivisor(2 + k, 1);
+      gl_api().glEnableVertexAttribArray(2 + k);
+      gl_api().glVertexAttribDivisor(2 + k, 1);
     }
-    glBindVertexArray(0);
+    gl_api().glBindVertexArray(0);
     return g;
   }
 
   static GLuint make_flat_vao(GLuint vbo) {
     GLuint vao = 0;
-    glGenVertexArrays(1, &vao);
-    glBindVertexArray(vao);
-    glBindBuffer(GL_ARRAY_BUFFER, vbo);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, kFlatFloats * sizeof(float), nullptr);
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, kFlatFloats * sizeof(float),
-                          reinterpret_cast<const void*>(3 * sizeof(float)));
-    glBindVertexArray(0);
+    gl_api().glGenVertexArrays(1, &vao);
+    gl_api().glBindVertexArray(vao);
+    gl_api().glBindBuffer(GL_ARRAY_BUFFER, vbo);
+    gl_api().glEnableVertexAttribArray(0);
+    gl_api().glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, kFlatFloats * sizeof(float), nullptr);
+    gl_api().glEnableVertexAttribArray(1);
+    gl_api().glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, kFlatFloats * sizeof(float),
+                                   reinterpret_cast<const void*>(3 * sizeof(float)));
+    gl_api().glBindVertexArray(0);
     return vao;
   }
 
@@ -248,8 +246,8 @@ struct Renderer::Impl {
       }
     }
     instances.assign(static_cast<std::size_t>(total) * kInstanceFloats, 0.0f);
-    glBindBuffer(GL_ARRAY_BUFFER, instance_vbo);
-    glBufferData(
+    gl_api().glBindBuffer(GL_ARRAY_BUFFER, instance_vbo);
+    gl_api().glBufferData(
         GL_ARRAY_BUFFER,
         static_cast<GLsizeiptr>(std::max<std::size_t>(instances.size(), 1) * sizeof(float)),
         nullptr, GL_DYNAMIC_DRAW);
@@ -333,22 +331,23 @@ struct Renderer::Impl {
       }
     }
     goal_lines = {first_goal, static_cast<GLsizei>(v.size() / kFlatFloats) - first_goal};
-    glGenBuffers(1, &static_vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, static_vbo);
-    glBufferData(GL_ARRAY_BUFFER,
-                 static_cast<GLsizeiptr>(std::max<std::size_t>(v.size(), 1) * sizeof(float)),
-                 v.data(), GL_STATIC_DRAW);
+    gl_api().glGenBuffers(1, &static_vbo);
+    gl_api().glBindBuffer(GL_ARRAY_BUFFER, static_vbo);
+    gl_api().glBufferData(
+        GL_ARRAY_BUFFER,
+        static_cast<GLsizeiptr>(std::max<std::size_t>(v.size(), 1) * sizeof(float)), v.data(),
+        GL_STATIC_DRAW);
     static_vao = make_flat_vao(static_vbo);
   }
 
   void init(int trail_points) {
     mesh_prog = build_program(shaders::kMeshVertex, shaders::kMeshFragment);
     flat_prog = build_program(shaders::kFlatVertex, shaders::kFlatFragment);
-    u_mesh_view_proj = glGetUniformLocation(mesh_prog, "u_view_proj");
-    u_light = glGetUniformLocation(mesh_prog, "u_light_W");
-    u_fill = glGetUniformLocation(mesh_prog, "u_fill_W");
-    u_flat_view_proj = glGetUniformLocation(flat_prog, "u_view_proj");
-    glGenBuffers(1, &instance_vbo);
+    u_mesh_view_proj = gl_api().glGetUniformLocation(mesh_prog, "u_view_proj");
+    u_light = gl_api().glGetUniformLocation(mesh_prog, "u_light_W");
+    u_fill = gl_api().glGetUniformLocation(mesh_prog, "u_fill_W");
+    u_flat_view_proj = gl_api().glGetUniformLocation(flat_prog, "u_view_proj");
+    gl_api().glGenBuffers(1, &instance_vbo);
     meshes.push_back(upload(unit_sphere(20, 12), true));
     meshes.push_back(upload(unit_cube(), true));
     meshes.push_back(upload(unit_cylinder(20), true));
@@ -358,14 +357,15 @@ struct Renderer::Impl {
     // Trails: per drone up to (points - 1) segments plus one to the current position.
     const std::size_t trail_verts = spec.drones.size() * static_cast<std::size_t>(trail_points) * 2;
     trail_vertices.assign(options.trails ? trail_verts * kFlatFloats : 0, 0.0f);
-    glGenBuffers(1, &trail_vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, trail_vbo);
-    glBufferData(
+    gl_api().glGenBuffers(1, &trail_vbo);
+    gl_api().glBindBuffer(GL_ARRAY_BUFFER, trail_vbo);
+    gl_api().glBufferData(
         GL_ARRAY_BUFFER,
         static_cast<GLsizeiptr>(std::max<std::size_t>(trail_vertices.size(), 1) * sizeof(float)),
         nullptr, GL_DYNAMIC_DRAW);
     trail_vao = make_flat_vao(trail_vbo);
-    if (glGetError() != GL_NO_ERROR) throw RenderError("OpenGL error while uploading the scene");
+    if (gl_api().glGetError() != GL_NO_ERROR)
+      throw RenderError("OpenGL error while uploading the scene");
   }
 
   void write_instance(int slot, const Vec3& p, const Quat& q, const Eigen::Matrix4f& shape_scale,
@@ -452,71 +452,74 @@ struct Renderer::Impl {
     last_h = h;
     const Eigen::Matrix4f vp =
         (projection_matrix(cam, static_cast<double>(w) / h) * view_matrix(cam)).cast<float>();
-    glClearColor(1.0f, 1.0f, 1.0f, 1.0f);
-    glClearDepth(1.0);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    glFrontFace(GL_CCW);
-    glCullFace(GL_BACK);
+    gl_api().glClearColor(1.0f, 1.0f, 1.0f, 1.0f);
+    gl_api().glClearDepth(1.0);
+    gl_api().glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    gl_api().glEnable(GL_DEPTH_TEST);
+    gl_api().glDepthFunc(GL_LESS);
+    gl_api().glFrontFace(GL_CCW);
+    gl_api().glCullFace(GL_BACK);
 
-    glUseProgram(flat_prog);
-    glUniformMatrix4fv(u_flat_view_proj, 1, GL_FALSE, vp.data());
-    glBindVertexArray(static_vao);
+    gl_api().glUseProgram(flat_prog);
+    gl_api().glUniformMatrix4fv(u_flat_view_proj, 1, GL_FALSE, vp.data());
+    gl_api().glBindVertexArray(static_vao);
     if (room_faces.count > 0) {
-      glEnable(GL_CULL_FACE);
-      glDrawArrays(GL_TRIANGLES, room_faces.first, room_faces.count);
-      glDisable(GL_CULL_FACE);
+      gl_api().glEnable(GL_CULL_FACE);
+      gl_api().glDrawArrays(GL_TRIANGLES, room_faces.first, room_faces.count);
+      gl_api().glDisable(GL_CULL_FACE);
     }
     if (grid_lines.count > 0) {
       // The visible faces of a convex room never overlap on screen, so lines lying on them need
       // no depth test (and no polygon offset that would bias the depth image). They write no
       // depth; everything drawn later covers them where it is in front.
-      glDisable(GL_DEPTH_TEST);
-      glDrawArrays(GL_LINES, grid_lines.first, grid_lines.count);
-      glEnable(GL_DEPTH_TEST);
+      gl_api().glDisable(GL_DEPTH_TEST);
+      gl_api().glDrawArrays(GL_LINES, grid_lines.first, grid_lines.count);
+      gl_api().glEnable(GL_DEPTH_TEST);
     }
-    if (goal_lines.count > 0) glDrawArrays(GL_LINES, goal_lines.first, goal_lines.count);
+    if (goal_lines.count > 0) gl_api().glDrawArrays(GL_LINES, goal_lines.first, goal_lines.count);
     fill_trails(trails, state);
     if (trail_vertex_count > 0) {
-      glBindBuffer(GL_ARRAY_BUFFER, trail_vbo);
-      glBufferSubData(GL_ARRAY_BUFFER, 0,
-                      static_cast<GLsizeiptr>(trail_vertex_count) * kFlatFloats * sizeof(float),
-                      trail_vertices.data());
-      glBindVertexArray(trail_vao);
-      glDrawArrays(GL_LINES, 0, trail_vertex_count);
+      gl_api().glBindBuffer(GL_ARRAY_BUFFER, trail_vbo);
+      gl_api().glBufferSubData(
+          GL_ARRAY_BUFFER, 0,
+          static_cast<GLsizeiptr>(trail_vertex_count) * kFlatFloats * sizeof(float),
+          trail_vertices.data());
+      gl_api().glBindVertexArray(trail_vao);
+      gl_api().glDrawArrays(GL_LINES, 0, trail_vertex_count);
     }
 
     fill_instances(state, cam, w, h);
     if (!instances.empty()) {
-      glBindBuffer(GL_ARRAY_BUFFER, instance_vbo);
-      glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(instances.size() * sizeof(float)),
-                      instances.data());
+      gl_api().glBindBuffer(GL_ARRAY_BUFFER, instance_vbo);
+      gl_api().glBufferSubData(GL_ARRAY_BUFFER, 0,
+                               static_cast<GLsizeiptr>(instances.size() * sizeof(float)),
+                               instances.data());
     }
-    glUseProgram(mesh_prog);
-    glUniformMatrix4fv(u_mesh_view_proj, 1, GL_FALSE, vp.data());
+    gl_api().glUseProgram(mesh_prog);
+    gl_api().glUniformMatrix4fv(u_mesh_view_proj, 1, GL_FALSE, vp.data());
     const Eigen::Vector3f light = Eigen::Vector3f(0.3f, 0.5f, 1.0f).normalized();
-    glUniform3fv(u_light, 1, light.data());
+    gl_api().glUniform3fv(u_light, 1, light.data());
     const Eigen::Vector3f fill = Eigen::Vector3f(-0.4f, -0.6f, -0.2f).normalized();
-    glUniform3fv(u_fill, 1, fill.data());
+    gl_api().glUniform3fv(u_fill, 1, fill.data());
     constexpr GLsizei kStride = kInstanceFloats * sizeof(float);
     for (const Group& g : groups) {
       const MeshGpu& m = meshes[static_cast<std::size_t>(g.mesh)];
       if (m.index_count == 0) continue;
-      glBindVertexArray(m.vao);
-      glBindBuffer(GL_ARRAY_BUFFER, instance_vbo);
+      gl_api().glBindVertexArray(m.vao);
+      gl_api().glBindBuffer(GL_ARRAY_BUFFER, instance_vbo);
       for (int k = 0; k < 5; ++k) {
         const std::size_t offset =
             (static_cast<std::size_t>(g.first) * kInstanceFloats + 4 * k) * sizeof(float);
-        glVertexAttribPointer(2 + k, 4, GL_FLOAT, GL_FALSE, kStride,
-                              reinterpret_cast<const void*>(offset));
+        gl_api().glVertexAttribPointer(2 + k, 4, GL_FLOAT, GL_FALSE, kStride,
+                                       reinterpret_cast<const void*>(offset));
       }
-      if (m.cull) glEnable(GL_CULL_FACE);
-      glDrawElementsInstanced(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr, g.count);
-      if (m.cull) glDisable(GL_CULL_FACE);
+      if (m.cull) gl_api().glEnable(GL_CULL_FACE);
+      gl_api().glDrawElementsInstanced(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr,
+                                       g.count);
+      if (m.cull) gl_api().glDisable(GL_CULL_FACE);
     }
-    glBindVertexArray(0);
-    glFinish();
+    gl_api().glBindVertexArray(0);
+    gl_api().glFinish();
   }
 
   void depth(DepthImage& out) {
@@ -525,8 +528,8 @@ struct Renderer::Impl {
     if (w == 0) return;
     ctx.bind(w, h);  // another renderer's context may be current
     depth_raw.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
-    glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, depth_raw.data());
+    gl_api().glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    gl_api().glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, depth_raw.data());
     const double n = last_cam.near_m, f = last_cam.far_m;
     const bool persp = last_cam.projection == Projection::Perspective;
     for (int y = 0; y < h; ++y) {
