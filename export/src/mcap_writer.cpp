@@ -10,10 +10,14 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <condition_variable>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 namespace cmasim::exports {
 namespace {
@@ -98,6 +102,13 @@ const char* to_string(McapCompression c) {
   return "?";
 }
 
+// A closed chunk's uncompressed records and message index entries, handed to the writer thread.
+struct ChunkJob {
+  std::string records;
+  std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>> index;  // per channel id
+  std::uint64_t start = 0, end = 0;                                         // log times [ns]
+};
+
 struct McapWriter::Impl {
   McapWriterOptions options;
   OutputDir dir;
@@ -112,14 +123,24 @@ struct McapWriter::Impl {
   std::string schemas, channels;  // their records, repeated in the summary
   std::uint16_t next_schema = 1, next_channel = 1;
 
-  // The open chunk.
-  std::string records;  // uncompressed records
-  std::uint64_t chunk_start = std::numeric_limits<std::uint64_t>::max(), chunk_end = 0;
-  std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>> index;  // per channel id
-  std::vector<std::uint64_t> channel_counts;                                // per channel id
-  std::string compressed, out;                                              // scratch
-  ZSTD_CCtx* zstd = nullptr;
+  // The open chunk, filled by add_message.
+  ChunkJob open;
+  std::vector<std::uint64_t> channel_counts;  // per channel id
   std::uint64_t message_start = std::numeric_limits<std::uint64_t>::max(), message_end = 0;
+
+  // Chunks are compressed, checksummed and written by one writer thread while the caller goes
+  // on filling the next chunk: on the default world that is most of --mcap's cost, off the
+  // simulation's thread. The file's bytes do not depend on it (chunks are written in order, and
+  // only by this thread once messages begin). Guarded by mu: pending, stop, error, chunk_indexes.
+  ChunkJob job;                 // the chunk being written; the thread owns it while pending
+  std::string compressed, out;  // the thread's scratch
+  ZSTD_CCtx* zstd = nullptr;
+  std::vector<std::string> chunk_indexes;  // Chunk Index records, for the summary
+  std::mutex mu;
+  std::condition_variable cv;
+  bool pending = false, stop = false;
+  std::exception_ptr error;  // the writer thread's failure, rethrown to the caller
+  std::thread thread;
 
   void write(const std::string& bytes) { write(bytes.data(), bytes.size()); }
   void write(const char* p, std::size_t n) {
@@ -134,6 +155,43 @@ struct McapWriter::Impl {
       p += w;
       n -= static_cast<std::size_t>(w);
     }
+  }
+
+  void write_chunk(ChunkJob& c);  // on the writer thread
+  void run() {
+    std::unique_lock lock(mu);
+    for (;;) {
+      cv.wait(lock, [&] { return pending || stop; });
+      if (!pending) return;
+      lock.unlock();
+      std::exception_ptr failed;
+      try {
+        write_chunk(job);
+      } catch (...) {
+        failed = std::current_exception();
+        job.records.clear();  // never handed back to add_message half-written
+        for (auto& entries : job.index) entries.clear();
+      }
+      lock.lock();
+      if (failed && !error) error = failed;
+      pending = false;
+      cv.notify_all();
+    }
+  }
+  // Waits until the writer thread is idle; rethrows its failure, once.
+  void wait_idle() {
+    std::unique_lock lock(mu);
+    cv.wait(lock, [&] { return !pending; });
+    if (error) std::rethrow_exception(std::exchange(error, nullptr));
+  }
+  void stop_thread() {
+    if (!thread.joinable()) return;
+    {
+      std::lock_guard lock(mu);
+      stop = true;
+    }
+    cv.notify_all();
+    thread.join();
   }
 };
 
@@ -151,16 +209,19 @@ McapWriter::McapWriter(const OutputDir& dir, std::string name, const McapWriterO
     m.zstd = ZSTD_createCCtx();
     if (!m.zstd) throw std::runtime_error("MCAP: cannot create a zstd context");
   }
-  m.records.reserve(options.chunk_bytes + (64 << 10));
+  m.open.records.reserve(options.chunk_bytes + (64 << 10));
+  m.job.records.reserve(options.chunk_bytes + (64 << 10));
   std::string head(kMagic, sizeof kMagic);
   const std::size_t c = begin_record(head, kHeader);
   put_string(head, options.profile);
   put_string(head, options.library);
   end_record(head, c);
   m.write(head);
+  m.thread = std::thread([&m] { m.run(); });
 }
 
 McapWriter::~McapWriter() {
+  impl_->stop_thread();  // lets a chunk being written finish: the .partial file stays readable
   if (impl_->zstd) ZSTD_freeCCtx(impl_->zstd);
   if (impl_->fd >= 0) ::close(impl_->fd);
 }
@@ -207,9 +268,15 @@ std::uint16_t McapWriter::add_channel(
   end_record(r, c);
   m.write(r);
   m.channels += r;
-  m.index.resize(id + 1u);
+  m.open.index.resize(id + 1u);
+  m.job.index.resize(id + 1u);
   m.channel_counts.resize(id + 1u, 0);
   return id;
+}
+
+std::uint32_t McapWriter::chunk_count() const {
+  std::lock_guard lock(impl_->mu);
+  return static_cast<std::uint32_t>(impl_->chunk_indexes.size());
 }
 
 std::uint64_t McapWriter::message_count(std::uint16_t channel_id) const {
@@ -219,10 +286,10 @@ std::uint64_t McapWriter::message_count(std::uint16_t channel_id) const {
 void McapWriter::add_message(std::uint16_t channel_id, std::uint64_t log_time_ns,
                              std::uint64_t publish_time_ns, std::string_view data) {
   Impl& m = *impl_;
-  if (channel_id == 0 || channel_id >= m.index.size())
+  if (channel_id == 0 || channel_id >= m.open.index.size())
     throw std::logic_error("MCAP: message on an unknown channel");
-  m.index[channel_id].emplace_back(log_time_ns, m.records.size());
-  std::string& r = m.records;
+  m.open.index[channel_id].emplace_back(log_time_ns, m.open.records.size());
+  std::string& r = m.open.records;
   put_u8(r, kMessage);
   put_u64(r, 2 + 4 + 8 + 8 + data.size());
   put_u16(r, channel_id);
@@ -232,8 +299,8 @@ void McapWriter::add_message(std::uint16_t channel_id, std::uint64_t log_time_ns
   r.append(data);
   ++m.channel_counts[channel_id];
   ++message_count_;
-  m.chunk_start = std::min(m.chunk_start, log_time_ns);
-  m.chunk_end = std::max(m.chunk_end, log_time_ns);
+  m.open.start = std::min(m.open.start, log_time_ns);
+  m.open.end = std::max(m.open.end, log_time_ns);
   m.message_start = std::min(m.message_start, log_time_ns);
   m.message_end = std::max(m.message_end, log_time_ns);
   if (r.size() >= m.options.chunk_bytes) close_chunk();
@@ -241,18 +308,31 @@ void McapWriter::add_message(std::uint16_t channel_id, std::uint64_t log_time_ns
 
 void McapWriter::close_chunk() {
   Impl& m = *impl_;
-  if (m.records.empty()) return;
-  const std::uint32_t crc = crc32_of(0, m.records.data(), m.records.size());
+  if (m.open.records.empty()) return;
+  m.wait_idle();  // the previous chunk is on disk (or its failure is thrown here)
+  {
+    std::lock_guard lock(m.mu);
+    std::swap(m.open, m.job);  // both keep their capacity: no allocation per chunk
+    m.pending = true;
+  }
+  m.cv.notify_all();
+  m.open.start = std::numeric_limits<std::uint64_t>::max();
+  m.open.end = 0;
+}
+
+void McapWriter::Impl::write_chunk(ChunkJob& job) {
+  Impl& m = *this;
+  const std::uint32_t crc = crc32_of(0, job.records.data(), job.records.size());
   const char* compression = "";
-  const std::string* payload = &m.records;
+  const std::string* payload = &job.records;
   switch (m.options.compression) {
     case McapCompression::None:
       break;
     case McapCompression::Zstd: {
-      m.compressed.resize(ZSTD_compressBound(m.records.size()));
+      m.compressed.resize(ZSTD_compressBound(job.records.size()));
       const std::size_t n =
-          ZSTD_compressCCtx(m.zstd, m.compressed.data(), m.compressed.size(), m.records.data(),
-                            m.records.size(), m.options.zstd_level);
+          ZSTD_compressCCtx(m.zstd, m.compressed.data(), m.compressed.size(), job.records.data(),
+                            job.records.size(), m.options.zstd_level);
       if (ZSTD_isError(n)) throw std::runtime_error(std::string("zstd: ") + ZSTD_getErrorName(n));
       m.compressed.resize(n);
       payload = &m.compressed;
@@ -262,10 +342,10 @@ void McapWriter::close_chunk() {
     case McapCompression::Lz4: {
       LZ4F_preferences_t prefs;
       std::memset(&prefs, 0, sizeof prefs);
-      prefs.frameInfo.contentSize = m.records.size();
-      m.compressed.resize(LZ4F_compressFrameBound(m.records.size(), &prefs));
+      prefs.frameInfo.contentSize = job.records.size();
+      m.compressed.resize(LZ4F_compressFrameBound(job.records.size(), &prefs));
       const std::size_t n = LZ4F_compressFrame(m.compressed.data(), m.compressed.size(),
-                                               m.records.data(), m.records.size(), &prefs);
+                                               job.records.data(), job.records.size(), &prefs);
       if (LZ4F_isError(n)) throw std::runtime_error(std::string("lz4: ") + LZ4F_getErrorName(n));
       m.compressed.resize(n);
       payload = &m.compressed;
@@ -279,9 +359,9 @@ void McapWriter::close_chunk() {
   out.clear();
   const std::uint64_t chunk_offset = m.offset;
   std::size_t c = begin_record(out, kChunk);
-  put_u64(out, m.chunk_start);
-  put_u64(out, m.chunk_end);
-  put_u64(out, m.records.size());
+  put_u64(out, job.start);
+  put_u64(out, job.end);
+  put_u64(out, job.records.size());
   put_u32(out, crc);
   put_string(out, compression);
   put_u64(out, payload->size());
@@ -295,8 +375,8 @@ void McapWriter::close_chunk() {
   const std::uint64_t index_offset = m.offset;
   std::string offsets;  // the chunk index's map: channel id -> its message index's offset
   out.clear();
-  for (std::size_t ch = 1; ch < m.index.size(); ++ch) {
-    auto& entries = m.index[ch];
+  for (std::size_t ch = 1; ch < job.index.size(); ++ch) {
+    auto& entries = job.index[ch];
     if (entries.empty()) continue;
     put_u16(offsets, static_cast<std::uint16_t>(ch));
     put_u64(offsets, index_offset + out.size());
@@ -314,8 +394,8 @@ void McapWriter::close_chunk() {
 
   std::string ci;
   c = begin_record(ci, kChunkIndex);
-  put_u64(ci, m.chunk_start);
-  put_u64(ci, m.chunk_end);
+  put_u64(ci, job.start);
+  put_u64(ci, job.end);
   put_u64(ci, chunk_offset);
   put_u64(ci, chunk_length);
   put_u32(ci, checked_u32(offsets.size(), "chunk index"));
@@ -323,19 +403,19 @@ void McapWriter::close_chunk() {
   put_u64(ci, out.size());
   put_string(ci, compression);
   put_u64(ci, payload->size());
-  put_u64(ci, m.records.size());
+  put_u64(ci, job.records.size());
   end_record(ci, c);
-  chunk_indexes_.push_back(std::move(ci));
-
-  m.records.clear();
-  m.chunk_start = std::numeric_limits<std::uint64_t>::max();
-  m.chunk_end = 0;
+  job.records.clear();
+  std::lock_guard lock(m.mu);
+  m.chunk_indexes.push_back(std::move(ci));
 }
 
 void McapWriter::finish() {
   Impl& m = *impl_;
   if (m.finished) return;
   close_chunk();
+  m.wait_idle();
+  m.stop_thread();  // from here on this thread writes the file
 
   std::string r;
   std::size_t c = begin_record(r, kDataEnd);
@@ -368,7 +448,7 @@ void McapWriter::finish() {
   put_u32(stats, static_cast<std::uint32_t>(m.next_channel - 1));
   put_u32(stats, 0);  // attachments
   put_u32(stats, 0);  // metadata
-  put_u32(stats, static_cast<std::uint32_t>(chunk_indexes_.size()));
+  put_u32(stats, static_cast<std::uint32_t>(m.chunk_indexes.size()));
   put_u64(stats, message_count_ > 0 ? m.message_start : 0);
   put_u64(stats, message_count_ > 0 ? m.message_end : 0);
   std::string counts;
@@ -382,7 +462,7 @@ void McapWriter::finish() {
   group(kStatistics, stats);
 
   std::string chunks;
-  for (const std::string& ci : chunk_indexes_) chunks += ci;
+  for (const std::string& ci : m.chunk_indexes) chunks += ci;
   group(kChunkIndex, chunks);
 
   const std::uint64_t summary_offset_start = m.offset;

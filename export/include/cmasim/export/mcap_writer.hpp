@@ -7,7 +7,10 @@
 //
 // The file is written as `<path>.partial` and renamed to `<path>` by finish(), so a file under
 // the final name is always whole; a crashed writer leaves a .partial file whose complete chunks
-// a streaming reader can still read. Not thread-safe: one thread calls it at a time.
+// a streaming reader can still read. Not thread-safe: one thread calls it at a time. Closed
+// chunks are compressed and written by the writer's own thread, while the caller fills the next
+// one; a write error of that thread is thrown by the next add_message that closes a chunk, or by
+// finish().
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -53,14 +56,13 @@ class McapWriter {
 
   std::uint64_t message_count() const { return message_count_; }
   std::uint64_t message_count(std::uint16_t channel_id) const;
-  std::uint32_t chunk_count() const { return static_cast<std::uint32_t>(chunk_indexes_.size()); }
+  std::uint32_t chunk_count() const;  // chunks written so far
 
  private:
   struct Impl;
   void close_chunk();
   std::unique_ptr<Impl> impl_;
   std::uint64_t message_count_ = 0;
-  std::vector<std::string> chunk_indexes_;  // Chunk Index records, for the summary
 };
 
 }  // namespace cmasim::exports
