@@ -13,7 +13,7 @@ export GALLIUM_DRIVER := llvmpipe
 
 CMAKE_CONFIGURE = cmake -S . -G Ninja -DCMASIM_WERROR=ON
 
-.PHONY: all deps web-deps build run test campaign bench asan-test fuzz format clean python-install
+.PHONY: all deps web-deps build run test campaign bench bench-build asan-test fuzz format clean python-install
 
 all: build
 
@@ -51,9 +51,12 @@ PREFIX ?= /usr/local
 python-install: build
 	cmake --install $(BUILD) --component python --prefix $(PREFIX)
 
-bench: deps web-deps
+# The Release build the benchmarks run (GCC's -O3 warns where -O2 does not: CI builds it too).
+bench-build: deps web-deps
 	$(CMAKE_CONFIGURE) -B build-release -DCMAKE_BUILD_TYPE=Release -DCMASIM_BUILD_TESTS=OFF
 	cmake --build build-release -j $(JOBS)
+
+bench: bench-build
 	tools/run-bench.sh build-release
 
 # AddressSanitizer + UndefinedBehaviorSanitizer build of everything, and its tests. Warnings are
