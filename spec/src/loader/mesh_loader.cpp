@@ -13,6 +13,7 @@
 #include <sstream>
 #include <vector>
 
+#include "loader/plain_obj.hpp"
 #include "loader/yaml_parse.hpp"
 
 #include "cmasim/spec/embedded_files.hpp"
@@ -230,8 +231,22 @@ std::string check_mesh_file(const std::string& path, std::uint64_t size, std::st
 
 std::string read_mesh(const std::string& path, double scale, MeshData& out) {
   // An embedded (shipped) mesh is read from the binary, through the same checks.
-  if (const EmbeddedFile* builtin = find_builtin_file(path))
+  // The plain OBJ files shipped are read without assimp (loader/plain_obj.hpp says why), to
+  // the same result.
+  if (const EmbeddedFile* builtin = find_builtin_file(path)) {
+    if (lower_extension(path) == ".obj" && read_plain_obj(builtin->text, out)) {
+      out.path = path;
+      out.scale = scale;
+      for (Vec3& p : out.vertices) p = scale * p;  // as read_mesh_text scales assimp's
+      out.aabb_min = out.aabb_max = out.vertices.front();
+      for (const Vec3& p : out.vertices) {
+        out.aabb_min = out.aabb_min.cwiseMin(p);
+        out.aabb_max = out.aabb_max.cwiseMax(p);
+      }
+      return {};
+    }
     return read_mesh_text(path, builtin->text, scale, out);
+  }
   // Bounded before assimp allocates anything: the file's size, then its format's own counts.
   std::string error;
   std::uint64_t size = 0;
