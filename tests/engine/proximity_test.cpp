@@ -1,6 +1,8 @@
-// Proximity (the summary's min_separation / min_clearance) against an all-pairs reference, on a
-// crowded scene of every obstacle shape with drones placed so that many pairs fall near the
-// search range's edge.
+// Proximity (the summary's min_separation / min_clearance, and the flight plot's clearance)
+// against an all-pairs reference, on a crowded scene of every obstacle shape with drones placed
+// so that many pairs fall near the search range's edge, and some far outside the obstacles'
+// bounding box (where the nearest search's grid coordinates are clamped). Ranges: the summary's
+// 0.5 m, the flight plot's 5 m, and one in between.
 #include "output/proximity.hpp"
 
 #include <gtest/gtest.h>
@@ -14,7 +16,9 @@
 namespace cmasim {
 namespace {
 
-TEST(Proximity, MatchesAllPairsOnACrowdedScene) {
+class ProximityRange : public ::testing::TestWithParam<double> {};
+
+TEST_P(ProximityRange, MatchesAllPairsOnACrowdedScene) {
   auto spec = test::load_test_world(R"(
 duration: 1
 arena: {size: [8, 6, 4]}
@@ -27,7 +31,7 @@ communities:
      goal: [4, 3, 3]}
 )");
   ASSERT_NE(spec, nullptr);
-  const double range = 0.5;
+  const double range = GetParam();
   Proximity proximity(*spec, range);
 
   // Random poses: drones packed into one corner, even inside obstacles, obstacles turned at random.
@@ -36,16 +40,20 @@ communities:
   state.drones.resize(spec->drones.size());
   state.obstacles.resize(spec->obstacles.size());
   for (int trial = 0; trial < 5; ++trial) {
-    for (DroneState& d : state.drones)
-      d.p_WB = Vec3(rng.uniform(0, 3), rng.uniform(0, 3), rng.uniform(0, 2));
+    for (std::size_t i = 0; i < state.drones.size(); ++i)
+      state.drones[i].p_WB = i % 10 == 9  // outside the arena, beyond every obstacle
+                                 ? Vec3(rng.uniform(-6, 14), rng.uniform(-6, 12), rng.uniform(5, 9))
+                                 : Vec3(rng.uniform(0, 3), rng.uniform(0, 3), rng.uniform(0, 2));
     for (std::size_t j = 0; j < state.obstacles.size(); ++j) {
       state.obstacles[j].p_WO = spec->obstacles[j].p_WO;
       state.obstacles[j].q_WO =
           Quat(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))
               .normalized();
     }
-    std::vector<double> separation, clearance;
+    std::vector<double> separation, clearance, clearance_only;
     proximity.compute(state, separation, clearance);
+    proximity.compute_clearance(state, clearance_only);
+    EXPECT_EQ(clearance_only, clearance);
 
     int near_drones = 0, near_obstacles = 0;
     for (std::size_t i = 0; i < state.drones.size(); ++i) {
@@ -72,6 +80,8 @@ communities:
     EXPECT_GT(near_obstacles, 10);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Ranges, ProximityRange, ::testing::Values(0.5, 1.7, 5.0));
 
 }  // namespace
 }  // namespace cmasim

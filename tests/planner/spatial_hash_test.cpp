@@ -1,8 +1,10 @@
 // The spatial hash against brute force, and the shape queries against closed forms.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <set>
+#include <vector>
 
 #include "cmasim/planner/metrics.hpp"
 #include "cmasim/planner/obstacle_geometry.hpp"
@@ -64,6 +66,52 @@ TEST(SpatialHash, PointQueriesFindEveryBoxThatContainsThePointOnce) {
     for (int i = 0; i < 200; ++i)
       if ((q.array() >= lo[i].array()).all() && (q.array() <= hi[i].array()).all()) want.insert(i);
     EXPECT_EQ(found, want);
+  }
+}
+
+// The ring search finds the exact nearest point, visits each point at most once, and its lower
+// bound never exceeds the true distance of a point it has not visited yet. Queries inside and
+// outside the points' box (clamped cells), dense and sparse points, 3D and planar grids.
+TEST(SpatialHash, RingSearchFindsTheNearestPointAndItsBoundHolds) {
+  Rng rng{7};
+  for (const int count : {1, 40, 800}) {
+    std::vector<Vec3> p(count);
+    for (Vec3& q : p) q = Vec3(rng.next() * 20, rng.next() * 10, rng.next() * 3);
+    for (bool planar : {false, true}) {
+      const auto dist = [&](int i, const Vec3& q) {
+        return planar ? Vec3(p[i] - q).head<2>().norm() : (p[i] - q).norm();
+      };
+      SpatialHash h;
+      h.build_points(p, 0.45, planar);
+      for (int k = 0; k < 300; ++k) {
+        const Vec3 q(rng.next() * 30 - 5, rng.next() * 20 - 5, rng.next() * 9 - 3);
+        double best = 1e300;
+        std::vector<char> seen(count, 0);
+        int bound_checks = 0;
+        h.for_each_by_ring(
+            q,
+            [&](int i) {
+              EXPECT_FALSE(seen[i]) << "visited twice";
+              seen[i] = 1;
+              best = std::min(best, dist(i, q));
+            },
+            [&](double bound) {
+              ++bound_checks;
+              for (int i = 0; i < count; ++i) {
+                if (!seen[i]) {
+                  EXPECT_LE(bound, dist(i, q)) << "bound above an unvisited point";
+                }
+              }
+              return bound <= best;
+            });
+        double want = 1e300;
+        for (int i = 0; i < count; ++i) want = std::min(want, dist(i, q));
+        EXPECT_EQ(best, want);
+        if (count == 800 && !planar) {
+          EXPECT_LT(bound_checks, 40);  // it did stop early
+        }
+      }
+    }
   }
 }
 

@@ -24,7 +24,6 @@ void FlightSeries::on_start(const WorldSpec& spec, const SimState& state) {
     max_points_ = static_cast<int>(
         std::clamp<std::size_t>(kMaxPointsTotal / n, 16, static_cast<std::size_t>(max_points_)));
   proximity_ = std::make_unique<Proximity>(spec, trace_.clearance_range);
-  separation_.assign(n, 0.0);
   clearance_.assign(n, 0.0);
   last_v_.assign(n, Vec3::Zero());
   trace_.drones.assign(n, {});
@@ -43,7 +42,7 @@ void FlightSeries::on_step(const WorldSpec& /*spec*/, const SimState& state) {
 void FlightSeries::sample(const SimState& state) {
   const std::size_t n = std::min(trace_.drones.size(), state.drones.size());
   if (n == 0) return;
-  proximity_->compute(state, separation_, clearance_);
+  proximity_->compute_clearance(state, clearance_);  // the plot shows no separation
   const double dt = state.t - last_t_;
   for (std::size_t d = 0; d < n; ++d) {
     const Vec3& v = state.drones[d].v_WB_W;

@@ -1,7 +1,8 @@
 #pragma once
 // Proximity: for every drone, the nearest other drone (centre to centre) and the nearest
 // obstacle surface, within a fixed search range, using the planner's uniform grid (a counting
-// sort, O(N) per sample instead of all pairs). Buffers are sized once.
+// sort, O(N) per sample instead of all pairs; obstacles by a nearest search in rings of cells
+// that stops once nothing unvisited can be nearer). Buffers are sized once.
 #include <limits>
 #include <span>
 #include <vector>
@@ -28,12 +29,14 @@ class Proximity {
   void compute(const SimState& state, std::vector<double>& separation,
                std::vector<double>& clearance, std::span<int> community_collisions = {},
                std::span<const char> skip = {});
+  // Only the clearance (the same values as compute's), without the drone-drone search.
+  void compute_clearance(const SimState& state, std::vector<double>& clearance);
   double range() const { return range_; }
 
  private:
   const WorldSpec& spec_;
   double range_;
-  double obstacle_reach_ = 0.0;  // range + largest obstacle and drone radii
+  double obstacle_cell_ = 1.0;  // the obstacle grid's cell size [m]
   std::vector<double> drone_radius_;
   std::vector<double> obstacle_radius_;  // bounding spheres
   double max_obstacle_radius_ = 0.0;

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -51,6 +52,50 @@ class SpatialHash {
   template <class F>
   void for_each_at(const Vec3& q_W, F&& f) const {
     for_each_in_box(q_W, q_W, f);
+  }
+
+  // For nearest-item searches over build_points: visits the cells in rings of growing Chebyshev
+  // distance (in cells) from q_W's cell, calling f(item) for each item in them. Before each ring
+  // after the first it calls go_on(d), where d is a lower bound on the distance from q_W to every
+  // point not visited yet, and stops if that returns false; it also stops once every cell has
+  // been visited. (Unvisited cells lie beyond a face of the visited block that is not the
+  // grid's edge; d is the distance to the nearest such face, made a little smaller so that
+  // rounding in coord() cannot make it an overestimate.)
+  template <class F, class GoOn>
+  void for_each_by_ring(const Vec3& q_W, F&& f, GoOn&& go_on) const {
+    if (cells_ == 0) return;
+    int c[3];
+    for (int k = 0; k < 3; ++k) c[k] = coord(q_W[k], k);
+    for (int ring = 0;; ++ring) {
+      if (ring > 0) {
+        double bound = std::numeric_limits<double>::infinity();
+        for (int k = 0; k < 3; ++k) {
+          if (c[k] + ring - 1 < n_[k] - 1)
+            bound = std::min(bound, origin_[k] + (c[k] + ring) * cell_ - q_W[k]);
+          if (c[k] - ring + 1 > 0)
+            bound = std::min(bound, q_W[k] - (origin_[k] + (c[k] - ring + 1) * cell_));
+        }
+        if (bound == std::numeric_limits<double>::infinity()) return;  // all visited
+        if (!go_on(std::max(0.0, bound - 1e-9 * (cell_ + std::abs(q_W.norm()))))) return;
+      }
+      const int z0 = std::max(c[2] - ring, 0), z1 = std::min(c[2] + ring, n_[2] - 1);
+      const int y0 = std::max(c[1] - ring, 0), y1 = std::min(c[1] + ring, n_[1] - 1);
+      const int x0 = std::max(c[0] - ring, 0), x1 = std::min(c[0] + ring, n_[0] - 1);
+      for (int z = z0; z <= z1; ++z)
+        for (int y = y0; y <= y1; ++y) {
+          const std::size_t row = (static_cast<std::size_t>(z) * n_[1] + y) * n_[0];
+          const auto visit = [&](int a, int b) {
+            for (std::uint32_t e = start_[row + a]; e < start_[row + b + 1]; ++e)
+              f(static_cast<int>(entries_[e]));
+          };
+          if (std::abs(z - c[2]) == ring || std::abs(y - c[1]) == ring) {
+            visit(x0, x1);  // a face row of the ring: all of it
+          } else {          // an inner row: only its two ends belong to this ring
+            if (c[0] - ring >= 0) visit(c[0] - ring, c[0] - ring);
+            if (ring > 0 && c[0] + ring < n_[0]) visit(c[0] + ring, c[0] + ring);
+          }
+        }
+    }
   }
 
   double cell_size() const { return cell_; }

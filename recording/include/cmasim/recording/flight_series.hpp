@@ -39,7 +39,7 @@ class FlightSeries : public SimObserver {
   int max_points_;
   double next_t_ = 0.0;
   std::unique_ptr<Proximity> proximity_;
-  std::vector<double> separation_, clearance_;
+  std::vector<double> clearance_;
   std::vector<Vec3> last_v_;
   double last_t_ = 0.0;
 };
