@@ -1,6 +1,8 @@
 #include "run_job.hpp"
 
 #include <memory>
+#include <string>
+#include <thread>
 
 #include "cmasim/export/mcap_exporter.hpp"
 #include "cmasim/export/scene_file.hpp"
@@ -37,6 +39,24 @@ void remove_earlier_results(const OutputDir& out) {
   for (const char* suffix : {".mp4", ".mp4.partial", ".ffmpeg.log"}) out.clear(suffix);
   for (const char* f : {"run.mcap", "run.mcap.partial"}) out.remove(f);
   for (const char* suffix : {".txt", ".txt.partial"}) out.clear_subdir("tum", suffix);
+}
+
+// Runs a and b at once (b on a thread of its own); the first failure's message, or "".
+template <class A, class B>
+std::string run_side_by_side(const A& a, const B& b) {
+  const auto attempt = [](const auto& f) -> std::string {
+    try {
+      f();
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return {};
+  };
+  std::string b_error;
+  std::thread other([&] { b_error = attempt(b); });
+  std::string a_error = attempt(a);
+  other.join();
+  return a_error.empty() ? b_error : a_error;
 }
 
 }  // namespace
@@ -132,16 +152,21 @@ RunJobResult run_job(const WorldSpec& spec, const RunJobOptions& job) {
   }
   if (job.paths) {
     // Before summary.json, whose "complete": true then covers them too.
+    // The two plots are drawn side by side: after the run, they are all that is left to do,
+    // and one needs none of the other's data (Cairo draws on separate surfaces from separate
+    // threads). On a 100-drone run they took a third of the wall time one after the other.
     options.finishers.emplace_back([&]() -> std::string {
-      try {
+      const auto plot_paths = [&] {
         const render::RgbaImage plot = render::draw_paths_plot(spec, paths);
-        render::write_png(out, "paths.png", plot.width, plot.height, plot.rgba.data(), 6);
+        render::write_png(out, "paths.png", plot.width, plot.height, plot.rgba.data(),
+                          render::kPlotZlibLevel);
+      };
+      const auto plot_flight = [&] {
         const render::RgbaImage fp = render::draw_flight_plot(spec, flight.trace());
-        render::write_png(out, "flight.png", fp.width, fp.height, fp.rgba.data(), 6);
-      } catch (const std::exception& e) {
-        return e.what();
-      }
-      return {};
+        render::write_png(out, "flight.png", fp.width, fp.height, fp.rgba.data(),
+                          render::kPlotZlibLevel);
+      };
+      return run_side_by_side(plot_paths, plot_flight);
     });
   }
 

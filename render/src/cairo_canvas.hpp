@@ -29,6 +29,10 @@ class CairoCanvas {
       for (int x = 0; x < image.width; ++x) {
         const std::uint8_t* p = image.at(x, y);
         const std::uint32_t a = p[3];
+        if (a == 255) {  // opaque (nearly every pixel): premultiplying changes nothing
+          row[x] = 0xFF000000u | (std::uint32_t{p[0]} << 16) | (std::uint32_t{p[1]} << 8) | p[2];
+          continue;
+        }
         const auto pm = [a](std::uint32_t c) { return (c * a + 127) / 255; };
         row[x] = (a << 24) | (pm(p[0]) << 16) | (pm(p[1]) << 8) | pm(p[2]);
       }
@@ -105,6 +109,13 @@ class CairoCanvas {
       for (int x = 0; x < image_.width; ++x) {
         const std::uint32_t v = row[x], a = v >> 24;
         std::uint8_t* p = image_.at(x, y);
+        if (a == 255) {  // opaque: the divisions below would give the same bytes
+          p[0] = static_cast<std::uint8_t>(v >> 16);
+          p[1] = static_cast<std::uint8_t>(v >> 8);
+          p[2] = static_cast<std::uint8_t>(v);
+          p[3] = 255;
+          continue;
+        }
         const auto un = [a](std::uint32_t c) {
           return static_cast<std::uint8_t>(
               a == 0 ? 0 : std::min<std::uint32_t>(255, (c * 255 + a / 2) / a));

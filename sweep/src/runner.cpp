@@ -144,7 +144,8 @@ Json base_record(const Sweep& sw, int index) {
     o.finishers.emplace_back([&]() -> std::string {
       try {
         const render::RgbaImage plot = render::draw_paths_plot(*spec, paths);
-        render::write_png(dir, "paths.png", plot.width, plot.height, plot.rgba.data(), 6);
+        render::write_png(dir, "paths.png", plot.width, plot.height, plot.rgba.data(),
+                          render::kPlotZlibLevel);
       } catch (const std::exception& e) {
         return e.what();
       }

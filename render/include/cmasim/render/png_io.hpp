@@ -10,6 +10,11 @@
 
 namespace cmasim::render {
 
+// The zlib level of the plots (paths.png, flight.png, charts): flat colours and thin lines. On
+// the 1000 x 800 paths plot of a 100-drone run, level 3 wrote a smaller file than level 6 (with
+// the SUB filter write_png uses) in 40 % less time.
+inline constexpr int kPlotZlibLevel = 3;
+
 // Writes an 8-bit RGB file from RGBA rows (top-down; alpha is dropped) to `name` in `dir`
 // (through `name.tmp`, created exclusively without following links, then renamed). zlib_level 1
 // trades size for speed (~3x faster than 6). Throws RenderError.
