@@ -1,4 +1,5 @@
 // cmasim: the command-line front end. Subcommands are in cli/*_command.cpp.
+#include <malloc.h>
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <iostream>
@@ -7,6 +8,14 @@
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
+  // Freed memory stays in the process for the next allocation instead of going back to the
+  // system: the loader, Bullet's pools, the recorder's buffers and each plot's canvases are
+  // large, short-lived blocks, and on these (virtual) machines a page fault on fresh memory is
+  // costly: giving them back made a second 1000 x 900 canvas cost 18 ms instead of 2.5 ms, and
+  // a 10-drone run 15 % more wall time (measured with perf: page faults under memset). A run's
+  // memory peaks once and ends with the process, so nothing is lost by keeping it.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app{"cmasim: physics-coupled multi-drone simulator with the CMA planner"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "cmasim 0.1.0");
