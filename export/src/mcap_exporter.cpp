@@ -260,13 +260,21 @@ void McapExporter::write_state(const RecordedFrame& f, bool keyframe) {
   writer_->add_message(ch_tf_, ns, ns, j.str());
 
   // /scene/obstacles: the arena (floor and edges) and every obstacle, from the entity texts
-  // formatted once in the constructor: only times and poses are formatted per frame.
+  // formatted once in the constructor: only times and poses are formatted per frame. What never
+  // moves in its frame (the arena, mesh obstacles) is sent on keyframes only: entities persist
+  // until replaced, and the arena was a seventh of the default world's MCAP bytes.
   j.clear();
-  j.raw("{\"deletions\":[],\"entities\":[{\"timestamp\":").time(ns).raw(arena_tail_);
+  j.raw("{\"deletions\":[],\"entities\":[");
+  bool first = true;
+  if (keyframe) {
+    j.raw("{\"timestamp\":").time(ns).raw(arena_tail_);
+    first = false;
+  }
   for (std::size_t i = 0; i < f.obstacles.size(); ++i) {
     const EntityText& e = obstacle_text_[i];
     if (e.mesh && !keyframe) continue;  // meshes persist until replaced; they follow their frame
-    j.raw(",{\"timestamp\":").time(ns).raw(e.head);
+    j.raw(first ? "{\"timestamp\":" : ",{\"timestamp\":").time(ns).raw(e.head);
+    first = false;
     if (!e.mesh) j.pose(f.obstacles[i].p_WO, f.obstacles[i].q_WO).raw(e.tail);
   }
   j.raw("]}");

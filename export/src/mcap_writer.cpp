@@ -4,6 +4,7 @@
 
 #include <fcntl.h>
 #include <lz4frame.h>
+#include <sys/resource.h>
 #include <unistd.h>
 #include <zlib.h>
 #include <zstd.h>
@@ -159,6 +160,15 @@ struct McapWriter::Impl {
 
   void write_chunk(ChunkJob& c);  // on the writer thread
   void run() {
+    // Below the simulation's priority (Linux's nice is per thread): compressing can wait, the
+    // simulation cannot. With the recorder's writer thread busy formatting, three threads share
+    // two cores, and at equal priority this one took the simulation thread's turns: --mcap cost
+    // +15 % on the default world, against +10 % deprioritised (make bench, best of 6 each).
+    // Failing to lower it changes nothing but the timing.
+    const auto tid = static_cast<id_t>(::gettid());
+    errno = 0;
+    const int nice_now = ::getpriority(PRIO_PROCESS, tid);
+    if (errno == 0) (void)::setpriority(PRIO_PROCESS, tid, std::min(nice_now + 10, 19));
     std::unique_lock lock(mu);
     for (;;) {
       cv.wait(lock, [&] { return pending || stop; });

@@ -81,7 +81,7 @@ TrajectoryWriter::TrajectoryWriter(const WorldSpec& spec, const OutputDir& out,
   const std::size_t frame_bytes = sizeof(DroneState) * spec.drones.size() +
                                   sizeof(ObstacleState) * spec.obstacles.size() +
                                   sizeof(Event) * events;
-  frames_.resize(std::clamp<std::size_t>(kFrameMemory / frame_bytes, 4, 16));
+  frames_.resize(std::clamp<std::size_t>(kFrameMemory / frame_bytes, kMinFrames, kMaxFrames));
   wake_batch_ = static_cast<int>(frames_.size()) / 2;
   last_wake_ = std::chrono::steady_clock::now();
   for (Frame& f : frames_) {
