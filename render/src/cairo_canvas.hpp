@@ -1,7 +1,8 @@
 #pragma once
-// CairoCanvas: Cairo drawing on an RgbaImage. Cairo keeps premultiplied native-endian ARGB32;
-// the canvas converts the image in on construction and back out in finish(), so callers see
-// plain RGBA (opaque images stay exact). Text is set in DejaVu Sans (fonts-dejavu-core) through
+// CairoCanvas: Cairo drawing on an RgbaImage, in place. Cairo keeps premultiplied native-endian
+// ARGB32; the canvas converts the image's bytes to it on construction and back in finish(), so
+// callers see plain RGBA (opaque images stay exact). Between the two the bytes are Cairo's: read
+// the image only after finish(). Text is set in DejaVu Sans (fonts-dejavu-core) through
 // Cairo's toy font API, which fontconfig resolves; anti-aliasing is Cairo's default.
 #include <cairo.h>
 
@@ -21,35 +22,33 @@ namespace cmasim::render {
 class CairoCanvas {
  public:
   explicit CairoCanvas(RgbaImage& image) : image_(image) {
-    stride_ = cairo_format_stride_for_width(CAIRO_FORMAT_ARGB32, image.width);
-    pixels_.resize(static_cast<std::size_t>(stride_) * static_cast<std::size_t>(image.height));
-    for (int y = 0; y < image.height; ++y) {
-      auto* row =
-          reinterpret_cast<std::uint32_t*>(pixels_.data() + static_cast<std::size_t>(y) * stride_);
-      for (int x = 0; x < image.width; ++x) {
-        const std::uint8_t* p = image.at(x, y);
-        const std::uint32_t a = p[3];
-        if (a == 255) {  // opaque (nearly every pixel): premultiplying changes nothing
-          row[x] = 0xFF000000u | (std::uint32_t{p[0]} << 16) | (std::uint32_t{p[1]} << 8) | p[2];
-          continue;
-        }
-        const auto pm = [a](std::uint32_t c) { return (c * a + 127) / 255; };
-        row[x] = (a << 24) | (pm(p[0]) << 16) | (pm(p[1]) << 8) | pm(p[2]);
-      }
-    }
-    surface_ = cairo_image_surface_create_for_data(pixels_.data(), CAIRO_FORMAT_ARGB32, image.width,
-                                                   image.height, stride_);
+    // Cairo draws on the image's own bytes (an ARGB32 row is 4 bytes a pixel, as RGBA is), so a
+    // canvas needs no second buffer: each is megabytes, and fresh memory costs page faults.
+    if (cairo_format_stride_for_width(CAIRO_FORMAT_ARGB32, image.width) != 4 * image.width)
+      throw std::runtime_error("cairo: unexpected row stride");
+    to_cairo();
+    surface_ = cairo_image_surface_create_for_data(image.rgba.data(), CAIRO_FORMAT_ARGB32,
+                                                   image.width, image.height, 4 * image.width);
     cr_ = cairo_create(surface_);
     if (cairo_status(cr_) != CAIRO_STATUS_SUCCESS) throw std::runtime_error("cairo: cannot draw");
   }
   ~CairoCanvas() {
+    finish();  // the image is RGBA again, drawn or not
     cairo_destroy(cr_);
     cairo_surface_destroy(surface_);
   }
   CairoCanvas(const CairoCanvas&) = delete;
   CairoCanvas& operator=(const CairoCanvas&) = delete;
 
-  cairo_t* cr() { return cr_; }
+  // The context, for drawing: the image's bytes are Cairo's again if finish() had turned them
+  // back into RGBA.
+  cairo_t* cr() {
+    if (rgba_) {
+      to_cairo();
+      cairo_surface_mark_dirty(surface_);
+    }
+    return cr_;
+  }
   void font(double size_px, bool bold) {
     cairo_select_font_face(cr_, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
                            bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
@@ -62,7 +61,7 @@ class CairoCanvas {
   // come from user files: invalid bytes are shown as U+FFFD.
   void show_text(std::string_view text) {
     const std::string t = valid_utf8(text);
-    cairo_show_text(cr_, t.c_str());
+    cairo_show_text(cr(), t.c_str());
   }
   cairo_text_extents_t extents(std::string_view text) {
     const std::string t = valid_utf8(text);
@@ -100,38 +99,54 @@ class CairoCanvas {
     }
     return out;
   }
-  // Copies the drawing back into the image (un-premultiplied RGBA).
+  // Turns the drawing back into the image's un-premultiplied RGBA (drawing may go on after).
   void finish() {
+    if (rgba_) return;
     cairo_surface_flush(surface_);
-    for (int y = 0; y < image_.height; ++y) {
-      const auto* row = reinterpret_cast<const std::uint32_t*>(
-          pixels_.data() + static_cast<std::size_t>(y) * stride_);
-      for (int x = 0; x < image_.width; ++x) {
-        const std::uint32_t v = row[x], a = v >> 24;
-        std::uint8_t* p = image_.at(x, y);
-        if (a == 255) {  // opaque: the divisions below would give the same bytes
-          p[0] = static_cast<std::uint8_t>(v >> 16);
-          p[1] = static_cast<std::uint8_t>(v >> 8);
-          p[2] = static_cast<std::uint8_t>(v);
-          p[3] = 255;
-          continue;
-        }
-        const auto un = [a](std::uint32_t c) {
-          return static_cast<std::uint8_t>(
-              a == 0 ? 0 : std::min<std::uint32_t>(255, (c * 255 + a / 2) / a));
-        };
-        p[0] = un((v >> 16) & 255);
-        p[1] = un((v >> 8) & 255);
-        p[2] = un(v & 255);
-        p[3] = static_cast<std::uint8_t>(a);
+    std::uint8_t* p = image_.rgba.data();
+    for (std::size_t i = 0, n = image_.rgba.size(); i < n; i += 4) {
+      std::uint32_t v;
+      std::memcpy(&v, p + i, 4);
+      const std::uint32_t a = v >> 24;
+      if (a == 255) {  // opaque: the divisions below would give the same bytes
+        p[i] = static_cast<std::uint8_t>(v >> 16);
+        p[i + 1] = static_cast<std::uint8_t>(v >> 8);
+        p[i + 2] = static_cast<std::uint8_t>(v);
+        p[i + 3] = 255;
+        continue;
       }
+      const auto un = [a](std::uint32_t c) {
+        return static_cast<std::uint8_t>(
+            a == 0 ? 0 : std::min<std::uint32_t>(255, (c * 255 + a / 2) / a));
+      };
+      p[i] = un((v >> 16) & 255);
+      p[i + 1] = un((v >> 8) & 255);
+      p[i + 2] = un(v & 255);
+      p[i + 3] = static_cast<std::uint8_t>(a);
     }
+    rgba_ = true;
   }
 
  private:
+  // The image's RGBA bytes, in place, as Cairo's premultiplied native-endian ARGB32.
+  void to_cairo() {
+    std::uint8_t* p = image_.rgba.data();
+    for (std::size_t i = 0, n = image_.rgba.size(); i < n; i += 4) {
+      const std::uint32_t a = p[i + 3];
+      std::uint32_t v;
+      if (a == 255) {  // opaque (nearly every pixel): premultiplying changes nothing
+        v = 0xFF000000u | (std::uint32_t{p[i]} << 16) | (std::uint32_t{p[i + 1]} << 8) | p[i + 2];
+      } else {
+        const auto pm = [a](std::uint32_t c) { return (c * a + 127) / 255; };
+        v = (a << 24) | (pm(p[i]) << 16) | (pm(p[i + 1]) << 8) | pm(p[i + 2]);
+      }
+      std::memcpy(p + i, &v, 4);
+    }
+    rgba_ = false;
+  }
+
   RgbaImage& image_;
-  int stride_ = 0;
-  std::vector<unsigned char> pixels_;
+  bool rgba_ = true;  // the bytes are RGBA now (not Cairo's)
   cairo_surface_t* surface_ = nullptr;
   cairo_t* cr_ = nullptr;
 };
