@@ -92,7 +92,8 @@ Json base_record(const Sweep& sw, int index) {
   return r;
 }
 
-[[noreturn]] void child_main(const Sweep& sw, int index, const OutputDir& dir) {
+[[noreturn]] void child_main(const Sweep& sw, int index, const OutputDir& dir,
+                             const std::string& cell_json) {
   ::signal(SIGINT, SIG_DFL);
   ::signal(SIGTERM, SIG_DFL);
   ::signal(SIGHUP, SIG_DFL);
@@ -107,6 +108,17 @@ Json base_record(const Sweep& sw, int index) {
   ::dup2(err, STDERR_FILENO);
   ::close(out);
   ::close(err);
+  // The cell's description and its world, written here rather than by the parent before the
+  // fork: each is an fsync'd file, and the parent starts the runs one after another, so with
+  // the files written there every run started a few milliseconds late.
+  try {
+    dir.write_atomically("cell.json", cell_json);
+    dir.write_atomically("world.yaml", sw.run_world_yaml(index));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cmasim: error: %s\n", e.what());
+    std::fflush(stderr);
+    ::_exit(kChildException);
+  }
   // Test hook (tests/sweep, docs/sweep.md): this run crashes as a segfaulting simulation would.
   if (const char* c = std::getenv("CMASIM_TEST_CRASH_RUN"); c && std::to_string(index) == c) {
     std::fprintf(stderr, "cmasim: run %d crashes on purpose (CMASIM_TEST_CRASH_RUN)\n", index);
@@ -349,9 +361,9 @@ SweepOutcome run_sweep(const Sweep& sw, const SweepOptions& o) {
     for (const char* key : {"status", "error", "derived", "summary", "run_wall_time"})
       cell.erase(key);
     cell["spec"] = sw.spec_path();
-    dir.write_atomically("cell.json", cell.dump(2) + "\n");
-    dir.write_atomically("world.yaml", sw.run_world_yaml(i));
-    return batch::fork_child(i, [&sw, i, dir](int) { child_main(sw, i, dir); });
+    const std::string cell_json = cell.dump(2) + "\n";
+    return batch::fork_child(i,
+                             [&sw, i, dir, &cell_json](int) { child_main(sw, i, dir, cell_json); });
   };
   const auto finished = [&](const batch::ForkedChild& c, int status, bool timed_out) {
     const OutputDir dir = runs.subdir(sw.run(c.index).hash);
