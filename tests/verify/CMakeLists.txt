@@ -2,7 +2,8 @@
 # renderer's 2D chart and the verify figures (cli/verify_plot.cpp is compiled in, it has no
 # CLI11 dependency).
 cmasim_add_test(verify_tests
-  SOURCES grid_search_test.cpp grid_searcher_test.cpp grid_cma_test.cpp movingai_test.cpp
+  SOURCES grid_search_test.cpp grid_searcher_test.cpp grid_search_random_test.cpp
+          grid_cma_test.cpp movingai_test.cpp
           protocol_test.cpp chart_test.cpp
           verify_plot_test.cpp ${PROJECT_SOURCE_DIR}/cli/verify_plot.cpp
   LIBS cmasim_verify cmasim_render)

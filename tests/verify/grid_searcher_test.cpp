@@ -1,6 +1,7 @@
 // The fast GridSearcher against the original one-shot A* / Theta* (reference_grid_search.hpp):
-// identical lengths, cells and expansion counts on the shipped maps and on generated maps of
-// every kind, with one searcher reused across all queries; and its line of sight against the
+// plain A* and Theta* with identical lengths, cells and expansion counts, and jump point search
+// (astar()) with identical lengths along a valid path, on the shipped maps and on generated maps
+// of every kind, with one searcher reused across all queries; and its line of sight against the
 // free function.
 #include <gtest/gtest.h>
 
@@ -10,6 +11,7 @@
 #include "cmasim/planner/grid2d/grid_search.hpp"
 #include "cmasim/planner/grid2d/map_generators.hpp"
 #include "cmasim/planner/grid2d/movingai.hpp"
+#include "grid_path_checks.hpp"
 #include "reference_grid_search.hpp"
 
 namespace cmasim::planner::grid2d {
@@ -30,10 +32,16 @@ void expect_same_as_reference(const MovingAiMap& map, const std::vector<MovingAi
       SCOPED_TRACE(testing::Message() << "start " << s.start.x << "," << s.start.y << " goal "
                                       << s.goal.x << "," << s.goal.y);
       const GridPath a = test::reference::astar(grid, s.start, s.goal, tie);
-      ASSERT_EQ(searcher.astar(s.start, s.goal, tie), a.found);
+      ASSERT_EQ(searcher.plain_astar(s.start, s.goal, tie), a.found);
       EXPECT_EQ(searcher.length(), a.length);  // bit for bit
       EXPECT_EQ(searcher.cells(), a.cells);
       EXPECT_EQ(searcher.expanded(), a.expanded);
+      // Jump point search: the same length bit for bit (every optimal path has the same
+      // straight and diagonal move counts, summed the same way), along a valid grid path.
+      ASSERT_EQ(searcher.astar(s.start, s.goal, tie), a.found);
+      EXPECT_EQ(searcher.length(), a.length);
+      if (a.found) test::expect_valid_grid_path(grid, searcher.cells(), s.start, s.goal);
+      EXPECT_LE(searcher.expanded(), a.expanded);
       const GridPath t = test::reference::theta_star(grid, s.start, s.goal, tie);
       ASSERT_EQ(searcher.theta_star(s.start, s.goal, tie), t.found);
       EXPECT_EQ(searcher.length(), t.length);

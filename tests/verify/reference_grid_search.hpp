@@ -58,8 +58,11 @@ inline bool move_allowed(const OccupancyGrid& grid, int x, int y, int dx, int dy
   return true;
 }
 
+// The correctly rounded distance, as GridSearcher computes it (dx^2 + dy^2 is exact; std::hypot,
+// which the original used, differs from it in the last bit for 0.6% of the pairs below 1024).
 inline double euclid(const Cell& a, const Cell& b) {
-  return std::hypot(static_cast<double>(a.x - b.x), static_cast<double>(a.y - b.y));
+  const double dx = a.x - b.x, dy = a.y - b.y;
+  return std::sqrt(dx * dx + dy * dy);
 }
 
 inline GridPath finish(const OccupancyGrid& grid, const SearchState& s, int goal_index,

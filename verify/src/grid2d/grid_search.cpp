@@ -13,8 +13,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // decides which of two equally good parents a node keeps.
 constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
 constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-// The distance table is kept below this many entries (32 MiB); larger grids call std::hypot.
-constexpr std::size_t kMaxDistanceTable = std::size_t{1} << 22;
 
 }  // namespace
 
@@ -42,19 +40,45 @@ GridSearcher::GridSearcher(const OccupancyGrid& grid)
           blocked_sum_[static_cast<std::size_t>(y + 1) * (width_ + 1) + x] -
           blocked_sum_[static_cast<std::size_t>(y) * (width_ + 1) + x] +
           (grid.blocked(x, y) ? 1 : 0);
+  // moves_[i] bit k: move k allowed from cell i. forced_[i] bit k (straight move k): a straight
+  // run arriving at cell i in direction k has a forced neighbour there (the cell behind it on one
+  // side is blocked, the cell beside it on that side is free), which makes i a jump point
+  // (jump_straight).
   moves_.assign(padded, 0);
+  forced_.assign(padded, 0);
   for (int y = 0; y < height_; ++y)
     for (int x = 0; x < width_; ++x) {
       if (grid.blocked(x, y)) continue;
-      std::uint8_t m = 0;
+      std::uint8_t m = 0, f = 0;
       for (int k = 0; k < 8; ++k) {
         const int dx = kDx[k], dy = kDy[k];
+        if (k < 4)
+          for (const int side : {1, -1}) {  // the two sides of the run: (dy, dx), (-dy, -dx)
+            const int sx = side * dy, sy = side * dx;
+            if (grid.blocked(x - dx + sx, y - dy + sy) && !grid.blocked(x + sx, y + sy))
+              f = static_cast<std::uint8_t>(f | (1u << k));
+          }
         if (grid.blocked(x + dx, y + dy)) continue;
         if (dx != 0 && dy != 0 && (grid.blocked(x + dx, y) || grid.blocked(x, y + dy))) continue;
         m = static_cast<std::uint8_t>(m | (1u << k));
       }
       moves_[pad(x, y)] = m;
+      forced_[pad(x, y)] = f;
     }
+  for (int k = 0; k < 8; ++k) offset_[k] = kDx[k] + kDy[k] * stride_;
+  // The blocked cells as bits, row by row and column by column (line of sight).
+  row_words_ = (width_ + 63) / 64;
+  column_words_ = (height_ + 63) / 64;
+  row_bits_.assign(static_cast<std::size_t>(row_words_) * height_, 0);
+  column_bits_.assign(static_cast<std::size_t>(column_words_) * width_, 0);
+  for (int y = 0; y < height_; ++y)
+    for (int x = 0; x < width_; ++x)
+      if (grid.blocked(x, y)) {
+        row_bits_[static_cast<std::size_t>(y) * row_words_ + x / 64] |= std::uint64_t{1}
+                                                                        << (x % 64);
+        column_bits_[static_cast<std::size_t>(x) * column_words_ + y / 64] |= std::uint64_t{1}
+                                                                              << (y % 64);
+      }
   nodes_.assign(padded, Node{kInf, -1, 0});
   ring_.resize(kRing);
   for (std::vector<OpenEntry>& b : ring_) b.reserve(64);
@@ -62,24 +86,75 @@ GridSearcher::GridSearcher(const OccupancyGrid& grid)
   cells_.reserve(256);
 }
 
-void GridSearcher::build_distance_table() {
-  // Built on the first Theta* query (A* does not need it). The table holds std::hypot's own
-  // values, so lengths are bit-identical with and without it.
-  const std::size_t table = static_cast<std::size_t>(width_) * height_;
-  distance_built_ = true;
-  if (table > kMaxDistanceTable) return;
-  distance_.resize(table);
-  for (int dy = 0; dy < height_; ++dy)
-    for (int dx = 0; dx < width_; ++dx)
-      distance_[static_cast<std::size_t>(dy) * width_ + dx] =
-          std::hypot(static_cast<double>(dx), static_cast<double>(dy));
+void GridSearcher::build_landmarks(int count) {
+  count = std::clamp(count, 0, kMaxLandmarks);
+  const std::size_t padded = blocked_.size();
+  const std::uint8_t* blocked = blocked_.data();
+  const std::int32_t step[4] = {1, -1, stride_, -stride_};
+  std::vector<std::int32_t> queue(padded);
+  // Breadth-first step distances from `from` over free cells (4-connected) into the cells of d
+  // that are still -1 (all of them after a reset).
+  const auto bfs = [&](std::int32_t from, std::vector<std::int32_t>& d, bool reset) {
+    if (reset) d.assign(padded, -1);
+    std::size_t head = 0, tail = 0;
+    d[from] = 0;
+    queue[tail++] = from;
+    while (head < tail) {
+      const std::int32_t c = queue[head++];
+      for (const std::int32_t s : step) {
+        const std::int32_t n = c + s;
+        if (blocked[n] || d[n] >= 0) continue;
+        d[n] = d[c] + 1;
+        queue[tail++] = n;
+      }
+    }
+    return tail;  // cells reached
+  };
+  // The largest component (the first in scan order among equals), by one search from each
+  // component's first cell into one array.
+  std::vector<std::int32_t> d(padded, -1);
+  std::int32_t seed = -1;
+  std::size_t best = 0;
+  for (int y = 0; y < height_; ++y)
+    for (int x = 0; x < width_; ++x) {
+      const std::int32_t i = pad(x, y);
+      if (blocked[i] || d[i] >= 0) continue;
+      const std::size_t size = bfs(i, d, false);
+      if (size > best) {
+        best = size;
+        seed = i;
+      }
+    }
+  landmark_count_ = 0;
+  landmark_d4_.clear();
+  if (seed < 0 || count == 0) return;
+  // Farthest first: each landmark is the cell farthest from the nearest earlier one (from the
+  // seed, for the first); among equals the lowest index.
+  std::vector<std::int32_t> nearest;
+  bfs(seed, nearest, true);
+  std::vector<std::vector<std::int32_t>> fields;
+  for (int l = 0; l < count; ++l) {
+    std::int32_t far = -1;
+    for (std::size_t i = 0; i < padded; ++i)
+      if (nearest[i] > 0 && (far < 0 || nearest[i] > nearest[far]))
+        far = static_cast<std::int32_t>(i);
+    if (far < 0) break;  // every cell of the component is a landmark already
+    fields.emplace_back();
+    bfs(far, fields.back(), true);
+    for (std::size_t i = 0; i < padded; ++i) nearest[i] = std::min(nearest[i], fields.back()[i]);
+  }
+  landmark_count_ = static_cast<int>(fields.size());
+  landmark_d4_.assign(padded * landmark_count_, -1);
+  for (std::size_t i = 0; i < padded; ++i)
+    for (int l = 0; l < landmark_count_; ++l) landmark_d4_[i * landmark_count_ + l] = fields[l][i];
 }
 
-double GridSearcher::euclid(int dx, int dy) const {
-  dx = std::abs(dx);
-  dy = std::abs(dy);
-  if (!distance_.empty()) return distance_[static_cast<std::size_t>(dy) * width_ + dx];
-  return std::hypot(static_cast<double>(dx), static_cast<double>(dy));
+inline double GridSearcher::euclid(int dx, int dy) {
+  // dx^2 + dy^2 is exact in a double for any grid side below 2^26, so this is the correctly
+  // rounded distance (std::hypot is not: it differs in the last bit for ~0.6% of the pairs), and
+  // a square root costs less than a lookup in a table of a few MiB.
+  const double x = dx, y = dy;
+  return std::sqrt(x * x + y * y);
 }
 
 void GridSearcher::next_generation() {
@@ -109,36 +184,60 @@ bool GridSearcher::padded_los(int ax, int ay, int bx, int by) const {
     const std::int32_t* c = blocked_sum_.data();
     if (c[y1 * w + x1] - c[y0 * w + x1] - c[y1 * w + x0] + c[y0 * w + x0] == 0) return true;
   }
-  const long dx = std::abs(bx - ax), dy = std::abs(by - ay);
-  const int sx = bx > ax ? 1 : -1;
-  const int sy_step = by > ay ? stride_ : -stride_;
-  std::int32_t i = pad(ax, ay);
-  const std::uint8_t* blocked = blocked_.data();
-  if (blocked[i]) return false;
-  long ix = 0, iy = 0;
-  // The segment crosses the next vertical grid line at t = (ix + 1/2) / dx and the next
-  // horizontal one at (iy + 1/2) / dy; compared without division, as in line_of_sight().
-  long cross_x = dy, cross_y = dx;  // (1 + 2 ix) dy and (1 + 2 iy) dx
-  while (ix < dx || iy < dy) {
-    if (cross_x == cross_y) {
-      if (blocked[i + sx] || blocked[i + sy_step]) return false;
-      i += sx + sy_step;
-      ++ix;
-      ++iy;
-      cross_x += 2 * dy;
-      cross_y += 2 * dx;
-    } else if (cross_x < cross_y) {
-      i += sx;
-      ++ix;
-      cross_x += 2 * dy;
-    } else {
-      i += sy_step;
-      ++iy;
-      cross_y += 2 * dx;
+  return bit_los(ax, ay, bx, by);
+}
+
+namespace {
+
+// No bit set in bits [lo, hi] of a row of 64-bit words.
+bool bits_clear(const std::uint64_t* row, long lo, long hi) {
+  const long first = lo >> 6, last = hi >> 6;
+  const std::uint64_t lo_mask = ~std::uint64_t{0} << (lo & 63);
+  const std::uint64_t hi_mask = ~std::uint64_t{0} >> (63 - (hi & 63));
+  if (first == last) return (row[first] & lo_mask & hi_mask) == 0;
+  if (row[first] & lo_mask) return false;
+  for (long w = first + 1; w < last; ++w)
+    if (row[w]) return false;
+  return (row[last] & hi_mask) == 0;
+}
+
+}  // namespace
+
+bool GridSearcher::bit_los(int ax, int ay, int bx, int by) const {
+  // The cells line_of_sight() visits, corner cells included, are exactly those whose closed
+  // square meets the segment between the two centres. Along the major axis u (the longer of x
+  // and y) with minor offset r = 0 .. dv, the segment covers minor row r for u in
+  // [(r - 1/2) du / dv, (r + 1/2) du / dv] (clipped to the ends), so the row's cells run from
+  // lo(r) = ceil(((2r - 1) du - dv) / 2dv) to hi(r) = floor(((2r + 1) du + dv) / 2dv), relative to
+  // the start. Each row is one test of a few machine words; hi is kept as quotient and remainder,
+  // and lo(r + 1) = hi(r), or hi(r) - 1 where the segment passes exactly through a corner.
+  const bool x_major = std::abs(bx - ax) >= std::abs(by - ay);
+  const int u0 = x_major ? ax : ay, u1 = x_major ? bx : by;
+  const int v0 = x_major ? ay : ax, v1 = x_major ? by : bx;
+  const std::uint64_t* bits = x_major ? row_bits_.data() : column_bits_.data();
+  const long words = x_major ? row_words_ : column_words_;
+  const long du = std::abs(u1 - u0), dv = std::abs(v1 - v0);
+  const int su = u1 >= u0 ? 1 : -1, sv = v1 >= v0 ? 1 : -1;
+  const auto clear = [&](long r, long lo, long hi) {
+    const long a = u0 + su * lo, b = u0 + su * hi;
+    return bits_clear(bits + (v0 + sv * r) * words, std::min(a, b), std::max(a, b));
+  };
+  if (dv == 0) return clear(0, 0, du);
+  const long denominator = 2 * dv;
+  const long q_step = 2 * du / denominator, rem_step = 2 * du % denominator;
+  long q = (du + dv) / denominator, rem = (du + dv) % denominator;  // hi(0)
+  long lo = 0;
+  for (long r = 0; r < dv; ++r) {
+    if (!clear(r, lo, q)) return false;
+    lo = rem != 0 ? q : q - 1;
+    q += q_step;
+    rem += rem_step;
+    if (rem >= denominator) {
+      rem -= denominator;
+      ++q;
     }
-    if (blocked[i]) return false;
   }
-  return true;
+  return clear(dv, lo, du);
 }
 
 // The open list. Entries are ordered by f, then g (larger or smaller first), then index: a strict
@@ -247,8 +346,9 @@ bool GridSearcher::open_pop(OpenEntry& out, const L& later) {
   }
 }
 
-template <bool kAnyAngle, bool kLargerG>
-bool GridSearcher::search(const Cell& start, const Cell& goal) {
+bool GridSearcher::begin_query(const Cell& start, const Cell& goal) {
+  // Clears the last result; false if start or goal is outside or blocked. Otherwise a new
+  // generation (2 gen: reached, 2 gen + 1: closed) and an empty open list.
   found_ = false;
   length_ = 0.0;
   expanded_ = 0;
@@ -260,14 +360,38 @@ bool GridSearcher::search(const Cell& start, const Cell& goal) {
       blocked_[pad(goal.x, goal.y)])
     return false;
   next_generation();
-  const std::uint32_t reached = 2 * generation_, closed = reached + 1;
+  open_clear();
+  return true;
+}
+
+template <bool kAnyAngle, bool kLargerG>
+bool GridSearcher::search(const Cell& start, const Cell& goal) {
+  if (!begin_query(start, goal)) return false;
+  const std::uint32_t reached = 2 * generation_;
+  const std::uint32_t closed = reached + 1;
   // The binary heap's order: "later" entries are expanded later. A strict total order (an index
   // is pushed again only with a smaller g), so any correct heap expands in the same order.
   const Later<kLargerG> later;
   const int gx = goal.x, gy = goal.y;
+  // Theta* with landmarks: the goal's distances, if it is in their component (otherwise the
+  // start is not either, or the search fails anyway: the landmark term is left out).
+  const int landmarks =
+      kAnyAngle && landmark_count_ > 0 &&
+              landmark_d4_[static_cast<std::size_t>(pad(gx, gy)) * landmark_count_] >= 0
+          ? landmark_count_
+          : 0;
+  for (int l = 0; l < landmarks; ++l)
+    goal_d4_[l] = landmark_d4_[static_cast<std::size_t>(pad(gx, gy)) * landmarks + l];
+  const std::int32_t* d4 = landmark_d4_.data();
   const auto h = [&](int x, int y) {
     if constexpr (kAnyAngle) {
-      return euclid(x - gx, y - gy);
+      const double e = euclid(x - gx, y - gy);
+      if (landmarks == 0) return e;
+      const std::int32_t* d = d4 + static_cast<std::size_t>(pad(x, y)) * landmarks;
+      std::int32_t m = 0;
+      for (int l = 0; l < landmarks; ++l) m = std::max(m, std::abs(d[l] - goal_d4_[l]));
+      // 1/sqrt2 rounded down by 6e-14 relative: the product stays below the bound after rounding.
+      return std::max(e, m * 0.7071067811865);
     } else {
       const int dx = std::abs(x - gx), dy = std::abs(y - gy);
       return std::max(dx, dy) + (std::numbers::sqrt2 - 1.0) * std::min(dx, dy);
@@ -280,7 +404,6 @@ bool GridSearcher::search(const Cell& start, const Cell& goal) {
   const std::int32_t goal_index = pad(goal.x, goal.y);
   Node* nodes = nodes_.data();
   nodes[start_index] = Node{0.0, start_index, reached};
-  open_clear();
   open_push({h(start.x, start.y), 0.0, start_index}, later);
   OpenEntry top;
   while (open_pop(top, later)) {
@@ -288,11 +411,11 @@ bool GridSearcher::search(const Cell& start, const Cell& goal) {
     if (cur.stamp == closed || top.g != cur.g) continue;  // stale entry
     cur.stamp = closed;
     ++expanded_;
+    const int cx = top.index % stride - 1, cy = top.index / stride - 1;
     if (top.index == goal_index) {
       finish(goal_index, kAnyAngle);
       return true;
     }
-    const int cx = top.index % stride - 1, cy = top.index / stride - 1;
     const std::int32_t p = cur.parent;
     const int px = p % stride - 1, py = p / stride - 1;
     const double g_cur = cur.g;
@@ -303,8 +426,8 @@ bool GridSearcher::search(const Cell& start, const Cell& goal) {
       if (!(moves & 1u)) continue;
       const std::int32_t ni = top.index + offset[k];
       Node& n = nodes[ni];
-      const bool seen = n.stamp == reached;
-      if (n.stamp == closed) continue;
+      if (nodes[ni].stamp == closed) continue;
+      const bool seen = nodes[ni].stamp == reached;
       const double g_old = seen ? n.g : kInf;
       const double step = g_cur + (k < 4 ? 1.0 : std::numbers::sqrt2);
       double candidate = step;
@@ -323,11 +446,148 @@ bool GridSearcher::search(const Cell& start, const Cell& goal) {
       }
       if (candidate < g_old) {
         n = Node{candidate, parent, reached};
+        nodes[ni].stamp = reached;
         open_push({candidate + h(nx, ny), candidate, ni}, later);
       }
     }
   }
   return false;
+}
+
+// Jump point search (Harabor & Grastien 2011, in the form without corner cutting of Harabor &
+// Grastien 2014): A* over jump points only. From an expanded node it runs straight or diagonal
+// in the directions its arrival leaves open (its natural and forced neighbours) until a node that
+// can start an optimal turn: one with a forced neighbour, one from which a straight run finds
+// such a node (diagonal runs), or the goal. Every optimal grid path has an equally long one
+// through jump points, so the length is the A* optimum; only the path chosen among equals and
+// the expansion count differ from plain A*.
+std::int32_t GridSearcher::jump_straight(std::int32_t from, int k, std::int32_t goal,
+                                         int& steps) const {
+  const std::int32_t step = offset_[k];
+  const std::uint8_t bit = static_cast<std::uint8_t>(1u << k);
+  const std::uint8_t* blocked = blocked_.data();
+  const std::uint8_t* forced = forced_.data();
+  std::int32_t n = from;
+  for (int s = 1;; ++s) {
+    n += step;
+    if (blocked[n]) return -1;
+    if (n == goal || (forced[n] & bit)) {
+      steps = s;
+      return n;
+    }
+  }
+}
+
+std::int32_t GridSearcher::jump_diagonal(std::int32_t from, int k, std::int32_t goal,
+                                         int& steps) const {
+  const std::int32_t step = offset_[k];
+  const unsigned bit = 1u << k;
+  const int horizontal = kDx[k] > 0 ? 0 : 1, vertical = kDy[k] > 0 ? 2 : 3;
+  const std::uint8_t* moves = moves_.data();
+  std::int32_t n = from;
+  int unused = 0;
+  for (int s = 1; moves[n] & bit; ++s) {
+    n += step;
+    if (n == goal || jump_straight(n, horizontal, goal, unused) >= 0 ||
+        jump_straight(n, vertical, goal, unused) >= 0) {
+      steps = s;
+      return n;
+    }
+  }
+  return -1;
+}
+
+template <bool kLargerG>
+bool GridSearcher::jump_point_search(const Cell& start, const Cell& goal) {
+  if (!begin_query(start, goal)) return false;
+  const std::uint32_t reached = 2 * generation_;
+  const std::uint32_t closed = reached + 1;
+  const Later<kLargerG> later;
+  const int gx = goal.x, gy = goal.y;
+  const std::int32_t stride = stride_;
+  const auto h = [&](std::int32_t i) {
+    const int dx = std::abs(i % stride - 1 - gx), dy = std::abs(i / stride - 1 - gy);
+    return std::max(dx, dy) + (std::numbers::sqrt2 - 1.0) * std::min(dx, dy);
+  };
+  const std::int32_t start_index = pad(start.x, start.y);
+  const std::int32_t goal_index = pad(goal.x, goal.y);
+  const std::uint8_t* blocked = blocked_.data();
+  Node* nodes = nodes_.data();
+  nodes[start_index] = Node{0.0, start_index, reached};
+  open_push({h(start_index), 0.0, start_index}, later);
+  OpenEntry top;
+  while (open_pop(top, later)) {
+    const std::int32_t c = top.index;
+    Node& cur = nodes[c];
+    if (cur.stamp == closed || top.g != cur.g) continue;  // stale entry
+    cur.stamp = closed;
+    ++expanded_;
+    if (c == goal_index) {
+      finish_jumps(goal_index);
+      return true;
+    }
+    // The directions to run in: every allowed move from the start; otherwise the arrival's
+    // natural neighbours and, after a straight run, the forced ones.
+    unsigned dirs = moves_[c];
+    if (cur.parent != c) {
+      const int dx = (c % stride > cur.parent % stride) - (c % stride < cur.parent % stride);
+      const int dy = (c / stride > cur.parent / stride) - (c / stride < cur.parent / stride);
+      const auto diagonal = [](int x, int y) { return 4 + (x < 0 ? 2 : 0) + (y < 0 ? 1 : 0); };
+      unsigned want;
+      if (dy == 0) {
+        want = 1u << (dx > 0 ? 0 : 1);
+        const std::int32_t back = c - dx;
+        if (blocked[back + stride] && !blocked[c + stride]) want |= 1u << 2 | 1u << diagonal(dx, 1);
+        if (blocked[back - stride] && !blocked[c - stride])
+          want |= 1u << 3 | 1u << diagonal(dx, -1);
+      } else if (dx == 0) {
+        want = 1u << (dy > 0 ? 2 : 3);
+        const std::int32_t back = c - dy * stride;
+        if (blocked[back + 1] && !blocked[c + 1]) want |= 1u << 0 | 1u << diagonal(1, dy);
+        if (blocked[back - 1] && !blocked[c - 1]) want |= 1u << 1 | 1u << diagonal(-1, dy);
+      } else {
+        want = 1u << (dx > 0 ? 0 : 1) | 1u << (dy > 0 ? 2 : 3) | 1u << diagonal(dx, dy);
+      }
+      dirs &= want;
+    }
+    const double g_cur = cur.g;
+    for (int k = 0; dirs != 0; ++k, dirs >>= 1) {
+      if (!(dirs & 1u)) continue;
+      int steps = 0;
+      const std::int32_t j =
+          k < 4 ? jump_straight(c, k, goal_index, steps) : jump_diagonal(c, k, goal_index, steps);
+      if (j < 0) continue;
+      Node& n = nodes[j];
+      if (nodes[j].stamp == closed) continue;
+      const double g_old = nodes[j].stamp == reached ? n.g : kInf;
+      const double candidate = g_cur + (k < 4 ? steps : steps * std::numbers::sqrt2);
+      if (candidate < g_old) {
+        n = Node{candidate, c, reached};
+        nodes[j].stamp = reached;
+        open_push({candidate + h(j), candidate, j}, later);
+      }
+    }
+  }
+  return false;
+}
+
+void GridSearcher::finish_jumps(std::int32_t goal_index) {
+  // Each jump is one straight or one diagonal run: fill in its cells, count its moves.
+  found_ = true;
+  long straight = 0, diagonal = 0;
+  for (std::int32_t i = goal_index;; i = nodes_[i].parent) {
+    const int x = i % stride_ - 1, y = i / stride_ - 1;
+    cells_.push_back({x, y});
+    const std::int32_t p = nodes_[i].parent;
+    if (p == i) break;
+    const int px = p % stride_ - 1, py = p / stride_ - 1;
+    const int dx = (px > x) - (px < x), dy = (py > y) - (py < y);
+    const int run = std::max(std::abs(px - x), std::abs(py - y));
+    for (int s = 1; s < run; ++s) cells_.push_back({x + s * dx, y + s * dy});
+    (dx != 0 && dy != 0 ? diagonal : straight) += run;
+  }
+  std::reverse(cells_.begin(), cells_.end());
+  length_ = (straight + diagonal * std::numbers::sqrt2) * cell_;
 }
 
 void GridSearcher::finish(std::int32_t goal_index, bool any_angle) {
@@ -356,12 +616,16 @@ void GridSearcher::finish(std::int32_t goal_index, bool any_angle) {
 }
 
 bool GridSearcher::astar(const Cell& start, const Cell& goal, TieBreak tie) {
+  return tie == TieBreak::LargerG ? jump_point_search<true>(start, goal)
+                                  : jump_point_search<false>(start, goal);
+}
+
+bool GridSearcher::plain_astar(const Cell& start, const Cell& goal, TieBreak tie) {
   return tie == TieBreak::LargerG ? search<false, true>(start, goal)
                                   : search<false, false>(start, goal);
 }
 
 bool GridSearcher::theta_star(const Cell& start, const Cell& goal, TieBreak tie) {
-  if (!distance_built_) build_distance_table();
   return tie == TieBreak::LargerG ? search<true, true>(start, goal)
                                   : search<true, false>(start, goal);
 }

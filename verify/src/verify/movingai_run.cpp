@@ -13,6 +13,7 @@ std::vector<MovingAiOutcome> run_movingai(const grid2d::MovingAiMap& map,
                                           const ProtocolOptions& options,
                                           const MovingAiRunOptions& run) {
   grid2d::GridSearcher searcher(map.to_grid());
+  searcher.build_landmarks(kMovingAiLandmarks);
   PlannerConfig config = cma_config(run.cma_method, options);
   std::unique_ptr<GridCmaRunner> cma;
   if (run.with_cma) cma = std::make_unique<GridCmaRunner>(map, config, run.grid);

@@ -13,6 +13,9 @@
 
 namespace cmasim::planner::verify {
 
+// Landmarks for Theta*'s heuristic (GridSearcher::build_landmarks), built once per map.
+constexpr int kMovingAiLandmarks = 4;
+
 struct MovingAiOutcome {
   int line = 0;            // in the .scen file
   double optimal = 0.0;    // as published
