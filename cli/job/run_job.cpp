@@ -2,6 +2,8 @@
 
 #include <memory>
 #include <sstream>
+#include <string>
+#include <thread>
 
 #include "cmasim/export/mcap_exporter.hpp"
 #include "cmasim/export/scene_file.hpp"
@@ -56,6 +58,24 @@ std::string perception_line(const perception::PerceptionSystem& p) {
     << ", false blobs " << s.false_blobs << ", p95 position error " << s.p95_error_m * 1000
     << " mm";
   return o.str();
+}
+
+// Runs a and b at once (b on a thread of its own); the first failure's message, or "".
+template <class A, class B>
+std::string run_side_by_side(const A& a, const B& b) {
+  const auto attempt = [](const auto& f) -> std::string {
+    try {
+      f();
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return {};
+  };
+  std::string b_error;
+  std::thread other([&] { b_error = attempt(b); });
+  std::string a_error = attempt(a);
+  other.join();
+  return a_error.empty() ? b_error : a_error;
 }
 
 }  // namespace
@@ -183,16 +203,21 @@ RunJobResult run_job(const WorldSpec& spec, const RunJobOptions& job) {
   }
   if (job.paths) {
     // Before summary.json, whose "complete": true then covers them too.
+    // The two plots are drawn side by side: after the run, they are all that is left to do,
+    // and one needs none of the other's data (Cairo draws on separate surfaces from separate
+    // threads). On a 100-drone run they took a third of the wall time one after the other.
     options.finishers.emplace_back([&]() -> std::string {
-      try {
+      const auto plot_paths = [&] {
         const render::RgbaImage plot = render::draw_paths_plot(spec, paths);
-        render::write_png(out, "paths.png", plot.width, plot.height, plot.rgba.data(), 6);
+        render::write_png(out, "paths.png", plot.width, plot.height, plot.rgba.data(),
+                          render::kPlotZlibLevel);
+      };
+      const auto plot_flight = [&] {
         const render::RgbaImage fp = render::draw_flight_plot(spec, flight.trace());
-        render::write_png(out, "flight.png", fp.width, fp.height, fp.rgba.data(), 6);
-      } catch (const std::exception& e) {
-        return e.what();
-      }
-      return {};
+        render::write_png(out, "flight.png", fp.width, fp.height, fp.rgba.data(),
+                          render::kPlotZlibLevel);
+      };
+      return run_side_by_side(plot_paths, plot_flight);
     });
   }
 

@@ -20,7 +20,7 @@ constexpr Rgba kMedian{200, 40, 40, 255};
 constexpr double kText = 12.0, kTitle = 14.0;  // font sizes [px]
 
 double value_of(const Json& r, const std::string& m) {
-  if (r["status"] != "ok") return NAN;
+  if (record_status(r) != "ok") return NAN;
   const Json& d = r["derived"];
   const Json* at = nullptr;
   if (d.is_object() && d.contains(m)) {
@@ -161,7 +161,7 @@ void write_box_plots(const std::string& path, const TableInfo& info,
             d.categories, data);
     }
   }
-  render::write_png(path, canvas.image(), 6);
+  render::write_png(path, canvas.image(), render::kPlotZlibLevel);
 }
 
 }  // namespace cmasim::sweep

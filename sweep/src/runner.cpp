@@ -92,7 +92,8 @@ Json base_record(const Sweep& sw, int index) {
   return r;
 }
 
-[[noreturn]] void child_main(const Sweep& sw, int index, const OutputDir& dir) {
+[[noreturn]] void child_main(const Sweep& sw, int index, const OutputDir& dir,
+                             const std::string& cell_json) {
   ::signal(SIGINT, SIG_DFL);
   ::signal(SIGTERM, SIG_DFL);
   ::signal(SIGHUP, SIG_DFL);
@@ -107,6 +108,17 @@ Json base_record(const Sweep& sw, int index) {
   ::dup2(err, STDERR_FILENO);
   ::close(out);
   ::close(err);
+  // The cell's description and its world, written here rather than by the parent before the
+  // fork: each is an fsync'd file, and the parent starts the runs one after another, so with
+  // the files written there every run started a few milliseconds late.
+  try {
+    dir.write_atomically("cell.json", cell_json);
+    dir.write_atomically("world.yaml", sw.run_world_yaml(index));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cmasim: error: %s\n", e.what());
+    std::fflush(stderr);
+    ::_exit(kChildException);
+  }
   // Test hook (tests/sweep, docs/sweep.md): this run crashes as a segfaulting simulation would.
   if (const char* c = std::getenv("CMASIM_TEST_CRASH_RUN"); c && std::to_string(index) == c) {
     std::fprintf(stderr, "cmasim: run %d crashes on purpose (CMASIM_TEST_CRASH_RUN)\n", index);
@@ -144,7 +156,8 @@ Json base_record(const Sweep& sw, int index) {
     o.finishers.emplace_back([&]() -> std::string {
       try {
         const render::RgbaImage plot = render::draw_paths_plot(*spec, paths);
-        render::write_png(dir, "paths.png", plot.width, plot.height, plot.rgba.data(), 6);
+        render::write_png(dir, "paths.png", plot.width, plot.height, plot.rgba.data(),
+                          render::kPlotZlibLevel);
       } catch (const std::exception& e) {
         return e.what();
       }
@@ -189,11 +202,11 @@ Json finish_record(const Sweep& sw, const batch::ForkedChild& c, int status, boo
     r["status"] = "failed";
     why = "the run's process exited with status " + std::to_string(WEXITSTATUS(status));
   }
-  if (summary && r["status"] != "crashed" && r["status"] != "timeout") {
+  if (summary && record_status(r) != "crashed" && record_status(r) != "timeout") {
     r["summary"] = *summary;
     r["derived"] = derived_metrics(*summary);
   }
-  if (r["status"] != "ok") {
+  if (record_status(r) != "ok") {
     const std::string tail = tail_of(dir / "stderr.log");
     r["error"] = why.empty() ? tail : tail.empty() ? why : why + "; stderr: " + tail;
   }
@@ -317,7 +330,7 @@ SweepOutcome run_sweep(const Sweep& sw, const SweepOptions& o) {
   const auto t0 = Clock::now();
   auto last_write = Clock::now();
   int failed = 0;
-  for (const auto& [i, r] : done) failed += r["status"] != "ok";
+  for (const auto& [i, r] : done) failed += record_status(r) != "ok";
   const auto records = [&] {
     std::vector<Json> v;
     for (const auto& [i, r] : done) v.push_back(r);
@@ -348,15 +361,15 @@ SweepOutcome run_sweep(const Sweep& sw, const SweepOptions& o) {
     for (const char* key : {"status", "error", "derived", "summary", "run_wall_time"})
       cell.erase(key);
     cell["spec"] = sw.spec_path();
-    dir.write_atomically("cell.json", cell.dump(2) + "\n");
-    dir.write_atomically("world.yaml", sw.run_world_yaml(i));
-    return batch::fork_child(i, [&sw, i, dir](int) { child_main(sw, i, dir); });
+    const std::string cell_json = cell.dump(2) + "\n";
+    return batch::fork_child(i,
+                             [&sw, i, dir, &cell_json](int) { child_main(sw, i, dir, cell_json); });
   };
   const auto finished = [&](const batch::ForkedChild& c, int status, bool timed_out) {
     const OutputDir dir = runs.subdir(sw.run(c.index).hash);
     Json r = finish_record(sw, c, status, timed_out, fs::path(dir.path()));
     dir.write_atomically("result.json", r.dump(2) + "\n");
-    failed += r["status"] != "ok";
+    failed += record_status(r) != "ok";
     done[c.index] = std::move(r);
     checkpoint(false);
   };
@@ -453,7 +466,7 @@ MergeOutcome merge_sweep(const std::vector<std::string>& dirs, const std::string
   std::vector<Json> recs;
   for (auto& [i, r] : records) {
     recs.push_back(r);
-    m.failed += r["status"] != "ok";
+    m.failed += record_status(r) != "ok";
   }
   m.runs = info.runs_total;
   m.finished = static_cast<int>(recs.size());
