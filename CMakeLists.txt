@@ -51,8 +51,10 @@ add_subdirectory(engine)
 add_subdirectory(recording)
 add_subdirectory(stress)
 add_subdirectory(batch)
-add_subdirectory(perception)
 if(CMASIM_BUILD_RENDER)
+  # perception does not use render; it is built with the parts that use it (cli, python), so a
+  # loader-only build (the fuzz targets) needs neither OpenCV nor libpng.
+  add_subdirectory(perception)
   add_subdirectory(render)
   add_subdirectory(export)
   add_subdirectory(web)
