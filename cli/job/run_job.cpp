@@ -130,6 +130,8 @@ RunJobResult run_job(const WorldSpec& spec, const RunJobOptions& job) {
                      : kind == McapCompressionKind::Lz4 ? exports::McapCompression::Lz4
                                                         : exports::McapCompression::Zstd;
     if (render) mo.cameras = cameras;
+    if (job.depth)  // the depth frames go into run.mcap as well, as the camera frames do
+      for (const SensorSpec& sensor : spec.sensors) mo.depth_sensors.push_back(sensor.name);
     mcap = std::make_unique<exports::McapExporter>(spec, out, mo);
     options.sinks.push_back(mcap.get());
   }
@@ -178,6 +180,12 @@ RunJobResult run_job(const WorldSpec& spec, const RunJobOptions& job) {
     perception::PerceptionOptions po;
     po.out = out;
     po.write_depth = job.depth;
+    if (mcap && job.depth) {
+      exports::McapExporter* m = mcap.get();
+      po.depth_tap = [m](int sensor, double t, const std::vector<std::uint8_t>& png) {
+        m->add_depth_image(sensor, t, png);
+      };
+    }
     try {
       perception = std::make_unique<perception::PerceptionSystem>(spec, po);
     } catch (const std::exception& e) {

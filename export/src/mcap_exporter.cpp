@@ -129,9 +129,10 @@ McapExporter::McapExporter(const WorldSpec& spec, const OutputDir& out,
   const std::uint16_t s_poses = schema("foxglove.PosesInFrame", foxglove_schema::kPosesInFrame);
   const std::uint16_t s_log = schema("foxglove.Log", foxglove_schema::kLog);
   const std::uint16_t s_state = schema("cmasim.DroneState", kDroneStateSchema);
-  const std::uint16_t s_image = options.cameras.empty() ? 0
-                                                        : schema("foxglove.CompressedImage",
-                                                                 foxglove_schema::kCompressedImage);
+  const std::uint16_t s_image =
+      options.cameras.empty() && options.depth_sensors.empty()
+          ? 0
+          : schema("foxglove.CompressedImage", foxglove_schema::kCompressedImage);
 
   ch_tf_ = writer_->add_channel(s_tf, "/tf", "json");
   ch_obstacles_ = writer_->add_channel(s_scene, "/scene/obstacles", "json");
@@ -146,6 +147,8 @@ McapExporter::McapExporter(const WorldSpec& spec, const OutputDir& out,
   }
   for (const std::string& cam : options.cameras)
     ch_camera_.push_back(writer_->add_channel(s_image, "/camera/" + cam, "json"));
+  for (const std::string& sensor : options.depth_sensors)
+    ch_depth_.push_back(writer_->add_channel(s_image, "/depth/" + sensor, "json"));
 
   // Shapes formatted once: a drone's model mesh (or its collision cylinder), an obstacle's
   // triangle list.
@@ -381,14 +384,27 @@ void McapExporter::write_contact(const TimedContact& c) {
 void McapExporter::add_image(int camera, double t, const std::vector<std::uint8_t>& png) {
   std::lock_guard lock(mutex_);
   if (finished_ || camera < 0 || camera >= static_cast<int>(ch_camera_.size())) return;
+  add_png(ch_camera_[static_cast<std::size_t>(camera)],
+          "camera_" + options_.cameras[static_cast<std::size_t>(camera)], t, png);
+}
+
+void McapExporter::add_depth_image(int sensor, double t, const std::vector<std::uint8_t>& png) {
+  std::lock_guard lock(mutex_);
+  if (finished_ || sensor < 0 || sensor >= static_cast<int>(ch_depth_.size())) return;
+  add_png(ch_depth_[static_cast<std::size_t>(sensor)],
+          "sensor_" + options_.depth_sensors[static_cast<std::size_t>(sensor)], t, png);
+}
+
+void McapExporter::add_png(std::uint16_t channel, const std::string& frame_id, double t,
+                           const std::vector<std::uint8_t>& png) {
   const std::uint64_t ns = to_ns(t);
   JsonOut& j = *image_json_;
   j.clear();
   j.raw("{\"timestamp\":").time(ns).raw(",\"frame_id\":");
-  j.string("camera_" + options_.cameras[static_cast<std::size_t>(camera)]).raw(",\"data\":\"");
+  j.string(frame_id).raw(",\"data\":\"");
   append_base64(j.str(), png.data(), png.size());
   j.raw("\",\"format\":\"png\"}");
-  writer_->add_message(ch_camera_[static_cast<std::size_t>(camera)], ns, ns, j.str());
+  writer_->add_message(channel, ns, ns, j.str());
 }
 
 void McapExporter::finish() {

@@ -312,6 +312,7 @@ void PerceptionSystem::sense(const WorldSpec& spec, const SimState& state) {
           char name[32];
           std::snprintf(name, sizeof name, "%06lld.png", static_cast<long long>(rt.frame.index));
           write_png16(rt.depth_dir, name, rt.frame.width, rt.frame.height, rt.mm.data(), rt.png);
+          if (I.options.depth_tap) I.options.depth_tap(static_cast<int>(s), state.t, rt.png);
         }
       }
     } catch (const std::exception& e) {

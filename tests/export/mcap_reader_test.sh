@@ -15,6 +15,10 @@ check "$work/zstd" --images "$frames"
 check "$work/lz4"
 "$cmasim" run "$world" --out "$work/none" --mcap --mcap-compression none --duration 1 >/dev/null
 check "$work/none"
+# Depth frames of the ceiling sensors beside the written 16-bit PNGs.
+"$cmasim" run "$src/worlds/perceived_room.yaml" --out "$work/depth" --mcap --depth --duration 1 >/dev/null
+ls "$work/depth/depth/"*/*.png >/dev/null
+check "$work/depth"
 # The default world, briefly (its shapes, 20 obstacles).
 "$cmasim" run --out "$work/room" --mcap --duration 4 >/dev/null
 check "$work/room"

@@ -110,6 +110,14 @@ async function check(dir, expectImages) {
     ["/contacts", events.length],
   ]);
   for (let i = 0; i < nd; i++) expected.set(`/drone_${i}/state`, times.length);
+  // Depth frames (cmasim run --depth --mcap): one message per PNG in depth/<sensor>/.
+  const depthDir = path.join(dir, "depth");
+  if (fs.existsSync(depthDir)) {
+    for (const sensor of fs.readdirSync(depthDir)) {
+      const pngs = fs.readdirSync(path.join(depthDir, sensor)).filter((f) => f.endsWith(".png"));
+      expected.set(`/depth/${sensor}`, pngs.length);
+    }
+  }
 
   const schemaById = new Map();
   for (const [id, s] of reader.schemasById) {
@@ -152,6 +160,13 @@ async function check(dir, expectImages) {
         const q = Math.abs(p.orientation.w - r.qw) + Math.abs(p.orientation.x - r.qx);
         if (d > 2e-6 || q > 2e-9 * 2) fail(`/drones/poses @${t} drone ${i}: off by ${d} m`);
       });
+    }
+    if (ch.topic.startsWith("/depth/")) {
+      // A 16-bit greyscale PNG (IHDR: bit depth 16, colour type 0), as depth/<sensor>/ holds.
+      const png = Buffer.from(value.data, "base64");
+      if (png.subarray(0, 8).toString("hex") !== "89504e470d0a1a0a") fail(`${ch.topic}: not a PNG`);
+      else if (png[24] !== 16 || png[25] !== 0) fail(`${ch.topic}: not a 16-bit greyscale PNG`);
+      if (!expected.has(ch.topic)) fail(`${ch.topic}: depth images but no depth/ folder`);
     }
     if (ch.topic.startsWith("/camera/")) {
       imageCount++;

@@ -28,7 +28,8 @@ class JsonOut;
 
 struct McapExportOptions {
   McapCompression compression = McapCompression::Zstd;
-  std::vector<std::string> cameras;  // image channels to create (camera names)
+  std::vector<std::string> cameras;        // image channels to create (camera names)
+  std::vector<std::string> depth_sensors;  // depth image channels to create (sensor names)
   double keyframe_interval_s = 1.0;  // how often the meshes are repeated, so seeking shows them
 };
 
@@ -45,12 +46,17 @@ class McapExporter final : public RecordSink {
   // Any thread (the frame recorder's): a rendered frame of camera `camera` (an index into
   // options.cameras) at time t, already PNG-encoded.
   void add_image(int camera, double t, const std::vector<std::uint8_t>& png);
+  // Any thread (the depth sensors'): a depth frame of sensor `sensor` (an index into
+  // options.depth_sensors) at time t, a 16-bit PNG in millimetres.
+  void add_depth_image(int sensor, double t, const std::vector<std::uint8_t>& png);
 
   const std::string& path() const { return path_; }
 
  private:
   void write_state(const RecordedFrame& f, bool keyframe);
   void write_contact(const TimedContact& c);
+  void add_png(std::uint16_t channel, const std::string& frame_id, double t,
+               const std::vector<std::uint8_t>& png);  // mutex_ held
 
   const WorldSpec& spec_;
   McapExportOptions options_;
@@ -59,7 +65,7 @@ class McapExporter final : public RecordSink {
   std::unique_ptr<McapWriter> writer_;
   std::unique_ptr<JsonOut> json_, image_json_;
   std::uint16_t ch_tf_ = 0, ch_obstacles_ = 0, ch_drones_ = 0, ch_poses_ = 0, ch_contacts_ = 0;
-  std::vector<std::uint16_t> ch_state_, ch_camera_;
+  std::vector<std::uint16_t> ch_state_, ch_camera_, ch_depth_;
   std::vector<std::string> drone_mesh_json_;  // per drone: its model's triangle list
   struct EntityText {
     bool mesh = false;

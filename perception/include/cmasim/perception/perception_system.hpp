@@ -22,6 +22,9 @@
 #include <string>
 #include <vector>
 
+#include <functional>
+#include <vector>
+
 #include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/spec/observer.hpp"
 #include "cmasim/spec/obstacle_source.hpp"
@@ -32,6 +35,9 @@ struct PerceptionOptions {
   OutputDir out;             // where perception.csv and depth/ go; invalid: write nothing
   bool write_depth = false;  // DIR/depth/<sensor>/NNNNNN.png, 16-bit millimetres
   bool write_csv = true;     // DIR/perception.csv
+  // With write_depth: each depth frame's PNG bytes, once written (on the simulation thread),
+  // e.g. for run.mcap. Sensor index into WorldSpec::sensors, time [s].
+  std::function<void(int sensor, double t, const std::vector<std::uint8_t>& png)> depth_tap;
 };
 
 struct PerceptionStats {
