@@ -15,9 +15,14 @@ function(cmasim_add_test name)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
 endfunction()
 
-# CMASIM_TEST_AREAS limits the build to some areas (e.g. -DCMASIM_TEST_AREAS=engine).
-set(CMASIM_TEST_AREAS "planner;engine;loader;render;perception;verify;cli;stress;export;sweep;perception_caster" CACHE STRING "Test areas to build")
-foreach(area IN LISTS CMASIM_TEST_AREAS)
+# Every area by default; CMASIM_TEST_ONLY limits the build to some (e.g. -DCMASIM_TEST_ONLY=engine).
+# (A cached list of all areas would keep a build folder from picking up an area added later.)
+set(CMASIM_TEST_ONLY "" CACHE STRING "Test areas to build (a ;-list; empty: every area)")
+set(areas planner engine loader render perception verify cli stress export sweep perception_caster)
+if(CMASIM_TEST_ONLY)
+  set(areas ${CMASIM_TEST_ONLY})
+endif()
+foreach(area IN LISTS areas)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
