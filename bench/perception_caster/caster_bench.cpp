@@ -73,7 +73,8 @@ communities:
 // The paper's set-up (its Section 2.5): a 4 x 3 grid of static 5 x 5 cm obstacles 16 cm tall, and
 // the vehicle, a 10 cm cylinder of 2.5 cm radius, moving.
 std::string paper_field_yaml() {
-  std::string y = "name: paper_field\nseed: 1\nduration: 10\narena: {size: [2.4, 1.8, 2.5]}\nobstacles:\n";
+  std::string y =
+      "name: paper_field\nseed: 1\nduration: 10\narena: {size: [2.4, 1.8, 2.5]}\nobstacles:\n";
   for (int j = 0; j < 3; ++j) {
     for (int i = 0; i < 4; ++i) {
       y += "  - {shape: box, size: [0.05, 0.05, 0.16], position: [" +
