@@ -204,27 +204,23 @@ McapExporter::McapExporter(const WorldSpec& spec, const OutputDir& out,
   for (std::size_t i = 0; i < spec.obstacles.size(); ++i) {
     const ObstacleSpec& o = spec.obstacles[i];
     const std::string name = "obstacle_" + std::to_string(i);
-    EntityText e;
-    e.mesh =
+    // Every obstacle is an entity locked to its frame obstacle_<i>, in which it sits at the
+    // origin: /tf moves it at the record rate, so the entity itself is sent on keyframes only.
+    // (Posed in `world` and re-sent every frame, the obstacles were half of run.mcap's bytes.)
+    const bool mesh =
         o.shape == ShapeKind::Mesh && o.mesh >= 0 && o.mesh < static_cast<int>(spec.meshes.size());
     JsonOut j;
-    if (e.mesh) {
-      begin_entity(j, 0, name, name, true, "[]");
+    begin_entity(j, 0, name, name, true, "[]");
+    if (mesh) {
       end_entity(j, "triangles",
                  triangle_list(spec.meshes[static_cast<std::size_t>(o.mesh)], kObstacleColor));
-      e.head = after_time(j.str());
     } else {
-      begin_entity(j, 0, "world", name, false, "[]");
       JsonOut p;
-      p.raw("{\"pose\":@");  // where the pose goes ('@' occurs nowhere else)
+      p.raw("{\"pose\":").pose(Vec3::Zero(), Quat::Identity());
       primitive_tail(p, o, kObstacleColor);
       end_entity(j, primitive_array(o.shape), p.str());
-      const std::string text = after_time(j.str());
-      const std::size_t at = text.find('@');
-      e.head = text.substr(0, at);
-      e.tail = text.substr(at + 1);
     }
-    obstacle_text_.push_back(std::move(e));
+    obstacle_text_.push_back(after_time(j.str()));
   }
 }
 
@@ -262,26 +258,17 @@ void McapExporter::write_state(const RecordedFrame& f, bool keyframe) {
   j.raw("]}");
   writer_->add_message(ch_tf_, ns, ns, j.str());
 
-  // /scene/obstacles: the arena (floor and edges) and every obstacle, from the entity texts
-  // formatted once in the constructor: only times and poses are formatted per frame. What never
-  // moves in its frame (the arena, mesh obstacles) is sent on keyframes only: entities persist
-  // until replaced, and the arena was a seventh of the default world's MCAP bytes.
-  j.clear();
-  j.raw("{\"deletions\":[],\"entities\":[");
-  bool first = true;
+  // /scene/obstacles, on keyframes: the arena (floor and edges) in `world`, and every obstacle
+  // locked to its frame, from the entity texts formatted once in the constructor. Entities
+  // persist until replaced, so between keyframes /tf alone moves the obstacles.
   if (keyframe) {
+    j.clear();
+    j.raw("{\"deletions\":[],\"entities\":[");
     j.raw("{\"timestamp\":").time(ns).raw(arena_tail_);
-    first = false;
+    for (const std::string& e : obstacle_text_) j.raw(",{\"timestamp\":").time(ns).raw(e);
+    j.raw("]}");
+    writer_->add_message(ch_obstacles_, ns, ns, j.str());
   }
-  for (std::size_t i = 0; i < f.obstacles.size(); ++i) {
-    const EntityText& e = obstacle_text_[i];
-    if (e.mesh && !keyframe) continue;  // meshes persist until replaced; they follow their frame
-    j.raw(first ? "{\"timestamp\":" : ",{\"timestamp\":").time(ns).raw(e.head);
-    first = false;
-    if (!e.mesh) j.pose(f.obstacles[i].p_WO, f.obstacles[i].q_WO).raw(e.tail);
-  }
-  j.raw("]}");
-  writer_->add_message(ch_obstacles_, ns, ns, j.str());
 
   // /scene/drones: the models, locked to their frames, on keyframes.
   if (keyframe) {

@@ -101,10 +101,16 @@ async function check(dir, expectImages) {
     }
   }
   const hasMeshObstacle = scene.obstacles.some((o) => o.shape === "mesh");
+  const obstacleRows = new Map();  // obstacles.csv's rows by time
+  for (const r of obstacles) {
+    const key = Number(r.t).toFixed(6);
+    if (!obstacleRows.has(key)) obstacleRows.set(key, []);
+    obstacleRows.get(key).push(r);
+  }
 
   const expected = new Map([
     ["/tf", times.length],
-    ["/scene/obstacles", times.length],
+    ["/scene/obstacles", keyframes],
     ["/scene/drones", keyframes],
     ["/drones/poses", times.length],
     ["/contacts", events.length],
@@ -160,6 +166,36 @@ async function check(dir, expectImages) {
         const q = Math.abs(p.orientation.w - r.qw) + Math.abs(p.orientation.x - r.qx);
         if (d > 2e-6 || q > 2e-9 * 2) fail(`/drones/poses @${t} drone ${i}: off by ${d} m`);
       });
+    }
+    if (ch.topic === "/tf" && no > 0) {
+      // The obstacles move through their frames: world -> obstacle_<i> equals obstacles.csv's
+      // row at that time (to the CSV's 6 and 9 decimals).
+      const t = Number(msg.logTime) / 1e9;
+      const rows = obstacleRows.get(t.toFixed(6));
+      const tf = new Map(value.transforms.map((x) => [x.child_frame_id, x]));
+      if (!rows || rows.length !== no) fail(`/tf @${t}: no obstacles.csv rows at this time`);
+      else {
+        rows.forEach((r) => {
+          const x = tf.get(`obstacle_${r.obstacle}`);
+          if (!x) return fail(`/tf @${t}: no frame obstacle_${r.obstacle}`);
+          const p = x.translation, q = x.rotation;
+          const d = Math.hypot(p.x - r.x, p.y - r.y, p.z - r.z);
+          const dq = Math.abs(q.w - r.qw) + Math.abs(q.x - r.qx) + Math.abs(q.y - r.qy) + Math.abs(q.z - r.qz);
+          if (d > 2e-6 || dq > 8e-9) fail(`/tf @${t} obstacle ${r.obstacle}: off by ${d} m`);
+        });
+      }
+    }
+    if (ch.topic === "/scene/obstacles") {
+      // Every keyframe holds the arena and every obstacle, each locked to its own frame.
+      const ids = new Map(value.entities.map((e) => [e.id, e]));
+      if (!ids.has("arena") || ids.get("arena").frame_id !== "world") fail("/scene/obstacles: no arena in world");
+      for (let i = 0; i < no; i++) {
+        const e = ids.get(`obstacle_${i}`);
+        if (!e) fail(`/scene/obstacles @${msg.logTime}: no obstacle_${i}`);
+        else if (e.frame_id !== `obstacle_${i}` || e.frame_locked !== true) {
+          fail(`/scene/obstacles: obstacle_${i} is not locked to its frame`);
+        }
+      }
     }
     if (ch.topic.startsWith("/depth/")) {
       // A 16-bit greyscale PNG (IHDR: bit depth 16, colour type 0), as depth/<sensor>/ holds.

@@ -30,7 +30,8 @@ struct McapExportOptions {
   McapCompression compression = McapCompression::Zstd;
   std::vector<std::string> cameras;        // image channels to create (camera names)
   std::vector<std::string> depth_sensors;  // depth image channels to create (sensor names)
-  double keyframe_interval_s = 1.0;  // how often the meshes are repeated, so seeking shows them
+  double keyframe_interval_s =
+      1.0;  // how often the scene entities are repeated, so seeking shows them
 };
 
 class McapExporter final : public RecordSink {
@@ -67,13 +68,9 @@ class McapExporter final : public RecordSink {
   std::uint16_t ch_tf_ = 0, ch_obstacles_ = 0, ch_drones_ = 0, ch_poses_ = 0, ch_contacts_ = 0;
   std::vector<std::uint16_t> ch_state_, ch_camera_, ch_depth_;
   std::vector<std::string> drone_mesh_json_;  // per drone: its model's triangle list
-  struct EntityText {
-    bool mesh = false;
-    std::string head, tail;  // around the pose (a mesh's entity is all head: no pose)
-  };
-  std::string arena_tail_;                 // the arena entity after its timestamp
-  std::vector<EntityText> obstacle_text_;  // per obstacle
-  std::vector<std::string> body_name_;     // per drone: "drone 3 (alpha)"
+  std::string arena_tail_;                    // the arena entity after its timestamp
+  std::vector<std::string> obstacle_text_;    // per obstacle: its entity after its timestamp
+  std::vector<std::string> body_name_;        // per drone: "drone 3 (alpha)"
   double next_keyframe_t_ = 0.0;
   bool finished_ = false;
 };
