@@ -66,6 +66,26 @@ void check_bullet_precision() {
         std::to_string(inertia.x()) + ", expected 0.2)");
 }
 
+// Bullet's contact-manifold and collision-algorithm pools, sized to the world: one entry for
+// each pair of bodies whose bounding boxes overlap. Bullet's default of 4096 each is written
+// through at construction (megabytes of fresh pages), which was an eighth of a short run's
+// time. Measured peaks: at most 1.5 pairs per body (977 pairs among 645 bodies in a stress
+// campaign's trial; 623 in the 1000-drone swarm of 2006 bodies; 51 in
+// worlds/stress/adversarial_box.yaml), so 4 per body leaves a wide margin. Beyond the pool,
+// Bullet allocates from the heap: the same physics, only slower.
+namespace {
+btDefaultCollisionConstructionInfo pool_sizes(const WorldSpec& spec) {
+  constexpr int kPairsPerBody = 4, kArenaWalls = 6, kSmallest = 256, kLargest = 4096;
+  const std::size_t bodies = spec.drones.size() + spec.obstacles.size() + kArenaWalls;
+  const int n = static_cast<int>(std::min<std::size_t>(
+      kLargest, std::max<std::size_t>(kSmallest, kPairsPerBody * bodies + 64)));
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = n;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = n;
+  return info;
+}
+}  // namespace
+
 BulletWorld::BulletWorld(const WorldSpec& spec, bool track_static_impulse)
     : spec_(spec), track_static_impulse_(track_static_impulse) {
   check_bullet_precision();
@@ -79,7 +99,7 @@ BulletWorld::BulletWorld(const WorldSpec& spec, bool track_static_impulse)
   if (gContactBreakingThreshold != kContactBreakingFraction)
     gContactBreakingThreshold = kContactBreakingFraction;
 
-  config_ = std::make_unique<btDefaultCollisionConfiguration>();
+  config_ = std::make_unique<btDefaultCollisionConfiguration>(pool_sizes(spec));
   dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
