@@ -117,7 +117,7 @@ int run_figure12(const std::string& out, bool check) {
               render::TextStyle{});
   dir.write_atomically("figure12.csv", csv.str());
   dir.write_atomically("figure12.md", md.str());
-  const render::RgbaImage img = canvas.image();
+  const render::RgbaImage& img = canvas.image();
   render::write_png(dir, "figure12.png", img.width, img.height, img.rgba.data(), 6);
   std::cout << md.str() << "wrote " << out << "/figure12.md, figure12.csv, figure12.png\n";
   return check && !ok ? kExitFailure : kExitOk;

@@ -134,7 +134,7 @@ render::RgbaImage verify_figure(const std::vector<v::Summary>& summaries, std::s
                     "deviation from A* (mean, min..max)", "deviation from A* [%]", deviations);
   canvas.text(2 * kChartW + 10, kTop + 40, "planner", {kText, kInk, true});
   render::draw_legend(canvas, 2 * kChartW + 10, kTop + 60, legend, kText, kInk);
-  return canvas.image();
+  return canvas.take_image();
 }
 
 render::RgbaImage field_figure(const std::vector<FieldPanel>& panels, const v::ProtocolOptions& o,
@@ -205,7 +205,7 @@ render::RgbaImage field_figure(const std::vector<FieldPanel>& panels, const v::P
     render::draw_legend(canvas, chart.plot_box().x, y + l.chart_h, l.legend, kText, kInk);
     y += l.chart_h + render::legend_size(l.legend, kText).height + 16;
   }
-  return canvas.image();
+  return canvas.take_image();
 }
 
 }  // namespace cmasim::cli

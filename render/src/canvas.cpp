@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <numbers>
+#include <stdexcept>
+#include <utility>
 
 #include "cairo_canvas.hpp"
 
@@ -65,9 +67,10 @@ Canvas::Canvas(int width, int height, const Rgba& background) {
 Canvas::~Canvas() = default;
 
 void Canvas::text(double x, double y, std::string_view text, const TextStyle& s) {
-  cairo_t* cr = cairo_->cr();
-  cairo_->font(s.size_px, s.bold);
-  const cairo_text_extents_t e = cairo_->extents(text);
+  CairoCanvas& cc = cairo();
+  cairo_t* cr = cc.cr();
+  cc.font(s.size_px, s.bold);
+  const cairo_text_extents_t e = cc.extents(text);
   cairo_font_extents_t fe;
   cairo_font_extents(cr, &fe);
   const double dx = s.h == HAlign::Left     ? 0.0
@@ -76,13 +79,13 @@ void Canvas::text(double x, double y, std::string_view text, const TextStyle& s)
   const double dy = s.v == VAlign::Top      ? fe.ascent
                     : s.v == VAlign::Middle ? 0.5 * kCapHeight * s.size_px
                                             : 0.0;
-  cairo_->color(s.color);
+  cc.color(s.color);
   cairo_move_to(cr, x + dx, y + dy);
-  cairo_->show_text(text);
+  cc.show_text(text);
 }
 
 void Canvas::text_up(double x, double y, std::string_view text, const TextStyle& style) {
-  cairo_t* cr = cairo_->cr();
+  cairo_t* cr = cairo().cr();
   cairo_save(cr);
   cairo_translate(cr, x, y);
   cairo_rotate(cr, -std::numbers::pi / 2);
@@ -94,14 +97,25 @@ void Canvas::text_up(double x, double y, std::string_view text, const TextStyle&
 }
 
 void Canvas::fill_rect(double x, double y, double w, double h, const Rgba& c) {
-  cairo_->color(c);
-  cairo_rectangle(cairo_->cr(), x, y, w, h);
-  cairo_fill(cairo_->cr());
+  CairoCanvas& cc = cairo();
+  cc.color(c);
+  cairo_rectangle(cc.cr(), x, y, w, h);
+  cairo_fill(cc.cr());
 }
 
-RgbaImage Canvas::image() {
-  cairo_->finish();
+CairoCanvas& Canvas::cairo() {
+  if (!cairo_) throw std::logic_error("Canvas: drawing after take_image()");
+  return *cairo_;
+}
+
+const RgbaImage& Canvas::image() {
+  if (cairo_) cairo_->finish();
   return image_;
+}
+
+RgbaImage Canvas::take_image() {
+  cairo_.reset();  // its destructor leaves the bytes RGBA
+  return std::move(image_);
 }
 
 }  // namespace cmasim::render

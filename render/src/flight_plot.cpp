@@ -146,7 +146,7 @@ RgbaImage draw_flight_plot(const WorldSpec& spec, const FlightTrace& trace, int 
         chart.legend(legend, 0.5, 1.0);  // bottom centre: speeds are high but at the ends
     }
   }
-  return canvas.image();
+  return canvas.take_image();
 }
 
 void write_flight_plot(const std::string& path, const WorldSpec& spec, const FlightTrace& trace,

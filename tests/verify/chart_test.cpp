@@ -285,6 +285,21 @@ TEST(Chart, MarkersOutsideThePlotAreSkipped) {
   EXPECT_FALSE(is(img, b.x + 37, static_cast<int>(px.y()), kRed));
 }
 
+TEST(Canvas, TakeImageHandsOverThePictureAndEndsTheCanvas) {
+  Canvas cv(64, 32);
+  cv.fill_rect(8, 8, 4, 4, kRed);
+  const RgbaImage& seen = cv.image();
+  ASSERT_TRUE(is(seen, 9, 9, kRed));
+  const std::uint8_t* bytes = seen.rgba.data();
+  const RgbaImage img = cv.take_image();
+  EXPECT_EQ(img.rgba.data(), bytes);  // handed over, not copied
+  EXPECT_EQ(img.width, 64);
+  EXPECT_TRUE(is(img, 9, 9, kRed));
+  EXPECT_TRUE(is(img, 20, 20, kWhite));
+  EXPECT_THROW(cv.fill_rect(0, 0, 1, 1, kRed), std::logic_error);
+  EXPECT_THROW(cv.text(1, 1, "x", {}), std::logic_error);
+}
+
 TEST(Chart, CategoryAxisNamesItsTicksAndShortensLongNames) {
   Canvas cv(300, 200);
   ChartSpec s = spec_0_10_by_0_5();

@@ -55,10 +55,13 @@ class Canvas {
   // Text turned 90 degrees counter-clockwise (reading upwards), centred on (x, y).
   void text_up(double x, double y, std::string_view text, const TextStyle& style);
   void fill_rect(double x, double y, double w, double h, const Rgba& color);
-  // The picture so far (drawing may go on).
-  RgbaImage image();
+  // The picture so far (drawing may go on, and changes what the reference shows).
+  const RgbaImage& image();
+  // Ends the canvas and hands its picture over without a copy (a plot's image is megabytes);
+  // nothing may be drawn afterwards (std::logic_error).
+  RgbaImage take_image();
 
-  CairoCanvas& cairo() { return *cairo_; }  // for render/'s own drawing code
+  CairoCanvas& cairo();  // for render/'s own drawing code
 
  private:
   RgbaImage image_;
