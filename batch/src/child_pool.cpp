@@ -59,7 +59,13 @@ bool run_child_pool(
     const std::function<void(ForkedChild& child, int status, bool timed_out)>& finished) {
   const auto stopping = [&] { return o.stop && o.stop->load(std::memory_order_relaxed); };
   const int jobs = o.jobs > 0 ? o.jobs : 1;
+  struct Ended {
+    ForkedChild child;
+    int status;
+    bool timed_out;
+  };
   std::vector<ForkedChild> running;
+  std::vector<Ended> ended;
   std::vector<pollfd> fds;
   std::size_t next = 0;
   while (next < todo.size() || !running.empty()) {
@@ -103,12 +109,21 @@ bool run_child_pool(
       }
       ::close(c.fd);
       const int status = reap(c.pid);
-      ForkedChild gone = std::move(c);
+      ended.push_back({std::move(c), status, timed_out});
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
-      // Killed along with us by the user's Ctrl-C: not a result.
-      if (stopping() && !timed_out && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) continue;
-      finished(gone, status, timed_out);
     }
+    // The free slots get their next children before the ended ones are recorded: recording
+    // writes files (and fsyncs them), and a slot left idle meanwhile is a core left idle.
+    if (!stopping())
+      while (static_cast<int>(running.size()) < jobs && next < todo.size())
+        running.push_back(start(todo[next++]));
+    for (Ended& e : ended) {
+      // Killed along with us by the user's Ctrl-C: not a result.
+      if (stopping() && !e.timed_out && !(WIFEXITED(e.status) && WEXITSTATUS(e.status) == 0))
+        continue;
+      finished(e.child, e.status, e.timed_out);
+    }
+    ended.clear();
     if (o.after_poll) o.after_poll();
   }
   return true;
