@@ -348,6 +348,15 @@ std::string read_mesh_text(const std::string& path, std::string_view text, doubl
   return {};
 }
 
+int MeshCache::add(const MeshData& mesh) {
+  const auto key = std::make_pair(mesh.path, mesh.scale);
+  if (auto it = index_.find(key); it != index_.end()) return it->second;
+  meshes_->push_back(mesh);
+  const int idx = static_cast<int>(meshes_->size()) - 1;
+  index_[key] = idx;
+  return idx;
+}
+
 int MeshCache::get(const std::string& resolved_path, double scale, std::string& error) {
   const auto key = std::make_pair(resolved_path, scale);
   if (auto it = index_.find(key); it != index_.end()) return it->second;

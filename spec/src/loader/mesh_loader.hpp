@@ -36,6 +36,8 @@ class MeshCache {
   explicit MeshCache(std::vector<MeshData>& meshes) : meshes_(&meshes) {}
   // Index into the mesh list, loading the file on first use; -1 with `error` set on failure.
   int get(const std::string& resolved_path, double scale, std::string& error);
+  // Index of a mesh loaded elsewhere (mesh.path at mesh.scale), added on first use.
+  int add(const MeshData& mesh);
   const std::vector<MeshData>& meshes() const { return *meshes_; }
 
  private:

@@ -3,6 +3,9 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
 
 #include "cmasim/spec/embedded_files.hpp"
 #include "loader/yaml_parse.hpp"
@@ -170,6 +173,52 @@ std::vector<std::string_view> builtin_model_names() {
   return names;
 }
 
+namespace {
+
+// A shipped model parsed from its embedded text, once per process: the text never changes, and
+// a sweep loads every cell's world (a model's YAML and its mesh were most of a cell's load).
+// Only a model that parsed without a single diagnostic is kept, so nothing reported is lost.
+struct ParsedBuiltin {
+  VehicleModel model;
+  const MeshData* mesh = nullptr;  // the model's mesh (model.mesh indexes `meshes` below)
+  std::vector<MeshData> meshes;
+};
+
+std::optional<VehicleModel> builtin_model(const EmbeddedFile& file, const std::string& name,
+                                          MeshCache& meshes, Diagnostics& diag) {
+  static std::mutex mutex;
+  static std::map<std::string, std::unique_ptr<const ParsedBuiltin>> parsed;
+  const ParsedBuiltin* hit = nullptr;
+  {
+    std::lock_guard lock(mutex);
+    if (auto it = parsed.find(name); it != parsed.end()) hit = it->second.get();
+  }
+  if (hit == nullptr) {
+    auto entry = std::make_unique<ParsedBuiltin>();
+    MeshCache own(entry->meshes);
+    Diagnostics d;
+    std::optional<VehicleModel> m =
+        load_model_text(file.text, "<builtin>/" + name + ".yaml", "<builtin>/models", name, own, d);
+    if (!m || !d.all().empty()) {
+      // Not cached: parse it again into this world, where its diagnostics belong.
+      return load_model_text(file.text, "<builtin>/" + name + ".yaml", "<builtin>/models", name,
+                             meshes, diag);
+    }
+    entry->model = std::move(*m);
+    if (entry->model.mesh >= 0)
+      entry->mesh = &entry->meshes[static_cast<std::size_t>(entry->model.mesh)];
+    std::lock_guard lock(mutex);
+    hit = parsed.try_emplace(name, std::move(entry)).first->second.get();
+  }
+  VehicleModel m = hit->model;
+  if (hit->mesh != nullptr) {
+    m.mesh = meshes.add(*hit->mesh);
+  }
+  return m;
+}
+
+}  // namespace
+
 int ModelRegistry::get(const std::string& name, const SourceLoc& at, Diagnostics& diag) {
   const bool is_path =
       name.find('/') != std::string::npos || name.ends_with(".yaml") || name.ends_with(".yml");
@@ -202,8 +251,7 @@ int ModelRegistry::get(const std::string& name, const SourceLoc& at, Diagnostics
           at, msg + " (shipped models: " + join(names) + "; or give a path to a model .yaml file)");
       return -1;
     }
-    model = load_model_text(found->text, "<builtin>/" + name + ".yaml", "<builtin>/models", name,
-                            *meshes_, diag);
+    model = builtin_model(*found, name, *meshes_, diag);
   }
   if (!model) {
     diag.note(at, "in model '" + name + "' used here");
