@@ -1,5 +1,8 @@
-# Six drones cross a room past 30 floating spheres: about 2 s of compute per run on this
-# machine, so a run's process start, loading and file writing are a small part of it.
+# Six drones cross a room past 30 floating spheres; they arrive after about 14 s simulated, and
+# a run takes about 0.12 s on this machine (2026-12-24, Release). The comment used to say 2 s:
+# the simulator got faster, so the sweep's own fixed costs (start-up, validating the cells,
+# the tables and sweep.png, about 50 ms) and the last run that ends alone are now a visible
+# part of the comparison (docs/sweep.md).
 name: short_world
 seed: 1
 duration: 30
