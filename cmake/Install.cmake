@@ -1,5 +1,6 @@
 # `cmake --install build --prefix DIR`: the cmasim executable, every library (cmasim_<folder>.a of
-# outdir, planner, verify, spec, engine, recording, stress, batch, render, export, web, sweep) with its public
+# outdir, planner, verify, spec, engine, recording, stress, batch, render, export, web, sweep,
+# depth_caster, perception) with its public
 # headers, a CMake package (find_package(cmasim) gives cmasim::spec, cmasim::engine, ...) and a
 # pkg-config file (pkg-config --cflags --libs cmasim). Everything the binary needs at run time
 # is compiled into it (spec/CMakeLists.txt embeds the default world, models and meshes), so the
@@ -45,6 +46,10 @@ function(cmasim_install_package)
   set(CMASIM_PC_REQUIRES "eigen3 bullet-float64 yaml-cpp assimp libcrypto")
   if(CMASIM_BUILD_RENDER)
     string(APPEND CMASIM_PC_REQUIRES " libpng cairo libzstd liblz4 zlib")
+  endif()
+  # Debian's split OpenCV packages ship no pkg-config file: perception's two libraries by name.
+  if(TARGET cmasim_perception)
+    string(APPEND CMASIM_PC_LIBS " -lopencv_imgproc -lopencv_core")
   endif()
   configure_file(${PROJECT_SOURCE_DIR}/cmake/cmasim.pc.in ${PROJECT_BINARY_DIR}/cmasim.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/cmasim.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

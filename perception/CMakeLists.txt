@@ -25,11 +25,15 @@ add_library(cmasim_perception STATIC
   src/blob_detector.cpp src/caster_depth_renderer.cpp src/depth_noise.cpp src/depth_png.cpp
   src/depth_sensor.cpp src/kinect.cpp src/paper_setup.cpp src/perceived_obstacles.cpp
   src/perception_evaluator.cpp src/perception_system.cpp src/tracker.cpp)
-target_include_directories(cmasim_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(cmasim_perception
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cmasim_perception PUBLIC cmasim_spec cmasim_outdir cmasim_depth_caster
                                         PRIVATE cmasim_opencv PNG::PNG)
 cmasim_defaults(cmasim_perception)
+# Installed as cmasim::perception; its OpenCV and libpng come along as link-only dependencies.
+install(TARGETS cmasim_opencv EXPORT cmasimTargets)
+cmasim_install_library(cmasim_perception perception)
 
 # cmasim_perception_figures: the paper's Figs. 11 and 12 with the simulated Kinect (`cmasim
 # verify --figure11/--figure12`). Fig. 11 runs the verify protocol's instances, so this part

@@ -19,10 +19,11 @@ prefix="$tmp/prefix"
 [ -x "$prefix/bin/cmasim" ] || fail "no bin/cmasim"
 [ -f "$prefix/include/cmasim/recording/run.hpp" ] || fail "no headers"
 # Every library folder's archive and headers (a folder added without cmasim_install_library fails).
-for lib in planner verify spec engine recording stress batch render export web sweep; do
+for lib in planner verify spec engine recording stress batch render export web sweep depth_caster perception; do
   [ -f "$prefix/lib/libcmasim_$lib.a" ] || fail "no lib/libcmasim_$lib.a"
 done
-for h in spec/world_spec.hpp batch/process.hpp export/mcap_exporter.hpp web/replay.hpp sweep/sweep.hpp; do
+for h in spec/world_spec.hpp batch/process.hpp export/mcap_exporter.hpp web/replay.hpp sweep/sweep.hpp \
+  perception/perception_system.hpp; do
   [ -f "$prefix/include/cmasim/$h" ] || fail "no include/cmasim/$h"
 done
 [ -f "$prefix/lib/cmake/cmasim/cmasimConfig.cmake" ] || fail "no CMake package"
@@ -33,20 +34,35 @@ mkdir -p "$tmp/consumer"
 cat >"$tmp/consumer/main.cpp" <<'CPP'
 #include <iostream>
 
+#include <memory>
+
+#include "cmasim/perception/perception_system.hpp"
 #include "cmasim/recording/run.hpp"
 #include "cmasim/spec/world_loader.hpp"
 
-int main() {
+// With an argument: that world file, planned on perceived obstacles (cmasim::perception, which
+// links OpenCV), printing the hash and the depth frames taken.
+int main(int argc, char** argv) {
   cmasim::Diagnostics diag;
   cmasim::LoadOptions load;
   load.duration = 1.0;
-  const auto spec = cmasim::load_default_world(load, diag);
+  const auto spec = argc > 1 ? cmasim::load_world_file(argv[1], load, diag)
+                             : cmasim::load_default_world(load, diag);
   diag.print(std::cerr);
   if (!spec) return 2;
   cmasim::RunOptions options;
   options.hash_without_files = true;
+  std::unique_ptr<cmasim::perception::PerceptionSystem> perception;
+  if (argc > 1) {
+    perception = std::make_unique<cmasim::perception::PerceptionSystem>(
+        *spec, cmasim::perception::PerceptionOptions{});
+    options.obstacle_source = perception.get();
+    options.observers.push_back(perception.get());
+  }
   const cmasim::RunResult r = cmasim::run_world(*spec, options);
-  std::cout << r.trajectory_sha256 << '\n';
+  std::cout << r.trajectory_sha256;
+  if (perception) std::cout << ' ' << perception->stats().frames;
+  std::cout << '\n';
   return r.outcome == cmasim::RunOutcome::Completed ? 0 : 1;
 }
 CPP
@@ -57,7 +73,8 @@ set(CMAKE_CXX_STANDARD 20)
 find_package(cmasim 0.1 REQUIRED CONFIG)
 add_executable(consumer main.cpp)
 # sweep and web reach every other library and external dependency: the package must find them all.
-target_link_libraries(consumer PRIVATE cmasim::recording cmasim::sweep cmasim::web)
+target_link_libraries(consumer PRIVATE cmasim::recording cmasim::sweep cmasim::web
+                                       cmasim::perception)
 CMAKE
 cmake -S "$tmp/consumer" -B "$tmp/consumer/build" -DCMAKE_PREFIX_PATH="$prefix" \
   -DCMAKE_BUILD_TYPE=Release >"$tmp/consumer.log" 2>&1 || { cat "$tmp/consumer.log"; fail "find_package(cmasim)"; }
@@ -83,4 +100,16 @@ a=$(hidden "$tmp/consumer/build/consumer") || fail "find_package program (trees 
 b=$(hidden "$tmp/consumer_pc") || fail "pkg-config program (trees hidden)"
 [ -n "$hash" ] && [ "$a" = "$hash" ] && [ "$b" = "$hash" ] ||
   fail "trajectory hashes differ: cmasim $hash, find_package $a, pkg-config $b"
-echo "install_test: installed binary and both programs ran with the trees hidden ($hash)"
+# The perceived room (copied out of the source tree before it is hidden): the installed binary
+# and both programs plan on what the ceiling sensors see, and agree.
+cp "$src/worlds/perceived_room.yaml" "$tmp/perceived.yaml"
+hidden "$prefix/bin/cmasim" run "$tmp/perceived.yaml" --duration 1 --out "$tmp/pout" >"$tmp/prun.log" 2>&1 ||
+  { cat "$tmp/prun.log"; fail "installed cmasim run of the perceived room"; }
+phash=$(sed -n 's/.*"trajectory_sha256": "\([0-9a-f]*\)".*/\1/p' "$tmp/pout/summary.json")
+frames=$(sed -n 's/.*"perception_frames": \([0-9]*\).*/\1/p' "$tmp/pout/summary.json")
+pa=$(hidden "$tmp/consumer/build/consumer" "$tmp/perceived.yaml") || fail "find_package program, perceived room"
+pb=$(hidden "$tmp/consumer_pc" "$tmp/perceived.yaml") || fail "pkg-config program, perceived room"
+[ -n "$frames" ] && [ "$frames" -gt 0 ] || fail "no depth frames in the perceived run"
+[ "$pa" = "$phash $frames" ] && [ "$pb" = "$phash $frames" ] ||
+  fail "perceived room differs: cmasim $phash ($frames frames), find_package $pa, pkg-config $pb"
+echo "install_test: installed binary and both programs ran with the trees hidden ($hash; perceived $phash, $frames frames)"
