@@ -69,6 +69,46 @@ TEST(ShippedModels, LoadWithTheirFileValues) {
   EXPECT_NEAR(q.hover_rpm(9.81), 5000.0, 1e-6);  // as its file says
 }
 
+// A shipped model is parsed once per process and copied into every later world: the copy, its
+// mesh and the mesh's index must be what a first parse gives, also when an obstacle of the
+// world uses the same mesh file before the model does.
+TEST(ShippedModels, EveryWorldGetsTheSameModelAndItsOwnMeshIndex) {
+  const std::string drones =
+      "communities:\n  - {name: a, model: crazyflie2, count: 1, start: [1, 1, 1], goal: [5, 5, "
+      "5]}\n";
+  Diagnostics d1, d2, d3;
+  const auto first = test::load_text("duration: 1\narena: {size: [10, 10, 10]}\n" + drones, d1);
+  const auto second = test::load_text("duration: 1\narena: {size: [10, 10, 10]}\n" + drones, d2);
+  // The obstacle reads the model's mesh file first, at the model's scale.
+  const auto shared = test::load_text(
+      "duration: 1\narena: {size: [10, 10, 10]}\nobstacles:\n"
+      "  - {shape: mesh, file: <builtin>/models/meshes/quadrotor.obj, scale: 0.06, position: [8, "
+      "8, "
+      "8]}\n" +
+          drones,
+      d3);
+  ASSERT_NE(first, nullptr) << test::dump(d1);
+  ASSERT_NE(second, nullptr) << test::dump(d2);
+  ASSERT_NE(shared, nullptr) << test::dump(d3);
+  const VehicleModel& a = first->models.at(0);
+  const VehicleModel& b = second->models.at(0);
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.mass, b.mass);
+  EXPECT_EQ(a.inertia_B, b.inertia_B);
+  EXPECT_EQ(a.rotors.size(), b.rotors.size());
+  EXPECT_EQ(a.collision_radius, b.collision_radius);
+  ASSERT_GE(a.mesh, 0);
+  ASSERT_EQ(a.mesh, b.mesh);
+  EXPECT_EQ(first->meshes[a.mesh].path, second->meshes[b.mesh].path);
+  EXPECT_EQ(first->meshes[a.mesh].vertices, second->meshes[b.mesh].vertices);
+  EXPECT_EQ(first->meshes[a.mesh].triangles, second->meshes[b.mesh].triangles);
+  // One mesh in the shared world, used by both the obstacle and the model.
+  ASSERT_EQ(shared->meshes.size(), 1u) << shared->meshes.size();
+  EXPECT_EQ(shared->models.at(0).mesh, 0);
+  EXPECT_EQ(shared->obstacles.at(0).mesh, 0);
+  EXPECT_EQ(shared->meshes[0].vertices, first->meshes[a.mesh].vertices);
+}
+
 TEST(ModelFiles, ProblemsAreReportedInTheModelFileAllAtOnce) {
   Diagnostics diag;
   const auto w = load_world_file(test::data_path("bad/community_bad_model_file.yaml"), {}, diag);
