@@ -1,6 +1,6 @@
-// One output field, formatted as the CSV writers do it: format_fixed (correctly rounded, a few
-// multiplications and an integer print) against std::to_chars(fixed, d) and snprintf("%.*f"),
-// which write the same characters. Values as trajectory.csv holds them: positions and speeds of
+// One output field, formatted as the CSV writers do it: format_fixed (std::to_chars(fixed, d)
+// and its no-negative-zero fix-up) against to_chars alone and snprintf("%.*f"), which write the
+// same characters. Values as trajectory.csv holds them: positions and speeds of
 // a few metres (6 decimals), the same with 9 decimals, and times (3 decimals).
 #include <benchmark/benchmark.h>
 
