@@ -54,8 +54,7 @@ NormalTable::NormalTable() {
 
 double DisparityNoise::measure(double z, double n) const {
   const double k = C_ / z + sigma_ * n;
-  const double kq = std::floor(k - phase_ + 0.5) + phase_;
-  return kq > 0.0 ? C_ / kq : 0.0;
+  return level_depth(std::floor(k - phase_ + 0.5));
 }
 
 double DisparityNoise::quantise(double z) const {

@@ -30,6 +30,15 @@ DepthSensor::DepthSensor(const WorldSpec& spec, int sensor_index)
   }
   const std::size_t n = static_cast<std::size_t>(k_.width) * static_cast<std::size_t>(k_.height);
   scratch_.resize(n);
+  level_z_.resize(kLevels);
+  for (int i = 0; i < kLevels; ++i)
+    level_z_[static_cast<std::size_t>(i)] = static_cast<float>(noise_.level_depth(i));
+  const std::size_t w = static_cast<std::size_t>(k_.width);
+  ray_x_.resize(w);
+  for (int x = 0; x < k_.width; ++x)
+    ray_x_[static_cast<std::size_t>(x)] = (x + 0.5 - k_.cx) / k_.fx;
+  row_index_.resize(w);
+  row_z_.resize(w);
   // One frame of the world as loaded from each renderer, so that they size their buffers now
   // and the first capture of a run allocates nothing either.
   const SimState as_loaded;
@@ -105,27 +114,48 @@ void DepthSensor::apply_shadows(std::vector<float>& z, const std::vector<float>&
   // Camera pixel centre (u, v) at depth Z is the point p_C = Z ((u - cx)/fx, (v - cy)/fy, 1);
   // the projector sees it at p_P = T_PC p_C, pixel (cx_p + fx x_P / z_P, cy + fy y_P / z_P).
   // It is lit if the projector's depth there is not nearer than z_P by the tolerance.
+  //
+  // Each row in two passes: the projection, branch-free (the compiler vectorises it), into row
+  // buffers; then the look-up in the projector's image. The arithmetic is the one of
+  // p = R (Z ray) + t, term by term in Eigen's order, so the frames are the same bit for bit.
+  // floor(u_p) is in [0, w_p) exactly when u_p is (w_p an integer), so the bounds are tested on
+  // u_p itself and the index is its truncation.
   const Eigen::Isometry3d T_PC = T_WP.inverse() * T_WC_;
   const Eigen::Matrix3d R = T_PC.linear();
   const Vec3 t = T_PC.translation();
+  const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2);
+  const double r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
+  const double r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);
+  const double t0 = t.x(), t1 = t.y(), t2 = t.z();
+  const double cxp = k_projector_.cx, cyp = k_projector_.cy;
+  const double fxp = k_projector_.fx, fyp = k_projector_.fy;
   const int wp = k_projector_.width, hp = k_projector_.height;
+  const double wpd = wp, hpd = hp;
+  const int w = k_.width;
+  const double* rx = ray_x_.data();
+  int* index = row_index_.data();
+  double* zp_min = row_z_.data();
   for (int y = 0; y < k_.height; ++y) {
-    float* row = z.data() + static_cast<std::size_t>(y) * k_.width;
+    float* row = z.data() + static_cast<std::size_t>(y) * w;
     const double ry = (y + 0.5 - k_.cy) / k_.fy;
-    for (int x = 0; x < k_.width; ++x) {
+    for (int x = 0; x < w; ++x) {
       const double zc = row[x];
-      if (zc <= 0.0) continue;
-      const Vec3 ray((x + 0.5 - k_.cx) / k_.fx, ry, 1.0);
-      const Vec3 p = R * (zc * ray) + t;
-      const double up = k_projector_.cx + k_projector_.fx * p.x() / p.z();
-      const double vp = k_projector_.cy + k_projector_.fy * p.y() / p.z();
-      const int xp = static_cast<int>(std::floor(up)), yp = static_cast<int>(std::floor(vp));
-      if (p.z() <= 0.0 || xp < 0 || xp >= wp || yp < 0 || yp >= hp) {
-        row[x] = 0.0f;  // outside the projector's pattern
-        continue;
-      }
-      const double zp = pz[static_cast<std::size_t>(yp) * wp + xp];
-      if (zp <= 0.0 || zp < p.z() - shadow_tolerance(p.z())) row[x] = 0.0f;
+      const double a = zc * rx[x], b = zc * ry, c = zc * 1.0;
+      const double px = r00 * a + r01 * b + r02 * c + t0;
+      const double py = r10 * a + r11 * b + r12 * c + t1;
+      const double pzz = r20 * a + r21 * b + r22 * c + t2;
+      const double u = cxp + fxp * px / pzz, v = cyp + fyp * py / pzz;
+      const bool in = (pzz > 0.0) & (u >= 0.0) & (u < wpd) & (v >= 0.0) & (v < hpd);
+      // The projector pixel, or -1 outside its pattern (or behind it).
+      index[x] = in ? static_cast<int>(v) * wp + static_cast<int>(u) : -1;
+      zp_min[x] = pzz - shadow_tolerance(pzz);  // where the projector's depth must reach
+    }
+    for (int x = 0; x < w; ++x) {  // branch-free: shadow edges are not predictable
+      const float zc = row[x];
+      const int i = index[x];
+      const double zp = pz[static_cast<std::size_t>(std::max(i, 0))];
+      const bool lit = (i >= 0) & (zp > 0.0) & !(zp < zp_min[x]);
+      row[x] = (zc <= 0.0f) | lit ? zc : 0.0f;  // no return stays; outside the pattern reads 0
     }
   }
 }
@@ -158,21 +188,32 @@ void DepthSensor::fatten_edges(std::vector<float>& z, int w, int h, int r,
 }
 
 void DepthSensor::apply_noise(std::vector<float>& z, Xoshiro256& rng) const {
+  // DisparityNoise::measure, with its last division read from a table: floor(k - phi + 0.5) is
+  // the level's index i (its truncation, for a non-negative argument), and level_z_[i] holds
+  // float(C / (i + phi)), computed by measure itself, so the frames are the same bit for bit.
+  // Levels beyond the table (nearer than C / kLevels, 4.2 cm) go through measure().
+  const double C = noise_.C(), sigma = noise_.sigma(), phase = noise_.phase();
+  const float* level = level_z_.data();
+  auto measured = [&](float zi, float n) {
+    const double d = C / zi + sigma * n - phase + 0.5;
+    if (d >= 0.0 && d < kLevels) return level[static_cast<int>(d)];
+    return static_cast<float>(noise_.measure(zi, n));
+  };
   const std::size_t n = z.size();
+  float* p = z.data();
   for (std::size_t i = 0; i < n; i += 2) {
     const std::uint64_t r = rng.next();
-    if (z[i] > 0.0f)
-      z[i] = static_cast<float>(noise_.measure(z[i], normal_(static_cast<std::uint32_t>(r))));
-    if (i + 1 < n && z[i + 1] > 0.0f)
-      z[i + 1] = static_cast<float>(
-          noise_.measure(z[i + 1], normal_(static_cast<std::uint32_t>(r >> 32))));
+    if (p[i] > 0.0f) p[i] = measured(p[i], normal_(static_cast<std::uint32_t>(r)));
+    if (i + 1 < n && p[i + 1] > 0.0f)
+      p[i + 1] = measured(p[i + 1], normal_(static_cast<std::uint32_t>(r >> 32)));
   }
 }
 
 void DepthSensor::apply_range(std::vector<float>& z) const {
-  for (float& v : z) {
-    if (v < kinect_v1::kRangeMinM || v > kinect_v1::kRangeMaxM) v = 0.0f;
-  }
+  // A select rather than a branch, so that the loop vectorises; the same test.
+  const float lo = static_cast<float>(kinect_v1::kRangeMinM),
+              hi = static_cast<float>(kinect_v1::kRangeMaxM);
+  for (float& v : z) v = (v < lo || v > hi) ? 0.0f : v;
 }
 
 }  // namespace cmasim::perception

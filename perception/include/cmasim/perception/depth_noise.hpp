@@ -47,6 +47,11 @@ class DisparityNoise {
   double quantise(double z) const;
   // The quantisation step (distance between adjacent levels) at depth z: C/k - C/(k+1).
   double step_at(double z) const;
+  // The depth of level i (an integer): C / (i + phase), or 0 if that disparity is not positive.
+  double level_depth(double i) const {
+    const double kq = i + phase_;
+    return kq > 0.0 ? C_ / kq : 0.0;
+  }
 
  private:
   double C_, sigma_, phase_;

@@ -80,6 +80,13 @@ class DepthSensor {
   std::unique_ptr<DepthRenderer> camera_renderer_, projector_renderer_;
   DisparityNoise noise_;
   NormalTable normal_;
+  // apply_noise's table of float(level_depth(i)), i < kLevels.
+  static constexpr int kLevels = 8192;
+  std::vector<float> level_z_;
+  // apply_shadows: (x + 0.5 - cx) / fx per column, and per-row buffers of the projection.
+  std::vector<double> ray_x_;
+  mutable std::vector<int> row_index_;
+  mutable std::vector<double> row_z_;
   std::vector<float> projector_depth_;
   std::vector<float> scratch_;
   std::vector<float> background_;
