@@ -37,14 +37,14 @@ double top_band(SensorNoise noise, double z) {
 }
 
 ComponentLabeler::ComponentLabeler(int width, int height) : width_(width), height_(height) {
-  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  labels_.resize(n);
-  // Provisional labels of an 8-connected two-pass scan: at most one per 2x2 block, plus one.
-  const std::size_t max_labels =
-      (static_cast<std::size_t>(width) / 2 + 1) * (static_cast<std::size_t>(height) / 2 + 1) + 1;
-  parent_.resize(max_labels);
-  final_.resize(max_labels);
-  components_.resize(max_labels);
+  // At most one run per two pixels of a row (a run and the gap after it), each with at most one
+  // provisional label; label 0 is the background.
+  const std::size_t max_runs =
+      (static_cast<std::size_t>(width) + 1) / 2 * static_cast<std::size_t>(height);
+  runs_.resize(max_runs);
+  parent_.resize(max_runs + 1);
+  final_.resize(max_runs + 1);
+  components_.resize(max_runs + 1);
 }
 
 int ComponentLabeler::find(int a) {
@@ -56,10 +56,30 @@ int ComponentLabeler::find(int a) {
   return a;
 }
 
+namespace {
+
+// Eight mask bytes at once.
+std::uint64_t load8(const std::uint8_t* p) {
+  std::uint64_t v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+// Whether any of the eight bytes of v is zero.
+bool has_zero_byte(std::uint64_t v) {
+  return ((v - 0x0101010101010101ull) & ~v & 0x8080808080808080ull) != 0;
+}
+
+}  // namespace
+
 int ComponentLabeler::label(const std::uint8_t* mask) {
   const int w = width_, h = height_;
-  int next = 1;
+  labels_drawn_ = false;
+  run_count_ = 0;
+  int next = 1;  // provisional labels, in the raster order of the runs that open them
   parent_[0] = 0;
+  // The union keeps the smaller label as the root: a set's root is its smallest label, that of
+  // its first run in raster order, so the final numbering follows the first pixels.
   auto unite = [&](int a, int b) {
     a = find(a);
     b = find(b);
@@ -68,33 +88,34 @@ int ComponentLabeler::label(const std::uint8_t* mask) {
     parent_[static_cast<std::size_t>(b)] = a;
     return a;
   };
+  std::size_t prev_begin = 0, prev_end = 0;  // the previous row's runs
   for (int y = 0; y < h; ++y) {
     const std::uint8_t* m = mask + static_cast<std::size_t>(y) * w;
-    int* l = labels_.data() + static_cast<std::size_t>(y) * w;
-    const int* up = y > 0 ? l - w : nullptr;
-    for (int x = 0; x < w; ++x) {
-      if (m[x] == 0) {
-        l[x] = 0;
-        continue;
-      }
+    const std::size_t row_begin = run_count_;
+    std::size_t j = prev_begin;  // first run above that can still touch a run of this row
+    int x = 0;
+    while (x < w) {
+      while (x + 8 <= w && load8(m + x) == 0) x += 8;
+      while (x < w && m[x] == 0) ++x;
+      if (x >= w) break;
+      const int x0 = x;
+      while (x + 8 <= w && !has_zero_byte(load8(m + x))) x += 8;
+      while (x < w && m[x] != 0) ++x;
+      const int x1 = x - 1;
+      // 8-connected: runs above that overlap [x0 - 1, x1 + 1].
+      while (j < prev_end && runs_[j].x1 < x0 - 1) ++j;
       int best = 0;
-      auto take = [&](int n) {
-        if (n == 0) return;
-        best = best == 0 ? n : unite(best, n);
-      };
-      if (x > 0) take(l[x - 1]);
-      if (up != nullptr) {
-        if (x > 0) take(up[x - 1]);
-        take(up[x]);
-        if (x + 1 < w) take(up[x + 1]);
-      }
+      for (std::size_t k = j; k < prev_end && runs_[k].x0 <= x1 + 1; ++k)
+        best = best == 0 ? runs_[k].label : unite(best, runs_[k].label);
       if (best == 0) {
         best = next;
         parent_[static_cast<std::size_t>(next)] = next;
         ++next;
       }
-      l[x] = best;
+      runs_[run_count_++] = Run{y, x0, x1, best};
     }
+    prev_begin = row_begin;
+    prev_end = run_count_;
   }
   // Resolve, number the roots 1..count in order of first appearance, gather statistics.
   count_ = 0;
@@ -112,23 +133,34 @@ int ComponentLabeler::label(const std::uint8_t* mask) {
     s.max_x = -1;
     s.max_y = -1;
   }
-  for (int y = 0; y < h; ++y) {
-    int* l = labels_.data() + static_cast<std::size_t>(y) * w;
-    for (int x = 0; x < w; ++x) {
-      if (l[x] == 0) continue;
-      const int c = final_[static_cast<std::size_t>(l[x])];
-      l[x] = c;
-      Component& s = components_[static_cast<std::size_t>(c)];
-      ++s.area;
-      s.sum_x += x;
-      s.sum_y += y;
-      s.min_x = std::min(s.min_x, x);
-      s.max_x = std::max(s.max_x, x);
-      s.min_y = std::min(s.min_y, y);
-      s.max_y = std::max(s.max_y, y);
-    }
+  for (std::size_t r = 0; r < run_count_; ++r) {
+    Run& run = runs_[r];
+    run.label = final_[static_cast<std::size_t>(run.label)];
+    Component& s = components_[static_cast<std::size_t>(run.label)];
+    const int n = run.x1 - run.x0 + 1;
+    s.area += n;
+    // Sums of integers, exact in a double: the same as adding pixel by pixel.
+    s.sum_x += static_cast<double>((static_cast<std::int64_t>(run.x0) + run.x1) * n / 2);
+    s.sum_y += static_cast<double>(static_cast<std::int64_t>(run.y) * n);
+    s.min_x = std::min(s.min_x, run.x0);
+    s.max_x = std::max(s.max_x, run.x1);
+    s.min_y = std::min(s.min_y, run.y);
+    s.max_y = std::max(s.max_y, run.y);
   }
   return count_;
+}
+
+const std::vector<int>& ComponentLabeler::labels() const {
+  if (!labels_drawn_) {
+    labels_.assign(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_), 0);
+    for (std::size_t r = 0; r < run_count_; ++r) {
+      const Run& run = runs_[r];
+      int* l = labels_.data() + static_cast<std::size_t>(run.y) * width_;
+      std::fill(l + run.x0, l + run.x1 + 1, run.label);
+    }
+    labels_drawn_ = true;
+  }
+  return labels_;
 }
 
 struct BlobDetector::Impl {
@@ -254,18 +286,19 @@ std::span<const Blob> BlobDetector::detect(std::span<const float> depth,
     }
     const int n = I.labeler.label(mask.data);
     if (n == 0) continue;
-    // Each component's depths, gathered in label order, for the medians.
-    const std::vector<int>& labels = I.labeler.labels();
+    // Each component's depths, gathered in label order (each in raster order), for the medians.
+    const std::span<const ComponentLabeler::Run> runs = I.labeler.runs();
     int total = 0;
     for (int l = 1; l <= n; ++l) {
       I.offsets[static_cast<std::size_t>(l)] = total;
       total += I.labeler.component(l).area;
     }
     I.offsets[static_cast<std::size_t>(n) + 1] = total;
-    for (std::size_t i = 0; i < labels.size(); ++i) {
-      if (labels[i] == 0) continue;
-      I.depths[static_cast<std::size_t>(I.offsets[static_cast<std::size_t>(labels[i])]++)] =
-          depth[i];
+    for (const ComponentLabeler::Run& run : runs) {
+      const float* zr = depth.data() + static_cast<std::size_t>(run.y) * w;
+      int& at = I.offsets[static_cast<std::size_t>(run.label)];
+      std::copy(zr + run.x0, zr + run.x1 + 1, I.depths.data() + at);
+      at += run.x1 - run.x0 + 1;
     }
     // offsets[l] now points at the end of component l: its start is offsets[l] - area.
     int kept = 0;
@@ -316,16 +349,17 @@ std::span<const Blob> BlobDetector::detect(std::span<const float> depth,
           b.touches_border && complete_cut_ &&
           complete_cut_region(b.u, b.v, b.area_m2, s.min_x, s.min_y, s.max_x, s.max_y, w, h);
     }
-    // The top bands: the pixels of each kept blob no farther than its band's far edge.
-    for (int y = 0; y < h; ++y) {
-      const int* row = labels.data() + static_cast<std::size_t>(y) * w;
-      const float* zr = depth.data() + static_cast<std::size_t>(y) * w;
-      for (int x = 0; x < w; ++x) {
-        const int l = row[x];
-        if (l == 0) continue;
-        const int j = I.label_blob[static_cast<std::size_t>(l)];
-        if (j < 0 || zr[x] > I.label_top_max[static_cast<std::size_t>(l)]) continue;
-        Impl::Band& band = I.bands[static_cast<std::size_t>(j)];
+    // The top bands: the pixels of each kept blob no farther than its band's far edge, in
+    // raster order.
+    for (const ComponentLabeler::Run& run : runs) {
+      const int j = I.label_blob[static_cast<std::size_t>(run.label)];
+      if (j < 0) continue;
+      const float top_max = I.label_top_max[static_cast<std::size_t>(run.label)];
+      const float* zr = depth.data() + static_cast<std::size_t>(run.y) * w;
+      Impl::Band& band = I.bands[static_cast<std::size_t>(j)];
+      const int y = run.y;
+      for (int x = run.x0; x <= run.x1; ++x) {
+        if (zr[x] > top_max) continue;
         ++band.n;
         band.sum_x += x;
         band.sum_y += y;

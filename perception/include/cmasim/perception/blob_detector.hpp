@@ -109,6 +109,10 @@ class BlobDetector {
 
 // Connected components (8-connected) of a binary mask with statistics, into preallocated
 // storage. Exposed for tests (checked against OpenCV's connectedComponentsWithStats).
+//
+// It labels runs (maximal horizontal stretches of set pixels), not pixels: the cost follows the
+// set pixels, and a mask row without any is skipped eight bytes at a time. Components are
+// numbered 1..count() in the raster order of their first pixel.
 class ComponentLabeler {
  public:
   struct Component {
@@ -116,11 +120,19 @@ class ComponentLabeler {
     double sum_x = 0.0, sum_y = 0.0;  // of pixel indices
     int min_x = 0, min_y = 0, max_x = 0, max_y = 0;
   };
+  struct Run {
+    int y = 0, x0 = 0, x1 = 0;  // pixels x0..x1 of row y
+    int label = 0;              // its component, 1..count()
+  };
   ComponentLabeler(int width, int height);
-  // Labels `mask` (nonzero = in); labels() holds 0 for background and 1..count() otherwise.
+  // Labels `mask` (nonzero = in).
   int label(const std::uint8_t* mask);
   int count() const { return count_; }
-  const std::vector<int>& labels() const { return labels_; }
+  // The runs of the last label(), in raster order.
+  std::span<const Run> runs() const { return {runs_.data(), run_count_}; }
+  // The label image of the last label(): 0 for background, 1..count() otherwise (drawn from the
+  // runs on the first call after label()).
+  const std::vector<int>& labels() const;
   const Component& component(int label) const {
     return components_[static_cast<std::size_t>(label)];
   }
@@ -128,10 +140,13 @@ class ComponentLabeler {
  private:
   int find(int a);
   int width_, height_, count_ = 0;
-  std::vector<int> labels_;
+  std::vector<Run> runs_;
+  std::size_t run_count_ = 0;
   std::vector<int> parent_;
   std::vector<int> final_;
   std::vector<Component> components_;
+  mutable std::vector<int> labels_;
+  mutable bool labels_drawn_ = false;
 };
 
 }  // namespace cmasim::perception
