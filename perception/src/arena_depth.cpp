@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "vector_clones.hpp"
+
 namespace cmasim::perception::detail {
 namespace {
 
@@ -12,9 +14,10 @@ namespace {
 // plane it meets first. For the ray t d (unit Z in C, d = R (a, b, 1) in W) that is
 // t = min_a (bound_a - e_a) / d_a, bound_a = size_a if d_a > 0, else 0; equivalently
 // 1/t = max_a max(d_a / (size_a - e_a), -d_a / e_a), where the wrong side's term is negative.
-// Branch-free, one division a pixel (the compiler vectorises the inner loop).
-void cast_from_inside(const CastFrame& f, const Eigen::Vector3d& size,
-                      const Eigen::Isometry3d& T_WC) {
+// Branch-free, one division a pixel (the compiler vectorises the inner loop; AVX2 where the CPU
+// has it, the same bits: vector_clones.hpp).
+CMASIM_VECTOR_CLONES void cast_from_inside(const CastFrame& f, const Eigen::Vector3d& size,
+                                           const Eigen::Isometry3d& T_WC) {
   const Eigen::Vector3d e = T_WC.translation();
   const Eigen::Matrix3d& R = T_WC.linear();
   double up[3], down[3];  // 1 / (size_a - e_a) > 0, -1 / e_a < 0

@@ -4,13 +4,66 @@
 #include <cmath>
 #include <limits>
 
+#include "vector_clones.hpp"
+
 namespace cmasim::perception {
 namespace {
 
 // Depth-test tolerance of the shadow test: the projector samples its nearest pixel, a slightly
 // different surface point; a surface farther than this behind the projector's sample is occluded.
+// apply_noise: the table of levels (disparities up to kNoiseLevels, depths down to 4.2 cm) and
+// the block of pixels it works on at a time (even).
+constexpr int kNoiseLevels = 8192;
+constexpr std::size_t kNoiseBlock = 1024;
+
 double shadow_tolerance(double z) {
   return 0.01 + 0.01 * z;
+}
+
+// apply_noise's levels: for depth z[i] > 0 and deviate n[i], the index i of the quantised
+// disparity floor(C / z + sigma n - phi + 0.5) if it is in [0, kLevels), else -1. Branch-free.
+struct NoiseLevels {
+  double C, sigma, phase;
+};
+
+CMASIM_VECTOR_CLONES void level_index(const NoiseLevels& s, const float* z, const float* n, int m,
+                                      int* index) {
+  const NoiseLevels c = s;
+  for (int i = 0; i < m; ++i) {
+    const double d = c.C / z[i] + c.sigma * n[i] - c.phase + 0.5;
+    index[i] = (d >= 0.0) & (d < kNoiseLevels) ? static_cast<int>(d) : -1;
+  }
+}
+
+// apply_shadows' projection of one camera row into the projector.
+struct ShadowProjection {
+  double r00, r01, r02, r10, r11, r12, r20, r21, r22;  // R_PC
+  double t0, t1, t2;                                   // t_PC
+  double cxp, cyp, fxp, fyp;                           // the projector's intrinsics
+  int wp, hp;                                          // and image size
+};
+
+// For each pixel x of a camera row (depths z, column rays rx, row ray ry): the projector pixel
+// it falls on (index), or -1 outside the pattern or behind the projector, and the depth the
+// projector must see there for it to be lit (zp_min). Branch-free, so that it vectorises; the
+// arithmetic is the one of p = R (Z ray) + t, term by term in Eigen's order, so the frames are
+// the same bit for bit as through Eigen. floor(u_p) is in [0, w_p) exactly when u_p is (w_p an
+// integer), so the bounds are tested on u_p itself and the index is its truncation.
+CMASIM_VECTOR_CLONES void project_row(const ShadowProjection& s, const float* z, const double* rx,
+                                      double ry, int w, int* index, double* zp_min) {
+  const ShadowProjection c = s;  // locals: no aliasing with the outputs
+  const double wpd = c.wp, hpd = c.hp;
+  for (int x = 0; x < w; ++x) {
+    const double zc = z[x];
+    const double a = zc * rx[x], b = zc * ry, cz = zc * 1.0;
+    const double px = c.r00 * a + c.r01 * b + c.r02 * cz + c.t0;
+    const double py = c.r10 * a + c.r11 * b + c.r12 * cz + c.t1;
+    const double pz = c.r20 * a + c.r21 * b + c.r22 * cz + c.t2;
+    const double u = c.cxp + c.fxp * px / pz, v = c.cyp + c.fyp * py / pz;
+    const bool in = (pz > 0.0) & (u >= 0.0) & (u < wpd) & (v >= 0.0) & (v < hpd);
+    index[x] = in ? static_cast<int>(v) * c.wp + static_cast<int>(u) : -1;
+    zp_min[x] = pz - shadow_tolerance(pz);
+  }
 }
 
 }  // namespace
@@ -30,8 +83,10 @@ DepthSensor::DepthSensor(const WorldSpec& spec, int sensor_index)
   }
   const std::size_t n = static_cast<std::size_t>(k_.width) * static_cast<std::size_t>(k_.height);
   scratch_.resize(n);
-  level_z_.resize(kLevels);
-  for (int i = 0; i < kLevels; ++i)
+  level_z_.resize(kNoiseLevels);
+  noise_deviates_.resize(kNoiseBlock);
+  noise_index_.resize(kNoiseBlock);
+  for (int i = 0; i < kNoiseLevels; ++i)
     level_z_[static_cast<std::size_t>(i)] = static_cast<float>(noise_.level_depth(i));
   const std::size_t w = static_cast<std::size_t>(k_.width);
   ray_x_.resize(w);
@@ -115,41 +170,25 @@ void DepthSensor::apply_shadows(std::vector<float>& z, const std::vector<float>&
   // the projector sees it at p_P = T_PC p_C, pixel (cx_p + fx x_P / z_P, cy + fy y_P / z_P).
   // It is lit if the projector's depth there is not nearer than z_P by the tolerance.
   //
-  // Each row in two passes: the projection, branch-free (the compiler vectorises it), into row
-  // buffers; then the look-up in the projector's image. The arithmetic is the one of
-  // p = R (Z ray) + t, term by term in Eigen's order, so the frames are the same bit for bit.
-  // floor(u_p) is in [0, w_p) exactly when u_p is (w_p an integer), so the bounds are tested on
-  // u_p itself and the index is its truncation.
+  // Each row in two passes: the projection (project_row), then the look-up in the projector's
+  // image.
   const Eigen::Isometry3d T_PC = T_WP.inverse() * T_WC_;
   const Eigen::Matrix3d R = T_PC.linear();
   const Vec3 t = T_PC.translation();
-  const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2);
-  const double r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
-  const double r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);
-  const double t0 = t.x(), t1 = t.y(), t2 = t.z();
-  const double cxp = k_projector_.cx, cyp = k_projector_.cy;
-  const double fxp = k_projector_.fx, fyp = k_projector_.fy;
-  const int wp = k_projector_.width, hp = k_projector_.height;
-  const double wpd = wp, hpd = hp;
+  ShadowProjection proj;
+  proj.r00 = R(0, 0), proj.r01 = R(0, 1), proj.r02 = R(0, 2);
+  proj.r10 = R(1, 0), proj.r11 = R(1, 1), proj.r12 = R(1, 2);
+  proj.r20 = R(2, 0), proj.r21 = R(2, 1), proj.r22 = R(2, 2);
+  proj.t0 = t.x(), proj.t1 = t.y(), proj.t2 = t.z();
+  proj.cxp = k_projector_.cx, proj.cyp = k_projector_.cy;
+  proj.fxp = k_projector_.fx, proj.fyp = k_projector_.fy;
+  proj.wp = k_projector_.width, proj.hp = k_projector_.height;
   const int w = k_.width;
-  const double* rx = ray_x_.data();
   int* index = row_index_.data();
   double* zp_min = row_z_.data();
   for (int y = 0; y < k_.height; ++y) {
     float* row = z.data() + static_cast<std::size_t>(y) * w;
-    const double ry = (y + 0.5 - k_.cy) / k_.fy;
-    for (int x = 0; x < w; ++x) {
-      const double zc = row[x];
-      const double a = zc * rx[x], b = zc * ry, c = zc * 1.0;
-      const double px = r00 * a + r01 * b + r02 * c + t0;
-      const double py = r10 * a + r11 * b + r12 * c + t1;
-      const double pzz = r20 * a + r21 * b + r22 * c + t2;
-      const double u = cxp + fxp * px / pzz, v = cyp + fyp * py / pzz;
-      const bool in = (pzz > 0.0) & (u >= 0.0) & (u < wpd) & (v >= 0.0) & (v < hpd);
-      // The projector pixel, or -1 outside its pattern (or behind it).
-      index[x] = in ? static_cast<int>(v) * wp + static_cast<int>(u) : -1;
-      zp_min[x] = pzz - shadow_tolerance(pzz);  // where the projector's depth must reach
-    }
+    project_row(proj, row, ray_x_.data(), (y + 0.5 - k_.cy) / k_.fy, w, index, zp_min);
     for (int x = 0; x < w; ++x) {  // branch-free: shadow edges are not predictable
       const float zc = row[x];
       const int i = index[x];
@@ -192,21 +231,29 @@ void DepthSensor::apply_noise(std::vector<float>& z, Xoshiro256& rng) const {
   // the level's index i (its truncation, for a non-negative argument), and level_z_[i] holds
   // float(C / (i + phi)), computed by measure itself, so the frames are the same bit for bit.
   // Levels beyond the table (nearer than C / kLevels, 4.2 cm) go through measure().
-  const double C = noise_.C(), sigma = noise_.sigma(), phase = noise_.phase();
+  // In blocks of kNoiseBlock pixels (even, so each 64-bit draw serves a pixel pair as before):
+  // the deviates, the levels (level_index, vectorised), then the look-ups.
+  const NoiseLevels c{noise_.C(), noise_.sigma(), noise_.phase()};
   const float* level = level_z_.data();
-  auto measured = [&](float zi, float n) {
-    const double d = C / zi + sigma * n - phase + 0.5;
-    if (d >= 0.0 && d < kLevels) return level[static_cast<int>(d)];
-    return static_cast<float>(noise_.measure(zi, n));
-  };
+  float* dev = noise_deviates_.data();
+  int* index = noise_index_.data();
   const std::size_t n = z.size();
-  float* p = z.data();
-  for (std::size_t i = 0; i < n; i += 2) {
-    const std::uint64_t r = rng.next();
-    if (p[i] > 0.0f) p[i] = measured(p[i], normal_(static_cast<std::uint32_t>(r)));
-    if (i + 1 < n && p[i + 1] > 0.0f)
-      p[i + 1] = measured(p[i + 1], normal_(static_cast<std::uint32_t>(r >> 32)));
+  Xoshiro256 g = rng;  // a local: its state stays in registers
+  for (std::size_t b = 0; b < n; b += kNoiseBlock) {
+    float* p = z.data() + b;
+    const std::size_t m = std::min<std::size_t>(kNoiseBlock, n - b);
+    for (std::size_t i = 0; i < m; i += 2) {
+      const std::uint64_t r = g.next();
+      dev[i] = normal_(static_cast<std::uint32_t>(r));
+      if (i + 1 < m) dev[i + 1] = normal_(static_cast<std::uint32_t>(r >> 32));
+    }
+    level_index(c, p, dev, static_cast<int>(m), index);
+    for (std::size_t i = 0; i < m; ++i) {
+      if (!(p[i] > 0.0f)) continue;  // no return
+      p[i] = index[i] >= 0 ? level[index[i]] : static_cast<float>(noise_.measure(p[i], dev[i]));
+    }
   }
+  rng = g;
 }
 
 void DepthSensor::apply_range(std::vector<float>& z) const {

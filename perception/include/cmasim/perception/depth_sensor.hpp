@@ -80,9 +80,11 @@ class DepthSensor {
   std::unique_ptr<DepthRenderer> camera_renderer_, projector_renderer_;
   DisparityNoise noise_;
   NormalTable normal_;
-  // apply_noise's table of float(level_depth(i)), i < kLevels.
-  static constexpr int kLevels = 8192;
+  // apply_noise's table of float(noise_.level_depth(i)), i < kNoiseLevels (depth_sensor.cpp),
+  // and its buffers for a block of pixels.
   std::vector<float> level_z_;
+  mutable std::vector<float> noise_deviates_;
+  mutable std::vector<int> noise_index_;
   // apply_shadows: (x + 0.5 - cx) / fx per column, and per-row buffers of the projection.
   std::vector<double> ray_x_;
   mutable std::vector<int> row_index_;
