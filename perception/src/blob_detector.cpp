@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numeric>
 
 namespace cmasim::perception {
@@ -42,6 +43,7 @@ ComponentLabeler::ComponentLabeler(int width, int height) : width_(width), heigh
   const std::size_t max_runs =
       (static_cast<std::size_t>(width) + 1) / 2 * static_cast<std::size_t>(height);
   runs_.resize(max_runs);
+  labels_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
   parent_.resize(max_runs + 1);
   final_.resize(max_runs + 1);
   components_.resize(max_runs + 1);
@@ -152,7 +154,7 @@ int ComponentLabeler::label(const std::uint8_t* mask) {
 
 const std::vector<int>& ComponentLabeler::labels() const {
   if (!labels_drawn_) {
-    labels_.assign(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_), 0);
+    std::fill(labels_.begin(), labels_.end(), 0);
     for (std::size_t r = 0; r < run_count_; ++r) {
       const Run& run = runs_[r];
       int* l = labels_.data() + static_cast<std::size_t>(run.y) * width_;
@@ -168,13 +170,14 @@ struct BlobDetector::Impl {
   Intrinsics k;
   Eigen::Isometry3d T_WC;
   Eigen::Isometry3d T_CW;
-  cv::Mat background_minus_margin;  // CV_32F: foreground is nearer than this
-  cv::Mat depth_header;             // CV_32F header over the caller's frame
-  cv::Mat near_mask, far_mask, fg_mask;
-  // Constant images of each class's slice edges and of 0 (no return): the comparisons are then
-  // image against image, which OpenCV does without temporary buffers (its scalar forms allocate).
-  cv::Mat zero;
-  std::array<cv::Mat, kBlobClasses> slice_near, slice_far;
+  cv::Mat depth_header;  // CV_32F header over the caller's frame
+  // Per class, the bounds of one cv::inRange (lower <= depth <= upper, images rather than
+  // scalars: OpenCV's scalar forms allocate) that is the whole test of its mask:
+  //   a return (depth > 0), in the slice (near <= depth <= far; Eq. 6: the image at Z - dZ AND
+  //   the image at Z + dZ), and foreground (depth < background - margin),
+  // with lower = near (or the least positive float if near <= 0: depth > 0) and upper = the
+  // smaller of far and the float below background - margin (depth < b <=> depth <= that float).
+  std::array<cv::Mat, kBlobClasses> lower, upper;
   std::array<cv::Mat, kBlobClasses> masks;
   ComponentLabeler labeler;
   std::vector<float> depths;         // gathered per component, for the medians
@@ -194,23 +197,24 @@ struct BlobDetector::Impl {
   Impl(const SensorSpec& s, const Intrinsics& kk, const Eigen::Isometry3d& T, std::vector<float> bg)
       : sensor(s), k(kk), T_WC(T), T_CW(T.inverse()), labeler(kk.width, kk.height) {
     const int w = k.width, h = k.height;
-    background_minus_margin.create(h, w, CV_32F);
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        const float b = bg[static_cast<std::size_t>(y) * w + x];
-        const double margin = 0.02 + 3.0 * b * b / kinect_v1::kDisparityC;
-        background_minus_margin.at<float>(y, x) = b > 0 ? static_cast<float>(b - margin) : 1e9f;
-      }
-    }
-    near_mask.create(h, w, CV_8U);
-    far_mask.create(h, w, CV_8U);
-    fg_mask.create(h, w, CV_8U);
     for (cv::Mat& m : masks) m = cv::Mat::zeros(h, w, CV_8U);
-    zero = cv::Mat::zeros(h, w, CV_32F);
     for (int c = 0; c < kBlobClasses; ++c) {
       const DepthSlice& slice = c == 0 ? sensor.obstacle_slice : sensor.vehicle_slice;
-      slice_near[static_cast<std::size_t>(c)] = cv::Mat(h, w, CV_32F, cv::Scalar(slice.near_m));
-      slice_far[static_cast<std::size_t>(c)] = cv::Mat(h, w, CV_32F, cv::Scalar(slice.far_m));
+      const float near = static_cast<float>(slice.near_m), far = static_cast<float>(slice.far_m);
+      cv::Mat& lo = lower[static_cast<std::size_t>(c)];
+      cv::Mat& hi = upper[static_cast<std::size_t>(c)];
+      lo.create(h, w, CV_32F);
+      hi.create(h, w, CV_32F);
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          const float b = bg[static_cast<std::size_t>(y) * w + x];
+          const double margin = 0.02 + 3.0 * b * b / kinect_v1::kDisparityC;
+          const float fg_below = b > 0 ? static_cast<float>(b - margin) : 1e9f;
+          lo.at<float>(y, x) = near > 0.0f ? near : std::numeric_limits<float>::denorm_min();
+          hi.at<float>(y, x) =
+              std::min(far, std::nextafter(fg_below, -std::numeric_limits<float>::infinity()));
+        }
+      }
     }
     const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
     depths.resize(n);
@@ -244,22 +248,12 @@ std::span<const Blob> BlobDetector::detect(std::span<const float> depth,
   overflow_ = 0;
   // A header over the caller's buffer: no copy, no allocation.
   I.depth_header = cv::Mat(h, w, CV_32F, const_cast<float*>(depth.data()));
-  // Foreground: a return, in front of the empty room by the margin.
-  cv::compare(I.depth_header, I.background_minus_margin, I.fg_mask, cv::CMP_LT);
-  cv::compare(I.depth_header, I.zero, I.near_mask, cv::CMP_GT);
-  cv::bitwise_and(I.fg_mask, I.near_mask, I.fg_mask);
   for (int c = 0; c < kBlobClasses; ++c) {
     const DepthSlice& slice = c == 0 ? I.sensor.obstacle_slice : I.sensor.vehicle_slice;
     cv::Mat& mask = I.masks[static_cast<std::size_t>(c)];
-    if (!slice.enabled) {
-      std::memset(mask.data, 0, mask.total());
-      continue;
-    }
-    // Eq. 6: the image at Z - dZ (nearer pixels cut) AND the image at Z + dZ (farther cut).
-    cv::compare(I.depth_header, I.slice_near[static_cast<std::size_t>(c)], I.near_mask, cv::CMP_GE);
-    cv::compare(I.depth_header, I.slice_far[static_cast<std::size_t>(c)], I.far_mask, cv::CMP_LE);
-    cv::bitwise_and(I.near_mask, I.far_mask, mask);
-    cv::bitwise_and(mask, I.fg_mask, mask);
+    if (!slice.enabled) continue;  // its mask stays as made: all 0
+    cv::inRange(I.depth_header, I.lower[static_cast<std::size_t>(c)],
+                I.upper[static_cast<std::size_t>(c)], mask);
     {
       // Self-filter: pixels on a drone's own bounding sphere (plus 5 cm) are in no class.
       for (const planner::AgentState& a : self) {
