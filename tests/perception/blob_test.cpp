@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "cmasim/perception/blob_detector.hpp"
@@ -69,6 +70,52 @@ std::vector<Blob> blobs_of(const WorldSpec& w, bool complete = true) {
   sensor.capture(state_of(w), 0, f);
   const std::span<const Blob> b = det.detect(f.z_m, {});
   return {b.begin(), b.end()};
+}
+
+TEST(BlobPipeline, MasksAreTheSliceAndForegroundTestsBitForBit) {
+  // Each class mask is one cv::inRange against bounds made at construction; it must be exactly
+  // Eq. 6 with the foreground test: depth > 0, near <= depth <= far (the slice's edges as
+  // floats) and depth < background - margin (0.02 m + 3 b^2 / C, as a float), tried on depths
+  // at and next to every edge.
+  paper::Setup s;
+  s.vehicle = true;
+  WorldSpec w = paper::make_world(s);
+  w.sensors[0].obstacle_slice = {1.925, 2.095, true};  // reaches the floor's foreground edge
+  DepthSensor sensor(w, 0);
+  BlobDetector det(sensor.spec(), sensor.intrinsics(), sensor.pose_WC(), sensor.background());
+  const std::vector<float>& bg = sensor.background();
+  auto fg_below = [](float b) {
+    return b > 0 ? static_cast<float>(b - (0.02 + 3.0 * b * b / kinect_v1::kDisparityC)) : 1e9f;
+  };
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  Xoshiro256 r(12, 1);
+  std::vector<float> z(bg.size());
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    const float edges[] = {0.0f,
+                           static_cast<float>(w.sensors[0].obstacle_slice.near_m),
+                           static_cast<float>(w.sensors[0].obstacle_slice.far_m),
+                           static_cast<float>(w.sensors[0].vehicle_slice.near_m),
+                           static_cast<float>(w.sensors[0].vehicle_slice.far_m),
+                           fg_below(bg[i])};
+    const float e = edges[r.next() % 6];
+    const int side = static_cast<int>(r.next() % 3);
+    z[i] = side == 0 ? e : std::nextafter(e, side == 1 ? -kInf : kInf);
+    if (z[i] < 0.0f) z[i] = 0.0f;
+  }
+  det.detect(z, {});
+  for (int c = 0; c < kBlobClasses; ++c) {
+    const DepthSlice& sl = c == 0 ? w.sensors[0].obstacle_slice : w.sensors[0].vehicle_slice;
+    const float near = static_cast<float>(sl.near_m), far = static_cast<float>(sl.far_m);
+    const std::span<const std::uint8_t> m = det.mask(static_cast<BlobClass>(c));
+    int wrong = 0, in = 0;
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      const bool expected = z[i] > 0.0f && z[i] < fg_below(bg[i]) && z[i] >= near && z[i] <= far;
+      wrong += (m[i] == 255) != expected || (m[i] != 0 && m[i] != 255);
+      in += expected;
+    }
+    EXPECT_EQ(wrong, 0) << c;
+    EXPECT_GT(in, 1000) << c;
+  }
 }
 
 TEST(BlobPipeline, RealisticSensorDetectsEveryObstacleAndVehicleWithSmallErrors) {

@@ -59,7 +59,8 @@ class DepthSensor {
   // casting: the room is a known map, like a background frame taken before a run.
   const std::vector<float>& background() const { return background_; }
 
-  // The stages, public for tests; each works in place on a width x height image.
+  // The stages, public for tests; each works in place on a width x height image. They use the
+  // sensor's own row buffers: one call at a time per sensor.
   // Shadows against a projector depth image taken from T_WP (default: the nominal projector
   // pose), of the projector's intrinsics.
   void apply_shadows(std::vector<float>& z, const std::vector<float>& projector_z) const;
