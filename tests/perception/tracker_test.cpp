@@ -1,6 +1,8 @@
 // The tracker: velocity estimates of a moving object, gating, coasting, multi-sensor views.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "cmasim/perception/tracker.hpp"
 #include "cmasim/spec/rng.hpp"
 
@@ -29,6 +31,55 @@ TEST(Tracker, EstimatesTheVelocityOfAMovingObject) {
   EXPECT_NEAR((t.tracks()[0].v_W - v).norm(), 0.0, 0.08);
   EXPECT_NEAR(t.tracks()[1].v_W.norm(), 0.0, 0.02);
   EXPECT_TRUE(t.tracks()[0].confirmed);
+}
+
+// Depth noise moves a static obstacle's blob by millimetres from frame to frame. The reported
+// velocity must stay zero (the 99 % significance test lets about 1 % of the frames through;
+// allowed: 3 %), although the alpha-beta filter's own velocity wanders.
+TEST(Tracker, AStaticObstacleSeenThroughNoiseReportsNoVelocity) {
+  Tracker t;
+  Xoshiro256 r(7, 3);
+  // Roughly normal, sigma 3 mm: the sum of 12 uniforms on [-3, 3] mm, scaled.
+  const auto noise = [&] {
+    double s = 0;
+    for (int k = 0; k < 12; ++k) s += r.uniform(-0.003, 0.003);
+    return s * 0.5;  // sum of 12 U(-a, a) has sigma 2a: 6 mm, halved
+  };
+  int moving = 0, frames = 0;
+  double filter_max = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    Detection d;
+    d.p_W = Vec3(1.0 + noise(), 2.0 + noise(), 0.1);
+    d.radius = 0.05;
+    t.update(std::span(&d, 1), k / 30.0);
+    ASSERT_EQ(t.tracks().size(), 1u);
+    if (k < 4) continue;
+    ++frames;
+    moving += t.tracks()[0].v_W.norm() > 0.0;
+    filter_max = std::max(filter_max, t.tracks()[0].v_filter_W.norm());
+  }
+  EXPECT_LE(moving, 0.03 * frames) << moving << " of " << frames;
+  EXPECT_GT(filter_max, 0.02);  // what the planner saw before: centimetres a second
+}
+
+// A ball rolling at 0.2 m/s through millimetres of noise: reported as moving once a window is
+// full, in every frame after, within 0.05 m/s (the filter's own noise).
+TEST(Tracker, ASlowBallIsReportedOnceAWindowIsFull) {
+  Tracker t;
+  Xoshiro256 r(9, 4);
+  const Vec3 v(0.2, 0.05, 0.0);
+  for (int k = 0; k < 3 * kVelocityWindow; ++k) {
+    const double time = k / 30.0;
+    Detection d;
+    d.p_W = Vec3(1.0, 1.0, 0.1) + v * time +
+            Vec3(r.uniform(-0.003, 0.003), r.uniform(-0.003, 0.003), 0.0);
+    d.radius = 0.05;
+    t.update(std::span(&d, 1), time);
+    if (k + 1 >= kVelocityWindow) {
+      EXPECT_GT(t.tracks()[0].v_W.norm(), 0.0) << "frame " << k;
+      EXPECT_NEAR((t.tracks()[0].v_W - v).norm(), 0.0, 0.05) << "frame " << k;
+    }
+  }
 }
 
 TEST(Tracker, OutsideTheGateStartsANewTrackAndUnseenTracksAreDropped) {
