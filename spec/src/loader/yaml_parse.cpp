@@ -102,11 +102,24 @@ bool check_text(std::string_view text, const std::string& display_name, std::str
 // finds a second document. Throws YAML exceptions for syntax errors, like YAML::Load.
 class PreScan : public YAML::EventHandler {
  public:
-  PreScan(Reader& r, std::string_view what) : r_(r), what_(what) {}
+  PreScan(Reader& r, std::string_view what, std::string_view text)
+      : r_(r), what_(what), text_(text) {}
   void OnDocumentStart(const YAML::Mark& mark) override {
-    if (++documents_ == 2)
-      r_.error(r_.loc(mark), "a second YAML document starts here (after '---'); the " +
-                                 std::string(what_) + " must hold exactly one");
+    if (++documents_ == 2) {
+      const std::size_t at = mark.pos >= 0 ? static_cast<std::size_t>(mark.pos) : 0;
+      if (at < text_.size() && text_.substr(at).starts_with("---"))
+        r_.error(r_.loc(mark), "a second YAML document starts here (after '---'); the " +
+                                   std::string(what_) + " must hold exactly one");
+      else
+        r_.error(r_.loc(mark),
+                 "YAML syntax error: this does not continue the document above "
+                 "(the YAML parser starts a second document here); the " +
+                     std::string(what_) + " must be one map of keys");
+      // The file is refused whatever follows, and nothing after this point is read: yaml-cpp
+      // can start an empty document after every token of some broken lines (", a: {b: c" at
+      // the top level makes 2 million nodes of them: 0.2 s, and 3.6 s under the fuzzer's ASan).
+      throw SecondDocument{};
+    }
   }
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark&, YAML::anchor_t) override { node(); }
@@ -130,6 +143,7 @@ class PreScan : public YAML::EventHandler {
   void OnMapEnd() override {}
 
   struct TooManyNodes {};
+  struct SecondDocument {};
   int documents() const { return documents_; }
   bool tags_ok() const { return tags_ok_; }
 
@@ -149,6 +163,7 @@ class PreScan : public YAML::EventHandler {
   }
   Reader& r_;
   std::string_view what_;
+  std::string_view text_;
   std::size_t nodes_ = 0;
   int documents_ = 0;
   int tag_errors_ = 0;
@@ -256,10 +271,12 @@ std::optional<YAML::Node> parse_yaml_map(std::string_view text, const std::strin
     {
       std::istringstream in(copy);
       YAML::Parser parser(in);
-      PreScan scan(r, what);
+      PreScan scan(r, what, copy);
       try {
         while (parser.HandleNextDocument(scan)) {
         }
+      } catch (const PreScan::SecondDocument&) {
+        return std::nullopt;  // reported by the scan
       } catch (const PreScan::TooManyNodes&) {
         diag.error(start, "the " + std::string(what) + " has more than " +
                               std::to_string(kMaxYamlNodes) +
