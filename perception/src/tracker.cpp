@@ -13,7 +13,7 @@ double horizontal_d2(const Vec3& a, const Vec3& b) {
 
 // Adds a detection to the track's window and sets v_W: the filter's velocity if the window's
 // least-squares slope is significant, else zero (tracker.hpp).
-void fit_velocity(Track& tr, double t, const Vec3& p) {
+void update_reported_velocity(Track& tr, double t, const Vec3& p) {
   tr.window[static_cast<std::size_t>(tr.window_next)] = {t, p.x(), p.y()};
   tr.window_next = (tr.window_next + 1) % kVelocityWindow;
   tr.window_size = std::min(tr.window_size + 1, kVelocityWindow);
@@ -106,7 +106,7 @@ void Tracker::update(std::span<Detection> det, double t) {
     const double s = v.norm();
     if (s > options_.max_speed) v *= options_.max_speed / s;
     tr.v_filter_W = v;
-    fit_velocity(tr, t, d.p_W);
+    update_reported_velocity(tr, t, d.p_W);
     tr.radius = 0.7 * tr.radius + 0.3 * d.radius;
     tr.top_z = 0.7 * tr.top_z + 0.3 * d.top_z;
     tr.last_t = t;
@@ -155,7 +155,7 @@ void Tracker::update(std::span<Detection> det, double t) {
     tr.last_t = t;
     tr.hits = 1;
     tr.confirmed = options_.confirm_hits <= 1;
-    fit_velocity(tr, t, det[i].p_W);
+    update_reported_velocity(tr, t, det[i].p_W);
     det[i].track = tr.id;
   }
 }

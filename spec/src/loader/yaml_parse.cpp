@@ -144,7 +144,6 @@ class PreScan : public YAML::EventHandler {
 
   struct TooManyNodes {};
   struct SecondDocument {};
-  int documents() const { return documents_; }
   bool tags_ok() const { return tags_ok_; }
 
  private:
@@ -283,7 +282,7 @@ std::optional<YAML::Node> parse_yaml_map(std::string_view text, const std::strin
                               " YAML nodes (values, lists and maps); no world needs that many");
         return std::nullopt;
       }
-      if (scan.documents() > 1 || !scan.tags_ok()) return std::nullopt;
+      if (!scan.tags_ok()) return std::nullopt;
     }
     root = YAML::Load(copy);
   } catch (const YAML::DeepRecursion& e) {
