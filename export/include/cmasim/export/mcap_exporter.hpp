@@ -30,8 +30,8 @@ struct McapExportOptions {
   McapCompression compression = McapCompression::Zstd;
   std::vector<std::string> cameras;        // image channels to create (camera names)
   std::vector<std::string> depth_sensors;  // depth image channels to create (sensor names)
-  double keyframe_interval_s =
-      1.0;  // how often the scene entities are repeated, so seeking shows them
+  // How often the scene entities are repeated, so that a reader that seeks finds them [s].
+  double keyframe_interval_s = 1.0;
 };
 
 class McapExporter final : public RecordSink {
