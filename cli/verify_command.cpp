@@ -60,7 +60,7 @@ bool write_text(const std::string& path, const std::string& text, std::string& e
 // render::write_png throws; the figures fail like the text files, with a message.
 bool write_png_file(const std::string& path, const render::RgbaImage& image, std::string& error) {
   try {
-    render::write_png(path, image, render::kPlotZlibLevel);
+    render::write_png(path, image, render::kPlotPng);
   } catch (const render::RenderError& e) {
     error = e.what();
     return false;

@@ -151,7 +151,7 @@ RgbaImage draw_flight_plot(const WorldSpec& spec, const FlightTrace& trace, int 
 
 void write_flight_plot(const std::string& path, const WorldSpec& spec, const FlightTrace& trace,
                        int width, int height) {
-  write_png(path, draw_flight_plot(spec, trace, width, height), kPlotZlibLevel);
+  write_png(path, draw_flight_plot(spec, trace, width, height), kPlotPng);
 }
 
 }  // namespace cmasim::render

@@ -424,7 +424,7 @@ RgbaImage draw_paths_plot(const WorldSpec& spec, const PathRecorder& paths, int 
 
 void write_paths_plot(const std::string& path, const WorldSpec& spec, const PathRecorder& paths,
                       int width, int height) {
-  write_png(path, draw_paths_plot(spec, paths, width, height), kPlotZlibLevel);
+  write_png(path, draw_paths_plot(spec, paths, width, height), kPlotPng);
 }
 
 }  // namespace cmasim::render

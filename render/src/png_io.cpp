@@ -19,8 +19,8 @@ namespace cmasim::render {
 namespace {
 
 // Returns nullptr on success, else libpng's message (static storage of the png struct).
-const char* write_rows(FILE* fp, int width, int height, const std::uint8_t* rgba, int level,
-                       png_bytep* rows) {
+const char* write_rows(FILE* fp, int width, int height, const std::uint8_t* rgba,
+                       PngEncoding encoding, png_bytep* rows) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   if (png == nullptr) return "out of memory";
   png_infop info = png_create_info_struct(png);
@@ -33,8 +33,9 @@ const char* write_rows(FILE* fp, int width, int height, const std::uint8_t* rgba
     return "libpng write error";
   }
   png_init_io(png, fp);
-  png_set_compression_level(png, level);
-  png_set_filter(png, 0, PNG_FILTER_SUB);  // cheap filter: most of the gain at level 1
+  png_set_compression_level(png, encoding.zlib_level);
+  png_set_filter(png, 0,
+                 encoding.filter == PngEncoding::Filter::Sub ? PNG_FILTER_SUB : PNG_FILTER_NONE);
   // RGB files from RGBA rows: every image here is opaque, and an alpha channel only makes
   // viewers draw a checkerboard where a renderer left alpha below 1. libpng drops the filler.
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
@@ -91,7 +92,7 @@ const char* read_rows(FILE* fp, RgbaImage* out) {
 }  // namespace
 
 void write_png(const OutputDir& dir, const std::string& name, int width, int height,
-               const std::uint8_t* rgba, int zlib_level) {
+               const std::uint8_t* rgba, PngEncoding encoding) {
   const std::string path = dir.display(name);
   if (width <= 0 || height <= 0 || rgba == nullptr) {
     throw RenderError("cannot write " + path + ": empty image");
@@ -111,7 +112,7 @@ void write_png(const OutputDir& dir, const std::string& name, int width, int hei
     throw RenderError("cannot write " + path + ": " + std::strerror(e));
   }
   std::vector<png_bytep> rows(static_cast<std::size_t>(height));
-  const char* err = write_rows(fp, width, height, rgba, zlib_level, rows.data());
+  const char* err = write_rows(fp, width, height, rgba, encoding, rows.data());
   const bool flushed = std::fflush(fp) == 0;
   const int saved_errno = errno;
   const bool closed = std::fclose(fp) == 0;
@@ -128,7 +129,7 @@ void write_png(const OutputDir& dir, const std::string& name, int width, int hei
 }
 
 void write_png(const std::string& path, int width, int height, const std::uint8_t* rgba,
-               int zlib_level) {
+               PngEncoding encoding) {
   const std::filesystem::path p(path);
   const std::string folder = p.parent_path().empty() ? "." : p.parent_path().string();
   OutputDir dir;
@@ -137,11 +138,11 @@ void write_png(const std::string& path, int width, int height, const std::uint8_
   } catch (const std::exception& e) {
     throw RenderError(e.what());
   }
-  write_png(dir, p.filename().string(), width, height, rgba, zlib_level);
+  write_png(dir, p.filename().string(), width, height, rgba, encoding);
 }
 
 std::vector<std::uint8_t> encode_png(int width, int height, const std::uint8_t* rgba,
-                                     int zlib_level) {
+                                     PngEncoding encoding) {
   if (width <= 0 || height <= 0 || rgba == nullptr)
     throw RenderError("cannot encode an empty image");
   char* data = nullptr;
@@ -149,7 +150,7 @@ std::vector<std::uint8_t> encode_png(int width, int height, const std::uint8_t* 
   FILE* fp = ::open_memstream(&data, &size);
   if (fp == nullptr) throw RenderError(std::string("cannot encode a PNG: ") + std::strerror(errno));
   std::vector<png_bytep> rows(static_cast<std::size_t>(height));
-  const char* err = write_rows(fp, width, height, rgba, zlib_level, rows.data());
+  const char* err = write_rows(fp, width, height, rgba, encoding, rows.data());
   std::fclose(fp);
   std::vector<std::uint8_t> out;
   if (err == nullptr) out.assign(data, data + size);

@@ -161,7 +161,7 @@ void write_box_plots(const std::string& path, const TableInfo& info,
             d.categories, data);
     }
   }
-  render::write_png(path, canvas.image(), render::kPlotZlibLevel);
+  render::write_png(path, canvas.image(), render::kPlotPng);
 }
 
 }  // namespace cmasim::sweep
