@@ -11,6 +11,7 @@
 #include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/perception/perception_system.hpp"
 #include "cmasim/recording/flight_series.hpp"
+#include "cmasim/render/canvas.hpp"
 #include "cmasim/render/flight_plot.hpp"
 #include "cmasim/render/frame_recorder.hpp"
 #include "cmasim/render/paths_plot.hpp"
@@ -209,21 +210,25 @@ RunJobResult run_job(const WorldSpec& spec, const RunJobOptions& job) {
       return p->error().empty() ? std::string() : "perception output failed: " + p->error();
     };
   }
+  // The plots' fonts load on the spare core while the run goes on (prepare_text), rather than
+  // after it, when the plots are all that is left to do. Joined before drawing, and on any exit.
+  std::jthread text_ready;
   if (job.paths) {
+    text_ready = std::jthread(render::prepare_text);
     // Before summary.json, whose "complete": true then covers them too.
     // The two plots are drawn side by side: after the run, they are all that is left to do,
     // and one needs none of the other's data (Cairo draws on separate surfaces from separate
     // threads). On a 100-drone run they took a third of the wall time one after the other.
     options.finishers.emplace_back([&]() -> std::string {
+      text_ready.join();
       const auto plot_paths = [&] {
         const render::RgbaImage plot = render::draw_paths_plot(spec, paths);
         render::write_png(out, "paths.png", plot.width, plot.height, plot.rgba.data(),
-                          render::kPlotZlibLevel);
+                          render::kPlotPng);
       };
       const auto plot_flight = [&] {
         const render::RgbaImage fp = render::draw_flight_plot(spec, flight.trace());
-        render::write_png(out, "flight.png", fp.width, fp.height, fp.rgba.data(),
-                          render::kPlotZlibLevel);
+        render::write_png(out, "flight.png", fp.width, fp.height, fp.rgba.data(), render::kPlotPng);
       };
       return run_side_by_side(plot_paths, plot_flight);
     });

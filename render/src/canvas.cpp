@@ -35,6 +35,14 @@ double text_width(std::string_view text, double size_px, bool bold) {
   return c.extents(text).x_advance;
 }
 
+void prepare_text() noexcept {
+  try {
+    text_width("0.5 m", 12.0, false);
+    text_width("0.5 m", 12.0, true);
+  } catch (...) {
+  }
+}
+
 double line_height(double size_px) {
   CairoCanvas& c = meter();
   c.font(size_px, false);

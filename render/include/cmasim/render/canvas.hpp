@@ -39,6 +39,12 @@ double line_height(double size_px);
 // fits); unchanged when it fits.
 std::string fit_text(std::string_view text, double max_width_px, double size_px, bool bold = false);
 
+// Pays ahead what the first text of a process costs: fontconfig reads its configuration and
+// Cairo opens both faces (about 6 ms here, 2026-12-24), so that a caller can do it on a spare
+// core while a run goes on, or once before forking children that all draw. Thread-safe; never
+// throws (a font that cannot load fails later, where it is drawn).
+void prepare_text() noexcept;
+
 class CairoCanvas;  // render/src/cairo_canvas.hpp
 
 class Canvas {
