@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # make bench: throughput of the local backend (a pool of run processes), for cmasim sweep
 # (bench/sweep/short_runs.yaml: 20 short runs) and cmasim stress (20 trials): --jobs 2 against
-# --jobs 1 on this machine; target >= 1.8x on 2 cores. Each configuration runs REPEAT times
-# (default 1) and the fastest counts (noise only slows a run down).
+# --jobs 1 on this machine; target >= 1.8x on 2 cores. Each configuration runs REPEAT times and
+# the fastest counts (noise only slows a run down): by default 3 times for the sweep (about 4 s a
+# pair, and a single pair varied by 0.04x) and once for the stress campaign (about 27 s a pair).
 # Usage: tools/bench-sweep.sh BUILD_DIR
 set -euo pipefail
 build=${1:-build-release}
 cmasim=$(realpath "$build/cli/cmasim")
-repeat=${REPEAT:-1}
 work=$(mktemp -d /tmp/cmasim-bench-sweep.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 seconds() {  # the wall seconds of a command
@@ -18,10 +18,11 @@ seconds() {  # the wall seconds of a command
   awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }'
 }
 best() { grep . | sort -n | head -1; }  # (the here-string ends in an empty line)
-echo "== local backend throughput (best of $repeat): 20 runs, --jobs 1 vs --jobs 2 (target >= 1.8x)"
+echo "== local backend throughput: 20 runs, --jobs 1 vs --jobs 2 (target >= 1.8x)"
 printf '%-28s %10s %10s %8s\n' "campaign" "jobs 1 [s]" "jobs 2 [s]" "speed-up"
 for what in sweep stress; do
   one="" two=""
+  if [[ $what == sweep ]]; then repeat=${REPEAT:-3}; else repeat=${REPEAT:-1}; fi
   for ((k = 0; k < repeat; ++k)); do
     for j in 1 2; do
       rm -rf "$work/out"
@@ -35,5 +36,5 @@ for what in sweep stress; do
   done
   t1=$(best <<<"$one")
   t2=$(best <<<"$two")
-  printf '%-28s %10s %10s %7sx\n' "$what (20 runs)" "$t1" "$t2" "$(awk -v a="$t1" -v b="$t2" 'BEGIN { printf "%.2f", a / b }')"
+  printf '%-28s %10s %10s %7sx\n' "$what (20 runs, best of $repeat)" "$t1" "$t2" "$(awk -v a="$t1" -v b="$t2" 'BEGIN { printf "%.2f", a / b }')"
 done

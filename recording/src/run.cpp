@@ -169,7 +169,7 @@ RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
   Simulation sim(spec, options.simulation);
   sim.set_external_planner(options.external_planner);
   sim.set_obstacle_source(options.obstacle_source);
-  RunRecorder recorder(spec, out, options.hash_without_files, options.sinks);
+  RunRecorder recorder(spec, out, options.hash_without_files, options.writer_thread, options.sinks);
   sim.add_observer(&recorder);
   for (SimObserver* o : options.observers) sim.add_observer(o);
   result.obstacle_energy_initial = sim.obstacle_kinetic_energy();

@@ -42,6 +42,7 @@ TrialResult run_trial(const WorldSpec& spec, int index, const InvariantLimits& l
   InvariantChecker checker(limits);
   RunOptions options;
   options.hash_without_files = true;
+  options.writer_thread = false;  // a trial is one job of the campaign's pool: one core
   options.stop = stop;
   options.inspectors.push_back(&checker);
   options.simulation.track_static_impulse = true;  // the momentum invariant needs it
@@ -70,6 +71,7 @@ TrialResult run_trial(const WorldSpec& spec, int index, const InvariantLimits& l
     r.rerun = true;
     RunOptions again;
     again.hash_without_files = true;
+    again.writer_thread = false;
     again.stop = stop;
     const RunResult second = run_world(spec, again);
     if (second.outcome != RunOutcome::Interrupted &&

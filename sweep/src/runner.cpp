@@ -134,6 +134,7 @@ Json base_record(const Sweep& sw, int index) {
     // The outputs `cmasim run` writes for this world (its record: keys included).
     RunOptions o;
     o.out = dir;
+    o.writer_thread = false;  // this run is one job of the pool, which fills the other cores
     render::PathRecorder paths;
     o.observers.push_back(&paths);
     exports::write_scene_file(o.out, *spec);
@@ -157,7 +158,7 @@ Json base_record(const Sweep& sw, int index) {
       try {
         const render::RgbaImage plot = render::draw_paths_plot(*spec, paths);
         render::write_png(dir, "paths.png", plot.width, plot.height, plot.rgba.data(),
-                          render::kPlotZlibLevel);
+                          render::kPlotPng);
       } catch (const std::exception& e) {
         return e.what();
       }

@@ -61,21 +61,27 @@ planner: {type: straight, rate: 48, vmax: 1.0}
 record: {rate: 60}
 )");
   ASSERT_TRUE(spec);
-  CountWindow window;
-  window.from_s = 0.0;
-  window.to_s = 3.5;
-  RunOptions options;
-  options.out_dir = (std::filesystem::path(::testing::TempDir()) / "cmasim_alloc").string();
-  std::filesystem::remove_all(options.out_dir);
-  options.observers = {&window};
-  g_allocations = 0;
-  const RunResult r = run_world(*spec, options);
-  g_counting = false;
-  EXPECT_EQ(r.outcome, RunOutcome::Completed);
-  EXPECT_GT(r.collisions[static_cast<std::size_t>(ContactKind::ObstacleObstacle)] +
-                r.collisions[static_cast<std::size_t>(ContactKind::ObstacleArena)],
-            0);  // the obstacles did collide meanwhile
-  EXPECT_EQ(g_allocations.load(), 0);
+  // With the writer thread (cmasim run) and without (a job of a sweep's or a campaign's pool,
+  // where the rows are formatted in the tick itself).
+  for (const bool writer_thread : {true, false}) {
+    SCOPED_TRACE(writer_thread ? "writer thread" : "rows written in the tick");
+    CountWindow window;
+    window.from_s = 0.0;
+    window.to_s = 3.5;
+    RunOptions options;
+    options.out_dir = (std::filesystem::path(::testing::TempDir()) / "cmasim_alloc").string();
+    std::filesystem::remove_all(options.out_dir);
+    options.observers = {&window};
+    options.writer_thread = writer_thread;
+    g_allocations = 0;
+    const RunResult r = run_world(*spec, options);
+    g_counting = false;
+    EXPECT_EQ(r.outcome, RunOutcome::Completed);
+    EXPECT_GT(r.collisions[static_cast<std::size_t>(ContactKind::ObstacleObstacle)] +
+                  r.collisions[static_cast<std::size_t>(ContactKind::ObstacleArena)],
+              0);  // the obstacles did collide meanwhile
+    EXPECT_EQ(g_allocations.load(), 0);
+  }
 }
 
 // The setpoint hook of `planner: {type: external}` allocates nothing per tick either: a C++

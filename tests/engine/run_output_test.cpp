@@ -93,6 +93,27 @@ TEST(RunWorld, SameWorldAndSeedGiveIdenticalTrajectories) {
             read_file(fs::path(b.out_dir) / "obstacles.csv"));
 }
 
+// A job of a sweep's or a campaign's pool writes its rows on the simulation thread: every file
+// must hold the same bytes as with the writer thread.
+TEST(RunWorld, WithoutTheWriterThreadEveryFileHasTheSameBytes) {
+  auto spec = test::load_test_world(kSmallWorld);
+  ASSERT_TRUE(spec);
+  RunOptions threaded, inline_rows;
+  threaded.out_dir = fresh_dir("writer_thread").string();
+  inline_rows.out_dir = fresh_dir("rows_in_the_tick").string();
+  inline_rows.writer_thread = false;
+  const RunResult a = run_world(*spec, threaded), b = run_world(*spec, inline_rows);
+  EXPECT_EQ(b.outcome, RunOutcome::Completed);
+  EXPECT_EQ(a.trajectory_sha256, b.trajectory_sha256);
+  EXPECT_EQ(a.obstacles_sha256, b.obstacles_sha256);
+  for (const char* f : {"trajectory.csv", "obstacles.csv", "events.csv"}) {
+    const std::string bytes = read_file(fs::path(inline_rows.out_dir) / f);
+    EXPECT_GT(bytes.size(), 10u) << f;  // its header at least
+    EXPECT_EQ(read_file(fs::path(threaded.out_dir) / f), bytes) << f;
+  }
+  EXPECT_FALSE(fs::exists(fs::path(inline_rows.out_dir) / "trajectory.csv.partial"));
+}
+
 TEST(RunWorld, InterruptedRunKeepsRowsAndSaysIncomplete) {
   auto spec = test::load_test_world(kSmallWorld);
   ASSERT_TRUE(spec);

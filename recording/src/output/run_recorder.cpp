@@ -28,7 +28,7 @@ constexpr double kMaxMetricsRateHz = 30.0;
 // trajectory.csv analysis, fixed so that the figures do not depend on the record rate.
 constexpr double kFlightRateHz = 60.0;
 
-RunRecorder::RunRecorder(const WorldSpec& spec, const OutputDir& out, bool hash,
+RunRecorder::RunRecorder(const WorldSpec& spec, const OutputDir& out, bool hash, bool writer_thread,
                          std::vector<RecordSink*> sinks)
     : spec_(spec),
       proximity_(spec, proximity_range(spec)),
@@ -60,7 +60,7 @@ RunRecorder::RunRecorder(const WorldSpec& spec, const OutputDir& out, bool hash,
     drones_[i].community = spec.drones[i].community;
   }
   if (out.valid() || hash || !sinks.empty())
-    writer_ = std::make_unique<TrajectoryWriter>(spec, out, std::move(sinks));
+    writer_ = std::make_unique<TrajectoryWriter>(spec, out, std::move(sinks), writer_thread);
 }
 
 void RunRecorder::on_start(const WorldSpec& /*spec*/, const SimState& state) {

@@ -20,7 +20,7 @@ class RunRecorder final : public SimObserver {
   // formatted and hashed (RunResult's sha256 fields).
   // `sinks` get every recorded frame on the writer thread (RecordSink).
   RunRecorder(const WorldSpec& spec, const OutputDir& out, bool hash = false,
-              std::vector<RecordSink*> sinks = {});
+              bool writer_thread = true, std::vector<RecordSink*> sinks = {});
 
   void on_start(const WorldSpec& spec, const SimState& state) override;
   void on_step(const WorldSpec& spec, const SimState& state) override;

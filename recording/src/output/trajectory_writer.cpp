@@ -72,7 +72,7 @@ std::string csv_field(const std::string& s) {
 }  // namespace
 
 TrajectoryWriter::TrajectoryWriter(const WorldSpec& spec, const OutputDir& out,
-                                   std::vector<RecordSink*> sinks)
+                                   std::vector<RecordSink*> sinks, bool threaded)
     : spec_(spec), sinks_(std::move(sinks)) {
   for (const VehicleModel& m : spec.models)
     rotor_columns_ = std::max(rotor_columns_, static_cast<int>(m.rotors.size()));
@@ -81,7 +81,9 @@ TrajectoryWriter::TrajectoryWriter(const WorldSpec& spec, const OutputDir& out,
   const std::size_t frame_bytes = sizeof(DroneState) * spec.drones.size() +
                                   sizeof(ObstacleState) * spec.obstacles.size() +
                                   sizeof(Event) * events;
-  frames_.resize(std::clamp<std::size_t>(kFrameMemory / frame_bytes, kMinFrames, kMaxFrames));
+  // Without a writer thread one frame is enough: it is written as soon as it is filled.
+  frames_.resize(
+      threaded ? std::clamp<std::size_t>(kFrameMemory / frame_bytes, kMinFrames, kMaxFrames) : 1);
   wake_batch_ = static_cast<int>(frames_.size()) / 2;
   last_wake_ = std::chrono::steady_clock::now();
   for (Frame& f : frames_) {
@@ -102,7 +104,7 @@ TrajectoryWriter::TrajectoryWriter(const WorldSpec& spec, const OutputDir& out,
   events_->append("t,kind,a,b");
   events_->end_row();
 
-  thread_ = std::thread([this] { run(); });
+  if (threaded) thread_ = std::thread([this] { run(); });
 }
 
 TrajectoryWriter::~TrajectoryWriter() {
@@ -122,7 +124,23 @@ void TrajectoryWriter::add_frame(const SimState& state) {
   // Same sizes every time: element-wise copies, no allocation.
   f.drones = state.drones;
   f.obstacles = state.obstacles;
-  publish_current();
+  if (thread_.joinable()) {
+    publish_current();
+  } else {
+    write_inline();
+  }
+}
+
+void TrajectoryWriter::write_inline() {
+  Frame& f = frames_[current_];
+  try {
+    write(f);
+  } catch (const std::exception& e) {
+    error_ = e.what();
+    failed_.store(true);
+  }
+  f.has_rows = false;
+  f.events.clear();
 }
 
 void TrajectoryWriter::publish_current() {
@@ -222,14 +240,20 @@ void TrajectoryWriter::write_rows(const Frame& f) {
 std::string TrajectoryWriter::finish() {
   if (finished_) return error_;
   finished_ = true;
-  {
-    // Hand over the last (possibly events-only) frame and let the writer drain.
-    std::lock_guard lock(mutex_);
-    if (!frames_[current_].events.empty() || frames_[current_].has_rows) ++ready_;
-    stopping_ = true;
-    frame_ready_.notify_one();
+  if (!thread_.joinable()) {
+    // The last (possibly events-only) frame.
+    if (!failed() && (!frames_[current_].events.empty() || frames_[current_].has_rows))
+      write_inline();
+  } else {
+    {
+      // Hand over the last (possibly events-only) frame and let the writer drain.
+      std::lock_guard lock(mutex_);
+      if (!frames_[current_].events.empty() || frames_[current_].has_rows) ++ready_;
+      stopping_ = true;
+      frame_ready_.notify_one();
+    }
+    thread_.join();
   }
-  thread_.join();
   if (!error_.empty()) return error_;
   const std::array<OutputFile*, 3> files = {trajectory_.get(), obstacles_.get(), events_.get()};
   try {

@@ -6,6 +6,8 @@
 // falls behind, the simulation waits for a free frame: memory stays bounded. The writer is woken
 // once half the frames are ready (or 0.1 s of wall time has passed), not once per frame: a wake-up
 // is a system call on the simulation thread, several per cent of a small world's tick.
+// Without the thread (one job of a pool, whose other cores are busy with other jobs), each frame
+// is written on the simulation thread as it is recorded: the same bytes, and no hand-over.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -27,10 +29,10 @@ class TrajectoryWriter {
  public:
   // An invalid `out` formats and hashes the rows without writing any file. Every frame is also
   // handed to each of `sinks` on the writer thread (after its CSV rows); finish() finishes them.
-  // Creating the files may throw std::runtime_error; write errors later never throw (see
-  // failed()).
-  TrajectoryWriter(const WorldSpec& spec, const OutputDir& out,
-                   std::vector<RecordSink*> sinks = {});
+  // `threaded` false: no writer thread; add_frame writes on the caller's thread. Creating the
+  // files may throw std::runtime_error; write errors later never throw (see failed()).
+  TrajectoryWriter(const WorldSpec& spec, const OutputDir& out, std::vector<RecordSink*> sinks = {},
+                   bool threaded = true);
   ~TrajectoryWriter();
   TrajectoryWriter(const TrajectoryWriter&) = delete;
   TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
@@ -68,6 +70,7 @@ class TrajectoryWriter {
   static constexpr auto kMaxWakeInterval = std::chrono::milliseconds(100);
 
   void publish_current();           // hands frames_[current_] over and takes the next free one
+  void write_inline();              // no writer thread: writes frames_[current_] and reuses it
   void run();                       // the writer thread
   void write(const Frame& f);       // CSV rows, then the sinks
   void write_rows(const Frame& f);  // the CSV rows

@@ -50,6 +50,10 @@ struct RunOptions {
   // run_job); required when the world has one. Not owned.
   ObstacleSource* obstacle_source = nullptr;
   bool progress = false;  // a progress line on stderr for long runs
+  // The CSV rows (and the sinks) are written on a thread of their own, beside the simulation.
+  // Off: on the simulation thread, the same bytes; for a run that is one job of a pool (cmasim
+  // sweep, cmasim stress), where each job has one core and the pool fills the others.
+  bool writer_thread = true;
   // Extra numbers for summary.json (e.g. frames rendered), evaluated when it is written.
   std::vector<std::pair<std::string, std::function<double()>>> summary_numbers;
   std::vector<std::pair<std::string, std::function<long long()>>> summary_integers;

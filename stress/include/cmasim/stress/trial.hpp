@@ -49,6 +49,7 @@ struct TrialResult {
 
 // Runs `spec` to its end under the checker; with `rerun`, runs it again from scratch and
 // compares both hashes. Returns when done or when *stop becomes true (outcome "interrupted").
+// A trial is one job of a campaign's pool and uses one thread (RunOptions::writer_thread off).
 TrialResult run_trial(const WorldSpec& spec, int index, const InvariantLimits& limits, bool rerun,
                       const std::atomic<bool>* stop = nullptr);
 
