@@ -184,6 +184,7 @@ void draw_polyline(CairoCanvas& cc, const std::vector<Eigen::Vector2d>& px, bool
   const double dash = s.dash_px > 0.0 ? std::max(1.0, s.dash_px) : 0.0;
   set_line(cr, std::min(s.thickness_px, 100.0), dash);
   cc.color(s.color);
+  if (s.fast_antialias) cairo_set_antialias(cr, CAIRO_ANTIALIAS_FAST);
   cairo_new_path(cr);
   bool open = false;
   const auto stroke = [&] {
@@ -218,6 +219,7 @@ void draw_polyline(CairoCanvas& cc, const std::vector<Eigen::Vector2d>& px, bool
   if (closed && px.size() > 2) segment(px.back(), px.front());
   stroke();
   cairo_set_dash(cr, nullptr, 0, 0.0);
+  cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
 }
 
 }  // namespace

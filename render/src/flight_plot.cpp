@@ -112,7 +112,11 @@ RgbaImage draw_flight_plot(const WorldSpec& spec, const FlightTrace& trace, int 
           to_color(community_color(spec.drones[static_cast<std::size_t>(d)].community));
       line.clear();
       auto flush = [&] {
-        if (line.size() >= 2) chart.polyline(line, {color, lw});
+        if (line.size() >= 2) {
+          LineStyle style{color, lw};
+          style.fast_antialias = nd >= kDenseLines;
+          chart.polyline(line, style);
+        }
         line.clear();
       };
       for (const FlightPoint& p : trace.drones[static_cast<std::size_t>(d)]) {

@@ -305,7 +305,11 @@ RgbaImage draw_paths_plot(const WorldSpec& spec, const PathRecorder& paths, int 
     cairo_set_source_rgba(cr, 0.47, 0.49, 0.53, 0.35);
     cairo_set_line_width(cr, std::max(1.0, 1.6 * s));
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    // Still one stroke a track with fast anti-aliasing, so a translucent track never darkens
+    // where it crosses itself.
+    if (no >= kDenseLines) cairo_set_antialias(cr, CAIRO_ANTIALIAS_FAST);  // as LineStyle's
     cairo_stroke(cr);
+    cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
   }
   for (int i = 0; i < static_cast<int>(spec.obstacles.size()); ++i) {
     const ObstacleSpec& o = spec.obstacles[static_cast<std::size_t>(i)];
@@ -324,6 +328,7 @@ RgbaImage draw_paths_plot(const WorldSpec& spec, const PathRecorder& paths, int 
   const int nd = std::min(paths.drones(), static_cast<int>(spec.drones.size()));
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  if (nd >= kDenseLines) cairo_set_antialias(cr, CAIRO_ANTIALIAS_FAST);  // as LineStyle's
   const double path_w = std::max(3.0, 3.0 * s);
   for (int d = 0; d < nd; ++d) {
     std::vector<Eigen::Vector2d> xy;
@@ -334,6 +339,7 @@ RgbaImage draw_paths_plot(const WorldSpec& spec, const PathRecorder& paths, int 
     cairo_set_line_width(cr, path_w);
     cairo_stroke(cr);
   }
+  cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
   for (const DroneSpec& ds : spec.drones) {
     const Rgb c = community_rgb(ds.community);
     cairo_set_source_rgb(cr, 0.75 * c.r, 0.75 * c.g, 0.75 * c.b);

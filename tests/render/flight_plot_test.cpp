@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
+#include "cmasim/render/chart.hpp"
 #include "cmasim/render/renderer.hpp"
 #include "test_scenes.hpp"
 
@@ -58,6 +61,32 @@ TEST(FlightPlot, ThreeAlignedChartsWithEveryDronesLine) {
   int top_rows = 0;  // the axis spans ~230 px from y ~ 50 down: 1 m/s is above y = 120
   for (int y = 0; y < 300; ++y) top_rows += tinted(img, img.width - 30, y, c) && y < 120;
   EXPECT_GT(top_rows, 0);
+}
+
+// kDenseLines drones: the lines are stroked with Cairo's fast anti-aliasing, and each is still
+// where it belongs. 199 drones fly at 0.5 m/s and one at 1 m/s: near the end of the top chart,
+// both speeds are drawn, about 100 px apart, with white between them.
+TEST(FlightPlot, ADenseChartStillDrawsEveryLineWhereItBelongs) {
+  WorldSpec w = test::small_world();
+  ASSERT_FALSE(w.drones.empty());
+  const DroneSpec first = w.drones[0];
+  w.drones.assign(static_cast<std::size_t>(kDenseLines), first);
+  FlightTrace trace;
+  trace.drones.resize(w.drones.size());
+  for (std::size_t d = 0; d < trace.drones.size(); ++d)
+    for (int i = 0; i <= 200; ++i)
+      trace.drones[d].push_back(
+          {0.05f * static_cast<float>(i), d == 0 ? 1.0f : 0.5f, 0.5f, INFINITY});
+  const RgbaImage img = draw_flight_plot(w, trace);
+  const Eigen::Vector3f c = community_color(first.community);
+  std::vector<int> rows;
+  for (int y = 0; y < 300; ++y)
+    if (tinted(img, img.width - 60, y, c)) rows.push_back(y);
+  ASSERT_GE(rows.size(), 2u);
+  EXPECT_GT(rows.back() - rows.front(), 60);  // 0.5 m/s on an axis of ~230 px up to 1.1 m/s
+  int gap = 0;
+  for (std::size_t k = 1; k < rows.size(); ++k) gap = std::max(gap, rows[k] - rows[k - 1]);
+  EXPECT_GT(gap, 60);  // two lines, not one smeared band
 }
 
 }  // namespace

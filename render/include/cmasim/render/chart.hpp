@@ -50,7 +50,14 @@ struct LineStyle {
   double dash_px = 0.0;       // > 0: dashes and gaps of this length
   Marker marker = Marker::None;
   double marker_radius_px = 3.0;
+  // Cairo's fast anti-aliasing: 4x faster strokes (1000 random walks of 600 points: 368 against
+  // 1443 ms), but near-horizontal thin lines get visible steps. For charts of so many lines
+  // (kDenseLines) that no single one can be followed, where the strokes are most of the time.
+  bool fast_antialias = false;
 };
+
+// From this many data lines in one chart on, they are drawn with fast_antialias.
+inline constexpr int kDenseLines = 200;
 
 struct LegendEntry {
   std::string text;
