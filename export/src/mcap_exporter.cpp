@@ -119,6 +119,7 @@ McapExporter::McapExporter(const WorldSpec& spec, const OutputDir& out,
   McapWriterOptions wo;
   wo.compression = options.compression;
   wo.library = "cmasim 0.1.0";
+  wo.threaded = options.threaded;
   writer_ = std::make_unique<McapWriter>(out, "run.mcap", wo);
 
   const auto schema = [&](std::string_view name, std::string_view text) {

@@ -158,7 +158,7 @@ struct McapWriter::Impl {
     }
   }
 
-  void write_chunk(ChunkJob& c);  // on the writer thread
+  void write_chunk(ChunkJob& c);  // on the writer thread (the caller's, without one)
   void run() {
     // Below the simulation's priority (Linux's nice is per thread): compressing can wait, the
     // simulation cannot. With the recorder's writer thread busy formatting, three threads share
@@ -227,7 +227,7 @@ McapWriter::McapWriter(const OutputDir& dir, std::string name, const McapWriterO
   put_string(head, options.library);
   end_record(head, c);
   m.write(head);
-  m.thread = std::thread([&m] { m.run(); });
+  if (options.threaded) m.thread = std::thread([&m] { m.run(); });
 }
 
 McapWriter::~McapWriter() {
@@ -319,6 +319,13 @@ void McapWriter::add_message(std::uint16_t channel_id, std::uint64_t log_time_ns
 void McapWriter::close_chunk() {
   Impl& m = *impl_;
   if (m.open.records.empty()) return;
+  if (!m.thread.joinable()) {  // no writer thread: this one writes the chunk now
+    std::swap(m.open, m.job);
+    m.write_chunk(m.job);
+    m.open.start = std::numeric_limits<std::uint64_t>::max();
+    m.open.end = 0;
+    return;
+  }
   m.wait_idle();  // the previous chunk is on disk (or its failure is thrown here)
   {
     std::lock_guard lock(m.mu);

@@ -143,6 +143,7 @@ Json base_record(const Sweep& sw, int index) {
     if (spec->record.mcap) {
       exports::McapExportOptions mo;
       const McapCompressionKind kind = spec->record.mcap_compression;
+      mo.threaded = false;  // one job of the pool, as the CSV rows (o.writer_thread)
       mo.compression = kind == McapCompressionKind::None  ? exports::McapCompression::None
                        : kind == McapCompressionKind::Lz4 ? exports::McapCompression::Lz4
                                                           : exports::McapCompression::Zstd;

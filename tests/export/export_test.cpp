@@ -205,6 +205,32 @@ TEST(McapWriter, MagicHeaderChunksSummaryAndFooter) {
   }
 }
 
+// Without its writer thread (a run that is one job of a sweep's pool) the caller compresses and
+// writes each chunk as it closes: the file must be the same, byte for byte.
+TEST(McapWriter, WithoutItsThreadTheFileIsTheSame) {
+  const fs::path dir = fresh_dir("writer_inline");
+  for (auto c : {exports::McapCompression::None, exports::McapCompression::Zstd,
+                 exports::McapCompression::Lz4}) {
+    std::string bytes[2];
+    for (const bool threaded : {true, false}) {
+      exports::McapWriterOptions o;
+      o.compression = c;
+      o.chunk_bytes = 4096;  // several chunks
+      o.threaded = threaded;
+      exports::McapWriter w(OutputDir::open(dir.string()), "w.mcap", o);
+      const auto s = w.add_schema("s", "jsonschema", "{}");
+      const auto a = w.add_channel(s, "/a", "json");
+      for (int i = 0; i < 1000; ++i)
+        w.add_message(a, 1000u * i, 1000u * i, "{\"v\":" + std::to_string(i) + "}");
+      w.finish();
+      EXPECT_GT(w.chunk_count(), 2u);
+      bytes[threaded] = slurp((dir / "w.mcap").string());
+    }
+    EXPECT_GT(bytes[0].size(), 1000u);
+    EXPECT_EQ(bytes[0], bytes[1]);
+  }
+}
+
 TEST(McapWriter, AnUnfinishedFileKeepsItsPartialName) {
   const fs::path dir = fresh_dir("partial");
   const std::string path = (dir / "w.mcap").string();

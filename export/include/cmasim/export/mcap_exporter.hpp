@@ -32,6 +32,7 @@ struct McapExportOptions {
   std::vector<std::string> depth_sensors;  // depth image channels to create (sensor names)
   // How often the scene entities are repeated, so that a reader that seeks finds them [s].
   double keyframe_interval_s = 1.0;
+  bool threaded = true;  // McapWriterOptions::threaded
 };
 
 class McapExporter final : public RecordSink {

@@ -32,6 +32,9 @@ struct McapWriterOptions {
   int zstd_level = 1;  // zstd's fastest level: run.mcap is written while the simulation runs
   std::string library = "cmasim";
   std::string profile;  // "" (no ROS profile)
+  // Chunks are compressed and written on a thread of their own; off: by the caller, when a
+  // chunk closes (the same bytes), for a run that is one job of a pool.
+  bool threaded = true;
 };
 
 class McapWriter {
