@@ -1,6 +1,7 @@
 // run_world end to end on small worlds: output files, summary, determinism, interruption, NaN.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -112,6 +113,36 @@ TEST(RunWorld, WithoutTheWriterThreadEveryFileHasTheSameBytes) {
     EXPECT_EQ(read_file(fs::path(threaded.out_dir) / f), bytes) << f;
   }
   EXPECT_FALSE(fs::exists(fs::path(inline_rows.out_dir) / "trajectory.csv.partial"));
+}
+
+// The threads of this process, as /proc/self/task lists them.
+int thread_count() {
+  int n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator("/proc/self/task")) ++n;
+  return n;
+}
+
+// writer_thread off is what makes a sweep's or a campaign's job one core: the run must then use
+// this thread alone (and with it on, exactly one more: the check sees threads).
+TEST(RunWorld, WithoutTheWriterThreadTheRunUsesOneThread) {
+  auto spec = test::load_test_world(kSmallWorld);
+  ASSERT_TRUE(spec);
+  struct MostThreads : SimObserver {
+    int most = 0;
+    void on_step(const WorldSpec&, const SimState&) override {
+      most = std::max(most, thread_count());
+    }
+  };
+  ASSERT_EQ(thread_count(), 1);  // the test itself starts none
+  for (const bool writer_thread : {false, true}) {
+    MostThreads threads;
+    RunOptions options;
+    options.out_dir = fresh_dir("threads").string();
+    options.writer_thread = writer_thread;
+    options.observers = {&threads};
+    EXPECT_EQ(run_world(*spec, options).outcome, RunOutcome::Completed);
+    EXPECT_EQ(threads.most, writer_thread ? 2 : 1) << "writer_thread " << writer_thread;
+  }
 }
 
 TEST(RunWorld, InterruptedRunKeepsRowsAndSaysIncomplete) {
