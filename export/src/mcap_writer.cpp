@@ -319,20 +319,18 @@ void McapWriter::add_message(std::uint16_t channel_id, std::uint64_t log_time_ns
 void McapWriter::close_chunk() {
   Impl& m = *impl_;
   if (m.open.records.empty()) return;
-  if (!m.thread.joinable()) {  // no writer thread: this one writes the chunk now
+  if (m.thread.joinable()) {
+    m.wait_idle();  // the previous chunk is on disk (or its failure is thrown here)
+    {
+      std::lock_guard lock(m.mu);
+      std::swap(m.open, m.job);  // both keep their capacity: no allocation per chunk
+      m.pending = true;
+    }
+    m.cv.notify_all();
+  } else {  // no writer thread: this one writes the chunk now
     std::swap(m.open, m.job);
     m.write_chunk(m.job);
-    m.open.start = std::numeric_limits<std::uint64_t>::max();
-    m.open.end = 0;
-    return;
   }
-  m.wait_idle();  // the previous chunk is on disk (or its failure is thrown here)
-  {
-    std::lock_guard lock(m.mu);
-    std::swap(m.open, m.job);  // both keep their capacity: no allocation per chunk
-    m.pending = true;
-  }
-  m.cv.notify_all();
   m.open.start = std::numeric_limits<std::uint64_t>::max();
   m.open.end = 0;
 }
