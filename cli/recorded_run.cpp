@@ -62,7 +62,8 @@ int run_and_record(const WorldSpec& spec, const RecordRequest& req) {
   for (const CommunityResult& c : r.communities) {
     std::cout << "  community " << c.name << ": " << (c.success ? "all reached" : "not all reached")
               << ", drone-obstacle contacts " << c.drone_obstacle_contacts
-              << ", drone-drone contacts " << c.drone_drone_contacts << '\n';
+              << ", drone-drone contacts " << c.drone_drone_contacts << ", drone-arena contacts "
+              << c.drone_arena_contacts << '\n';
   }
   if (!jr.perception_report.empty()) std::cout << "  " << jr.perception_report << '\n';
   for (const std::string& o : jr.outputs) std::cout << "  " << o << '\n';

@@ -24,3 +24,10 @@ if(TARGET cmasim)
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.output_files_and_summary_keys_are_documented PROPERTIES TIMEOUT 300)
 endif()
+
+if(TARGET cmasim)
+  # What `cmasim run` prints per community: every kind of drone contact (argv via posix_spawn).
+  cmasim_add_test(cli_run_tests SOURCES run_report_test.cpp LIBS nlohmann_json::nlohmann_json)
+  add_dependencies(cli_run_tests cmasim)
+  target_compile_definitions(cli_run_tests PRIVATE CMASIM_EXE="$<TARGET_FILE:cmasim>")
+endif()

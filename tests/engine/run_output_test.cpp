@@ -170,6 +170,33 @@ TEST(RunWorld, InterruptedRunKeepsRowsAndSaysIncomplete) {
   EXPECT_EQ(std::count(traj.begin(), traj.end(), '\n'), 1 + 3 * 21);
 }
 
+// A drone that flies into a wall has crashed: its community counts the drone-arena contacts, in
+// the result and in summary.json, beside the other two kinds (issue 24).
+TEST(RunWorld, CountsDroneArenaContactsPerCommunity) {
+  Diagnostics diag;
+  auto spec = load_world_file(std::string(CMASIM_SOURCE_DIR) + "/tests/data/flight/wall_crash.yaml",
+                              {}, diag);
+  ASSERT_TRUE(spec);
+  RunOptions options;
+  options.out_dir = fresh_dir("wall_crash").string();
+  const RunResult r = run_world(*spec, options);
+  ASSERT_EQ(r.outcome, RunOutcome::Completed);
+  ASSERT_EQ(r.communities.size(), 2u);
+  const int arena = r.collisions[static_cast<std::size_t>(ContactKind::DroneArena)];
+  EXPECT_GT(arena, 0);
+  EXPECT_EQ(r.communities[0].drone_arena_contacts, arena);  // crasher
+  EXPECT_EQ(r.communities[1].drone_arena_contacts, 0);      // bystander
+  EXPECT_EQ(r.drones[0].collisions, arena);
+  const auto j = nlohmann::json::parse(read_file(fs::path(options.out_dir) / "summary.json"));
+  EXPECT_EQ(j["collisions"]["drone_arena"], arena);
+  const nlohmann::json crasher = {{"drone_obstacle", 0},
+                                  {"drone_drone", 0},
+                                  {"drone_arena", arena}},
+                       bystander = {{"drone_obstacle", 0}, {"drone_drone", 0}, {"drone_arena", 0}};
+  EXPECT_EQ(j["communities"][0]["contacts"], crasher);
+  EXPECT_EQ(j["communities"][1]["contacts"], bystander);
+}
+
 TEST(Simulation, NonFiniteStateStopsTheRunNamingTheBodyAndTick) {
   auto loaded = test::load_test_world(kSmallWorld);
   ASSERT_TRUE(loaded);

@@ -53,6 +53,7 @@ RunRecorder::RunRecorder(const WorldSpec& spec, const OutputDir& out, bool hash,
   stall_events_.assign(n, 0);
   drone_obstacle_.assign(n, 0);
   community_drone_drone_.assign(spec.communities.size(), 0);
+  community_drone_arena_.assign(spec.communities.size(), 0);
   order_sum_.assign(spec.communities.size(), 0.0);
   order_samples_.assign(spec.communities.size(), 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -121,6 +122,7 @@ void RunRecorder::on_step(const WorldSpec& /*spec*/, const SimState& state) {
         break;
       }
       case ContactKind::DroneArena:
+        ++community_drone_arena_[spec_.drones[e.a].community];
         ++drones_[e.a].collisions;
         break;
       default:
@@ -246,6 +248,7 @@ void RunRecorder::fill(RunResult& result, const SimState& state) {
     cr.phi_vel = flock_[c].phi_vel();
     cr.phi_coll = flock_[c].phi_coll();
     cr.drone_drone_contacts = community_drone_drone_[c];
+    cr.drone_arena_contacts = community_drone_arena_[c];
     if (members > 0) {
       cr.mean_path_length /= members;
       cr.path_ratio = ratio_sum / members;

@@ -54,6 +54,7 @@ class RunRecorder final : public SimObserver {
   std::vector<int> stall_events_;           // per drone
   std::vector<int> drone_obstacle_;         // per drone
   std::vector<int> community_drone_drone_;  // per community
+  std::vector<int> community_drone_arena_;  // per community
   std::vector<double> order_sum_;           // per community
   std::vector<int> order_samples_;
   std::array<int, kContactKinds> collisions_{};  // by ContactKind

@@ -105,7 +105,8 @@ struct CommunityResult {
   double mean_path_length = 0.0;  // [m]
   double path_ratio = 0.0;        // mean over members of path length / straight start-goal line
   int drone_obstacle_contacts = 0;
-  int drone_drone_contacts = 0;
+  int drone_drone_contacts = 0;  // counted once per community involved
+  int drone_arena_contacts = 0;  // walls, floor or ceiling: a crash like any other contact
   double min_separation = NAN;
   double min_clearance = NAN;
   double order_parameter = 0.0;  // time average of the mean pairwise cosine of velocities
