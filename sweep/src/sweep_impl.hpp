@@ -81,6 +81,7 @@ inline constexpr const char* kDerivedMetrics[] = {"success",
                                                   "min_clearance",
                                                   "order_parameter",
                                                   "drone_obstacle_contacts",
-                                                  "drone_drone_contacts"};
+                                                  "drone_drone_contacts",
+                                                  "drone_arena_contacts"};
 
 }  // namespace cmasim::sweep

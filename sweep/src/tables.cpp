@@ -188,7 +188,15 @@ Json derived_metrics(const Json& s) {
     return nullptr;
   };
   const Json cs = s.contains("communities") ? s["communities"] : Json::array();
-  const Json dobst = coll("drone_obstacle"), ddrone = coll("drone_drone");
+  // A drone touching the arena (walls, floor, ceiling) has crashed as surely as one touching an
+  // obstacle: all three kinds count in `contacts` and against `clean` (their sum is 0 only if
+  // each count is, none is negative).
+  const Json dobst = coll("drone_obstacle"), ddrone = coll("drone_drone"),
+             darena = coll("drone_arena");
+  const Json contacts =
+      dobst.is_number() && ddrone.is_number() && darena.is_number()
+          ? Json(dobst.get<long long>() + ddrone.get<long long>() + darena.get<long long>())
+          : Json(nullptr);
   Json success = nullptr, clean = nullptr, ttg = nullptr, ratio = nullptr, sep = nullptr,
        clear = nullptr, order = nullptr;
   if (cs.is_array() && !cs.empty()) {
@@ -208,8 +216,7 @@ Json derived_metrics(const Json& s) {
     }
     const double n = static_cast<double>(cs.size());
     success = all ? 1 : 0;
-    if (dobst.is_number() && ddrone.is_number())
-      clean = all && dobst.get<long long>() == 0 && ddrone.get<long long>() == 0 ? 1 : 0;
+    if (contacts.is_number()) clean = all && contacts.get<long long>() == 0 ? 1 : 0;
     if (all && std::isfinite(t_max)) ttg = t_max;
     if (std::isfinite(ratio_sum)) ratio = ratio_sum / n;
     if (std::isfinite(order_sum)) order = order_sum / n;
@@ -218,11 +225,10 @@ Json derived_metrics(const Json& s) {
   }
   d["success"] = success;
   d["clean"] = clean;
-  d["contacts"] = dobst.is_number() && ddrone.is_number()
-                      ? Json(dobst.get<long long>() + ddrone.get<long long>())
-                      : Json(nullptr);
+  d["contacts"] = contacts;
   d["drone_obstacle_contacts"] = dobst;
   d["drone_drone_contacts"] = ddrone;
+  d["drone_arena_contacts"] = darena;
   d["time_to_goal"] = ttg;
   d["path_ratio"] = ratio;
   d["min_separation"] = sep;
@@ -324,22 +330,24 @@ std::string sweep_markdown(const TableInfo& info, const std::vector<Json>& recor
         info.fingerprint + "`.\n\n";
   md +=
       "\"All reached\": every drone reached its goal. \"Clean\": all reached with no "
-      "drone–obstacle and no drone–drone contact. Contacts are summed over the runs. Means "
+      "drone–obstacle, no drone–drone and no drone–arena (wall, floor, ceiling) contact. "
+      "Contacts are summed over the runs. Means "
       "and 95 % confidence intervals (Student's t) are over the runs that finished and have "
       "the figure; failed runs count only in \"failed\".\n\n";
 
   md += "## Overview\n\n" + key_header() + " runs |" + (failed ? " failed |" : "") +
-        " clean successes | all reached | drone–obstacle contacts | drone–drone contacts |";
+        " clean successes | all reached | drone–obstacle contacts | drone–drone contacts |"
+        " drone–arena contacts |";
   for (const std::string& m : info.metrics) {
     const std::string u = metric_unit(m);
     md += " mean " + m + (u.empty() ? "" : " [" + u + "]") + " |";
   }
-  md += "\n" + key_rule() + "---|" + (failed ? "---|" : "") + "---|---|---|---|";
+  md += "\n" + key_rule() + "---|" + (failed ? "---|" : "") + "---|---|---|---|---|";
   for (std::size_t i = 0; i < info.metrics.size(); ++i) md += "---|";
   md += "\n";
   for (const Group& g : groups) {
     int n = static_cast<int>(g.records.size()), nf = 0, clean = 0, reached = 0;
-    long long dobs = 0, ddr = 0;
+    long long dobs = 0, ddr = 0, dar = 0;
     for (const Json* r : g.records) {
       if (record_status(*r) != "ok") {
         ++nf;
@@ -348,14 +356,16 @@ std::string sweep_markdown(const TableInfo& info, const std::vector<Json>& recor
       clean += metric_value(*r, "clean") == 1.0;
       reached += metric_value(*r, "success") == 1.0;
       const double a = metric_value(*r, "drone_obstacle_contacts"),
-                   b = metric_value(*r, "drone_drone_contacts");
+                   b = metric_value(*r, "drone_drone_contacts"),
+                   w = metric_value(*r, "drone_arena_contacts");
       if (std::isfinite(a)) dobs += static_cast<long long>(a);
       if (std::isfinite(b)) ddr += static_cast<long long>(b);
+      if (std::isfinite(w)) dar += static_cast<long long>(w);
     }
     md += key_cells(g) + " " + std::to_string(n) + " |" +
           (failed ? " " + std::to_string(nf) + " |" : "") + " " + std::to_string(clean) + "/" +
           std::to_string(n) + " | " + std::to_string(reached) + "/" + std::to_string(n) + " | " +
-          std::to_string(dobs) + " | " + std::to_string(ddr) + " |";
+          std::to_string(dobs) + " | " + std::to_string(ddr) + " | " + std::to_string(dar) + " |";
     for (const std::string& m : info.metrics) {
       double sum = 0;
       int k = 0;
