@@ -1,7 +1,7 @@
 // Robustness on fields nobody tuned for (issue 11, point 6): dynamic_field on seeds 21-120 and a
 // second field (tests/data/flight/field8.yaml: 8 drones, a 30 x 20 x 8 m arena, 30 spheres of
 // 0.4-0.8 m) on seeds 1-100, in full physics. Each campaign must be >= 99 % clean (every drone
-// at its goal, no drone-obstacle or drone-drone contact). The long form: ctest label
+// at its goal, no drone-obstacle, drone-drone or drone-arena contact). The long form: ctest label
 // `campaign`, run by .ci/run, not by `make test`. Failing seeds are printed and listed in
 // docs/planner.md.
 #include <gtest/gtest.h>

@@ -13,7 +13,10 @@ struct FlightRun {
   RunResult result;
   bool all_reached = false;
   int drone_obstacle = 0, drone_drone = 0, drone_arena = 0;
-  bool clean() const { return all_reached && drone_obstacle == 0 && drone_drone == 0; }
+  // A drone that touched a wall, the floor or the ceiling has crashed: not clean either.
+  bool clean() const {
+    return all_reached && drone_obstacle == 0 && drone_drone == 0 && drone_arena == 0;
+  }
   double time_to_goal = -1.0;    // the last member's of the first community [s]
   std::string describe() const;  // one line for failure messages
 };

@@ -50,6 +50,17 @@ TEST(Flight, DefaultWorldIsSmoothFastAndClean) {
       << cma.time_to_goal << " vs " << straight.time_to_goal;
   EXPECT_EQ(cma.drone_obstacle, 0);
   EXPECT_EQ(cma.drone_drone, 0);
+  EXPECT_EQ(cma.drone_arena, 0);
+}
+
+// Touching a wall is a crash: every drone of tests/data/flight/wall_crash.yaml reaches its goal
+// with no obstacle or drone contact, but one of them flies into the wall, so the run is not clean.
+TEST(Flight, ADroneThatHitsAWallIsNotClean) {
+  const FlightRun r = run_flight("tests/data/flight/wall_crash.yaml");
+  EXPECT_TRUE(r.all_reached) << r.describe();
+  EXPECT_EQ(r.drone_obstacle + r.drone_drone, 0) << r.describe();
+  EXPECT_GT(r.drone_arena, 0) << r.describe();
+  EXPECT_FALSE(r.clean()) << r.describe();
 }
 
 TEST(Flight, DynamicFieldShippedSeedsStayCleanAndSmooth) {
@@ -81,6 +92,7 @@ TEST_P(ScenarioWorld, SucceedsWithoutContacts) {
   EXPECT_TRUE(r.all_reached) << r.describe();
   EXPECT_EQ(r.drone_obstacle, 0) << r.describe();
   EXPECT_EQ(r.drone_drone, 0) << r.describe();
+  EXPECT_EQ(r.drone_arena, 0) << r.describe();
 }
 
 INSTANTIATE_TEST_SUITE_P(Worlds, ScenarioWorld, ::testing::ValuesIn(scenario_worlds()),
@@ -97,6 +109,7 @@ TEST(Flight, Flock30KeepsItsOrder) {
   EXPECT_GE(c.phi_vel, 0.85) << r.describe();
   EXPECT_EQ(r.drone_drone, 0) << r.describe();
   EXPECT_EQ(r.drone_obstacle, 0) << r.describe();
+  EXPECT_EQ(r.drone_arena, 0) << r.describe();
   // min_separation is centre to centre (summary.json's). Measured: 0.362 m, i.e. a surface gap of
   // 0.239 m between the 0.0613 m bounding spheres (docs/planner.md).
   const double allowance = 0.5;
