@@ -189,8 +189,14 @@
   document.getElementById("speed").addEventListener("change", (e) => { speed = Number(e.target.value); });
   document.getElementById("title").textContent =
     `${data.world}  \u00b7  seed ${data.seed}  \u00b7  ${data.planners.join(", ")}`;
+  // Drone contacts by kind (each one is a crash, the arena's walls, floor and ceiling included),
+  // apart from the obstacles' own, which are elastic and harmless.
+  const byKind = [0, 0, 0, 0, 0];
+  for (let e = 1; e < events.length; e += 4) byKind[events[e]] += 1;
   document.getElementById("status").textContent =
-    `${nd} drones, ${no} obstacles, ${events.length / 4} contacts, ${data.outcome}`;
+    `${nd} drones, ${no} obstacles, ${data.outcome}\n` +
+    `drone contacts: ${byKind[0]} drone\u2013obstacle, ${byKind[1]} drone\u2013drone, ` +
+    `${byKind[2]} drone\u2013arena; ${byKind[3] + byKind[4]} obstacle contacts`;
   const legend = document.getElementById("legend");
   data.communities.forEach((c) => {
     const row = document.createElement("div");

@@ -2,7 +2,8 @@
 //   - a run of the export test world, `cmasim view`, the page loaded from file://;
 //   - paused, seeked to t = 2 s, screenshot: every drone's exact community colour is found where
 //     the page's camera projects the drone's position from trajectory.csv (projected here, from
-//     the camera matrices), and nowhere else on the canvas;
+//     the camera matrices), and nowhere else on the canvas; the HUD counts the contacts of
+//     events.csv by kind;
 //   - the follow camera puts its drone at the middle; play advances time; the clock and the
 //     world name are on screen; no console errors or exceptions;
 //   - the default world's page (a full run) is at most 5 MB and loads without errors too.
@@ -85,6 +86,13 @@ async function main() {
     const hud = await evaluate(browser, "[document.getElementById('clock').textContent, document.getElementById('title').textContent]");
     if (!hud[0].startsWith(`t = ${T.toFixed(2)} s`)) fail(`clock shows '${hud[0]}'`);
     if (!hud[1].includes(scene.world)) fail(`title '${hud[1]}' lacks the world name`);
+    // The drone contacts by kind and the obstacles' own, as events.csv counts them.
+    const kinds = fs.readFileSync(path.join(dir, "events.csv"), "utf8").trim().split("\n").slice(1).map((l) => l.split(",")[1]);
+    const n = (k) => kinds.filter((x) => x === k).length;
+    const status = await evaluate(browser, "document.getElementById('status').textContent");
+    const want = `drone contacts: ${n("drone-obstacle")} drone\u2013obstacle, ${n("drone-drone")} drone\u2013drone, ` +
+      `${n("drone-arena")} drone\u2013arena; ${n("obstacle-obstacle") + n("obstacle-arena")} obstacle contacts`;
+    if (!status.includes(want)) fail(`status '${status}' lacks '${want}'`);
     const shot = await browser.send("Page.captureScreenshot", { format: "png" });
     const png = Buffer.from(shot.data, "base64");
     fs.writeFileSync(path.join(work, "replay_t2.png"), png);
