@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <cmath>
 
 #include "allocation_hook.hpp"
+#include "loader/community_reader.hpp"
+#include "loader/random_placement.hpp"
 #include "test_util.hpp"
 
 // Largest single allocation made while `g_track` is set: refusing a huge count must not try
@@ -178,6 +182,112 @@ TEST(RandomPlacement, UnplaceableBlockIsAnErrorAtTheBlock) {
       diag);
   EXPECT_EQ(w, nullptr);
   EXPECT_TRUE(test::has_error(diag, 4, 14, "cannot place obstacle")) << test::dump(diag);
+}
+
+// Fast obstacles of every shape around drones near a wall and in the middle of the arena.
+const char* kCourseWorld = R"(
+duration: 10
+arena: {size: [10, 8, 5]}
+obstacles:
+  - {random: {count: 60, shape: sphere, radius: [0.2, 0.5], speed: [1.5, 3.0]}}
+  - {random: {count: 15, shape: box, size: [0.3, 0.8], speed: [1.0, 2.0]}}
+  - {random: {count: 15, shape: cylinder, radius: [0.1, 0.3], height: [0.4, 1.2], speed: [1, 2]}}
+communities:
+  - {name: a, model: crazyflie2, count: 4, start: [0.5, 0.5, 0.5], spacing: 0.4, goal: [9, 7, 4]}
+  - {name: b, model: quad1kg, count: 2, start: [5, 4, 2.5], spacing: 1.0, goal: [1, 7, 4]}
+)";
+
+// The centre of an axis-aligned obstacle at time t, flying at v from p0 and reflected by the
+// walls: on each axis its straight path folded into [h, size - h] (closed form, unlike the
+// loader's bounce by bounce).
+Vec3 folded_centre(const ObstacleSpec& o, const Vec3& arena, double t) {
+  Vec3 p;
+  for (int k = 0; k < 3; ++k) {
+    const double lo = o.geometry.half_extents_O[k], len = arena[k] - 2.0 * lo;
+    if (len <= 0.0) {
+      p[k] = lo;
+      continue;
+    }
+    double m = std::fmod(o.p_WO[k] + o.v_WO_W[k] * t - lo, 2.0 * len);
+    if (m < 0.0) m += 2.0 * len;
+    p[k] = lo + (m <= len ? m : 2.0 * len - m);
+  }
+  return p;
+}
+
+// Issue 24: no random obstacle can reach a drone's start within 2 s at its drawn velocity,
+// bounces off the walls included. Sampled every 0.5 ms; the old placement (clearance at t = 0
+// only) fails this on every seed.
+TEST(RandomPlacement, NoCourseToADroneStartForManySeeds) {
+  constexpr int kSamples = 4000;
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    const auto w = load(seed, kCourseWorld);
+    ASSERT_TRUE(w);
+    ASSERT_EQ(w->obstacles.size(), 90u);
+    for (std::size_t i = 0; i < w->obstacles.size(); ++i) {
+      const ObstacleSpec& o = w->obstacles[i];
+      // Between two samples the centre moves |v| dt; the path can come that much closer.
+      const double slack = o.v_WO_W.norm() * loader::kStartGraceTime / kSamples;
+      for (const DroneSpec& d : w->drones) {
+        const double reach = o.geometry.bounding_radius + w->models[d.model].bounding_radius() +
+                             loader::kSpawnClearance;
+        double closest = 1e300;
+        for (int s = 0; s <= kSamples; ++s) {
+          const double t = loader::kStartGraceTime * s / kSamples;
+          closest = std::min(closest, (folded_centre(o, w->arena.size, t) - d.start_W).norm());
+        }
+        EXPECT_GE(closest, reach - slack)
+            << "seed " << seed << ": obstacle " << i << " at " << o.p_WO.transpose() << " moving "
+            << o.v_WO_W.transpose() << " reaches the start " << d.start_W.transpose();
+      }
+    }
+  }
+}
+
+// The course is followed through its bounces: a sphere heading for the wall beside a drone
+// comes back at it (its straight path misses the start by 1.06 m, the reach is 0.61 m).
+TEST(StartGuard, FollowsTheCourseThroughBounces) {
+  const auto w =
+      load(0,
+           "duration: 1\narena: {size: [6, 6, 4]}\ncommunities:\n"
+           "  - {name: a, model: crazyflie2, count: 1, start: [1, 1, 1], goal: [5, 5, 3]}\n");
+  ASSERT_TRUE(w);
+  const loader::StartGuard guard(*w);
+  const Vec3 half = Vec3::Constant(0.3);
+  const Vec3 v = Vec3(-1.0, -1.0, 0.0).normalized() * 2.0;
+  EXPECT_TRUE(guard.on_course(Vec3(0.5, 2.0, 1.0), v, half, 0.3));
+  // Too slow to come back within 2 s; at rest; heading away from the wall and the start.
+  EXPECT_FALSE(guard.on_course(Vec3(0.5, 2.0, 1.0), v * 0.05, half, 0.3));
+  EXPECT_FALSE(guard.on_course(Vec3(0.5, 2.0, 1.0), Vec3::Zero(), half, 0.3));
+  EXPECT_FALSE(guard.on_course(Vec3(0.5, 2.0, 1.0), Vec3(0.0, 2.0, 0.0), half, 0.3));
+  // Straight at the start from 4 m away: at 2 m/s it comes within reach after 1.7 s; at
+  // 1.5 m/s it is still 1 m away after 2 s.
+  EXPECT_TRUE(guard.on_course(Vec3(5.0, 1.0, 1.0), Vec3(-2.0, 0.0, 0.0), half, 0.3));
+  EXPECT_FALSE(guard.on_course(Vec3(5.0, 1.0, 1.0), Vec3(-1.5, 0.0, 0.0), half, 0.3));
+  // A path of more bounces than followed (1000 m/s): bounded by a sphere, and quick.
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_TRUE(guard.on_course(Vec3(4.0, 4.0, 2.0), Vec3(1000.0, 310.0, 70.0), half, 0.3));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(1));
+}
+
+// A block that cannot keep off a drone's course: an error at the block, after bounded work.
+TEST(RandomPlacement, ImpossibleCourseIsAnErrorAtTheBlock) {
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    Diagnostics diag;
+    LoadOptions opt;
+    opt.seed = seed;
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto w = test::load_text(
+        "duration: 1\narena: {size: [1.6, 1.6, 1.6]}\nobstacles:\n"
+        "  - {random: {count: 3, radius: 0.1, speed: [50, 50]}}\ncommunities:\n"
+        "  - {name: a, model: crazyflie2, count: 1, start: [0.8, 0.8, 0.8], goal: [0.8, 0.8, "
+        "1.2]}\n",
+        diag, opt);
+    EXPECT_EQ(w, nullptr);
+    EXPECT_TRUE(test::has_error(diag, 4, 14, "on a course that reaches a drone's start within 2 s"))
+        << test::dump(diag);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+  }
 }
 
 TEST(HugeCounts, RefusedWithoutAllocating) {

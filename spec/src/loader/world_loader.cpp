@@ -237,7 +237,7 @@ long long expanded_obstacle_count(const std::vector<ObstacleEntry>& entries) {
   return total;
 }
 
-// Expands random blocks in place, avoiding fixed obstacles and drone starts.
+// Expands random blocks in place, avoiding fixed obstacles, drone starts and courses to them.
 void expand_obstacles(Reader& r, std::vector<ObstacleEntry>& entries, WorldSpec& w) {
   const long long total = expanded_obstacle_count(entries);
   // The grid's finest cells fit the smallest random obstacles; larger ones go to coarser levels.
@@ -258,6 +258,7 @@ void expand_obstacles(Reader& r, std::vector<ObstacleEntry>& entries, WorldSpec&
     if (e.fixed) occupied.add(e.fixed->p_WO, e.fixed->geometry.bounding_radius, -1);
   for (const DroneSpec& d : w.drones)
     occupied.add(d.start_W, w.models[d.model].bounding_radius() + kSpawnClearance, -1);
+  const StartGuard starts(w);  // no course to a drone's start within kStartGraceTime
   w.obstacles.reserve(static_cast<std::size_t>(total));
   int ordinal = 0;
   for (const ObstacleEntry& e : entries) {
@@ -266,7 +267,7 @@ void expand_obstacles(Reader& r, std::vector<ObstacleEntry>& entries, WorldSpec&
       continue;
     }
     const std::string err =
-        place_random_block(*e.random, ordinal++, w.seed, w.arena, occupied, w.obstacles);
+        place_random_block(*e.random, ordinal++, w.seed, w.arena, occupied, starts, w.obstacles);
     if (!err.empty()) r.error(e.random->loc, "random block: " + err);
   }
 }
