@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "cmasim/planner/guidance.hpp"
 #include "cmasim/planner/obstacle_geometry.hpp"
 
 namespace cmasim::planner {
@@ -49,6 +50,40 @@ CmaPlanner::CmaPlanner(const PlannerConfig& config, int member_count) : config_(
     for (int m = 0; m <= k; ++m) bernstein_weights(k, static_cast<double>(m) / k, bern_[m]);
 }
 
+void CmaPlanner::set_guidance(std::span<const NavigationField* const> fields) {
+  fields_.assign(fields.begin(), fields.end());
+  if (config_.guidance != GuidanceMode::Geodesic) fields_.clear();
+}
+
+bool CmaPlanner::own_goal_in_sight(const Vec3& x, const GoalView& g) const {
+  const NavigationField& f = *g.field;
+  if (g.goal == flatten(f.goal_W(), config_.planar)) return false;  // the field is its own
+  const double reach = f.lookahead_reach();
+  if ((g.goal - x).squaredNorm() > reach * reach) return false;
+  const GuidanceGrid& grid = f.grid();
+  const std::int64_t c = grid.cell_of(g.goal);
+  return c >= 0 && grid.line_of_sight(x, g.goal, grid.blocked(c));
+}
+
+Vec3 CmaPlanner::goal_direction(const Vec3& x, const GoalView& g) const {
+  Vec3 point;
+  if (g.field != nullptr && !own_goal_in_sight(x, g) && g.field->lookahead(x, &point)) {
+    const Vec3 d = unit_or_zero(flatten(point, config_.planar) - x);
+    if (d.squaredNorm() > 0.0) return d;
+  }
+  return unit_or_zero(g.goal - x);
+}
+
+double CmaPlanner::goal_distance(const Vec3& x, const GoalView& g) const {
+  if (g.field != nullptr && !own_goal_in_sight(x, g)) {
+    // Via the field's goal: an upper bound of the member's own geodesic, which only drops
+    // when its own goal comes into sight (a drop never looks like a stall).
+    const double d = g.field->distance_at(x);
+    if (std::isfinite(d)) return d + (g.goal - flatten(g.field->goal_W(), config_.planar)).norm();
+  }
+  return (g.goal - x).norm();
+}
+
 std::string_view CmaPlanner::name() const {
   return config_.type == PlannerType::CmaPaper ? "cma-paper" : "cma";
 }
@@ -72,6 +107,7 @@ void CmaPlanner::reserve(std::size_t agents, std::size_t obstacles) {
 
 void CmaPlanner::prepare(const Snapshot& s, const CommunityTask& task) {
   const bool planar = config_.planar;
+  arena_ = {flatten(s.arena.min_W, planar), flatten(s.arena.max_W, planar)};
   const std::size_t n = s.agents.size();
   p_.resize(n);
   v_.resize(n);
@@ -226,9 +262,10 @@ Vec3 CmaPlanner::separation_sum(int agent, const Vec3& x, const Vec3& right, con
   return sum;
 }
 
-Vec3 CmaPlanner::obstacle_sum(int agent, const Vec3& x, const Vec3& goal, const Vec3& right,
+Vec3 CmaPlanner::obstacle_sum(int agent, const Vec3& x, const GoalView& g, const Vec3& right,
                               const Vec3& ahead, Eval* eval) const {
-  Vec3 sum = Vec3::Zero();
+  const Vec3& goal = g.goal;
+  Vec3 sum = config_.arena_walls ? wall_sum(agent, x, g, right, ahead, eval) : Vec3::Zero();
   const bool planar = config_.planar;
   const bool real = config_.real_bodies;
   const double r_a = real ? snap_.agents[agent].radius : 0.0;
@@ -240,18 +277,28 @@ Vec3 CmaPlanner::obstacle_sum(int agent, const Vec3& x, const Vec3& goal, const 
       const Vec3 u = unit_or_zero(x - obs_c_[j]);
       a = 1.0 + gain * std::max(0.0, obs_v_[j].dot(u));
     }
-    double scale = config_.field_weight * a;
-    auto contains = [&](const Vec3& q, double sc) {
-      return real ? distance_to_shape(o, q, sc, planar) <= r_a : shape_gauge(o, q, planar) <= sc;
-    };
-    // An obstacle outside its (possibly goal-shrunk) field may still be a course threat:
-    // add_course_threats, after this loop, finds those.
-    if (!contains(x, scale)) return stopping_guard(agent, o, j, x, eval);
-    // evasion: the goal does not shield a vehicle from an obstacle that closes in on it.
-    const bool closing = config_.evasion && obs_v_[j].dot(x - obs_c_[j]) > 0.0;
-    if (config_.goal_clearance && !closing && contains(goal, scale)) {
-      scale = std::max(1.0, 0.9 * shape_gauge(o, goal, planar));
+    if (o.fixed && g.field != nullptr) {
+      // Guided: a fixed obstacle's region is a thin shell about its surface, shrunk
+      // (goal_clearance) so that it never covers the goal.
+      double shell = guided_shell();
+      if (config_.goal_clearance)
+        shell = std::min(shell, 0.9 * (distance_to_shape(o, goal, 1.0, planar) - r_a));
+      if (!(distance_to_shape(o, x, 1.0, planar) <= r_a + std::max(0.0, shell)))
+        return stopping_guard(agent, o, j, x, eval);
+    } else {
+      double scale = config_.field_weight * a;
+      auto contains = [&](const Vec3& q, double sc) {
+        return real ? distance_to_shape(o, q, sc, planar) <= r_a : shape_gauge(o, q, planar) <= sc;
+      };
+      // An obstacle outside its (possibly goal-shrunk) field may still be a course threat:
+      // add_course_threats, after this loop, finds those.
       if (!contains(x, scale)) return stopping_guard(agent, o, j, x, eval);
+      // evasion: the goal does not shield a vehicle from an obstacle that closes in on it.
+      const bool closing = config_.evasion && obs_v_[j].dot(x - obs_c_[j]) > 0.0;
+      if (config_.goal_clearance && !closing && contains(goal, scale)) {
+        scale = std::max(1.0, 0.9 * shape_gauge(o, goal, planar));
+        if (!contains(x, scale)) return stopping_guard(agent, o, j, x, eval);
+      }
     }
     Vec3 d = x - obs_c_[j];
     if (real) {
@@ -277,11 +324,58 @@ Vec3 CmaPlanner::obstacle_sum(int agent, const Vec3& x, const Vec3& goal, const 
   return sum;
 }
 
+double CmaPlanner::guided_shell() const {
+  return 0.5 * config_.guidance_margin;
+}
+
+Vec3 CmaPlanner::wall_sum(int agent, const Vec3& x, const GoalView& g, const Vec3& right,
+                          const Vec3& ahead, Eval* eval) const {
+  const Vec3& goal = g.goal;
+  Vec3 sum = Vec3::Zero();
+  const double r_a = config_.real_bodies ? snap_.agents[agent].radius : 0.0;
+  const int faces = config_.planar ? 4 : 6;
+  for (int f = 0; f < faces; ++f) {
+    const int axis = f / 2;
+    const bool low = f % 2 == 0;
+    const auto gap = [&](const Vec3& q) {
+      return low ? q[axis] - arena_.min_W[axis] : arena_.max_W[axis] - q[axis];
+    };
+    Vec3 n = Vec3::Zero();  // into the arena
+    n[axis] = low ? 1.0 : -1.0;
+    const double dist = gap(x);
+    double shell = g.field != nullptr ? guided_shell() : config_.allowance;
+    if (config_.goal_clearance) shell = std::min(shell, 0.9 * (gap(goal) - r_a));
+    if (dist > r_a + std::max(0.0, shell)) {
+      // Outside the face's field: the stopping guard, as for a fixed obstacle's surface.
+      const double closing = -v_[agent].dot(n);
+      if (eval && config_.surface_guard && config_.guard_lag > 0.0 && closing > 0.0) {
+        double band = config_.guard_lag * closing;
+        if (config_.max_accel > 0.0) band += closing * closing / (2.0 * config_.max_accel);
+        if (dist - r_a < band) eval->add_guard(-n, Vec3::Zero(), true);
+      }
+      continue;
+    }
+    // From the surface, as for a fixed obstacle (at least a little, so it always points away).
+    Vec3 d = std::max(dist, 1e-6) * n;
+    if (config_.tie_break) {
+      const double c = -n.dot(ahead);
+      if (c > 0.0) d += (0.5 * c * d.norm()) * right;
+    }
+    sum += d;
+    if (eval) {
+      eval->add_guard(-n, Vec3::Zero(), true);
+      eval->in_field = true;
+      eval->obstacle_sum += (r_a + config_.allowance) * n;
+    }
+  }
+  return sum;
+}
+
 CmaPlanner::Terms CmaPlanner::compute_terms(int agent, const Vec3& x, const Vec3& v_own,
-                                            const Vec3& goal, Eval* eval) const {
+                                            const GoalView& goal, Eval* eval) const {
   Terms t;
   const CmaWeights& w = config_.weights;
-  t.goal = unit_or_zero(goal - x);
+  t.goal = goal_direction(x, goal);
   const Vec3 right = config_.tie_break ? right_of(t.goal) : Vec3::Zero();
   const bool soft = config_.soft_flock;
   t.separation = w.separation > 0.0 && config_.allowance > 0.0
@@ -313,15 +407,19 @@ CmaPlanner::Terms CmaPlanner::compute_terms(int agent, const Vec3& x, const Vec3
 
 CmaPlanner::Terms CmaPlanner::terms(int slot, const Vec3& p_W, const Vec3& v_W) const {
   const int agent = slot_agent_[slot];
-  return compute_terms(agent, flatten(p_W, config_.planar), flatten(v_W, config_.planar),
-                       goal_[slot], nullptr);
+  const GoalView g{goal_[slot],
+                   static_cast<std::size_t>(slot) < fields_.size() ? fields_[slot] : nullptr};
+  return compute_terms(agent, flatten(p_W, config_.planar), flatten(v_W, config_.planar), g,
+                       nullptr);
 }
 
 Vec3 CmaPlanner::guard(const Vec3& v_in, const Eval& e) const {
-  // Two sweeps of projections: enough for a corner, where two constraints meet.
+  // Two sweeps of projections: enough for a corner, where two constraints meet; then the hard
+  // (wall) guards once more.
   Vec3 v = v_in;
-  for (int sweep = 0; sweep < 2; ++sweep)
+  for (int sweep = 0; sweep < 3; ++sweep)
     for (int k = 0; k < e.guard_count; ++k) {
+      if (sweep == 2 && !e.guard_hard[k]) continue;  // the walls have the last word
       const double approach = (v - e.guard_v[k]).dot(e.guard_n[k]);
       if (approach > 0.0) v -= approach * e.guard_n[k];
     }
@@ -329,10 +427,11 @@ Vec3 CmaPlanner::guard(const Vec3& v_in, const Eval& e) const {
 }
 
 Vec3 CmaPlanner::rule(int agent, const Vec3& x, const Vec3& v_own, const Vec3& v_prev,
-                      const Vec3& goal, Eval* eval_out) const {
+                      const GoalView& g, Eval* eval_out) const {
+  const Vec3& goal = g.goal;
   Eval local;
   Eval* eval = eval_out ? eval_out : &local;
-  const Terms t = compute_terms(agent, x, v_own, goal, eval);
+  const Terms t = compute_terms(agent, x, v_own, g, eval);
   const CmaWeights& w = config_.weights;
   Vec3 flock = w.alignment * t.alignment + w.cohesion * t.cohesion;
   if (config_.goal_priority && w.goal > 0.0) {
@@ -375,8 +474,27 @@ Vec3 CmaPlanner::apply_braking(int agent, const Vec3& x, const Vec3& v_plan, con
   // What the vehicle will fly: the guard may ask for more than vmax (to keep pace with an
   // obstacle that recedes or chases), and the final limit takes it back to vmax.
   const double vmax = config_.vmax;
+  // arena_walls: the plan and every candidate must also be able to stop short of each arena face
+  // they close on (within guard_lag x s + s^2 / (2 max_accel) at closing speed s, as the stopping
+  // guard): a threat that drives the vehicle toward a wall (its guard and the wall's conflict)
+  // is escaped sideways, and a side step never ends in a wall.
+  const auto wall_margin = [&](const Vec3& vc) {
+    double worst = std::numeric_limits<double>::infinity();
+    if (!config_.arena_walls) return worst;
+    for (int f = 0; f < (config_.planar ? 4 : 6); ++f) {
+      const int axis = f / 2;
+      const bool low = f % 2 == 0;
+      const double closing = low ? -vc[axis] : vc[axis];
+      if (!(closing > 0.0)) continue;
+      const double gap = low ? x[axis] - arena_.min_W[axis] : arena_.max_W[axis] - x[axis];
+      double stop = config_.guard_lag * closing;
+      if (config_.max_accel > 0.0) stop += closing * closing / (2.0 * config_.max_accel);
+      worst = std::min(worst, gap - r_a - stop);
+    }
+    return worst;
+  };
   const Vec3 v_fly = limit(v_plan, vmax);
-  const double plan_margin = margin(v_fly);
+  const double plan_margin = std::min(margin(v_fly), wall_margin(v_fly));
   if (plan_margin >= 0.0) return v_plan;
   // The fastest threat decides the side-step directions: off its line of motion. Fleeing along
   // that line never works against an obstacle faster than vmax.
@@ -407,7 +525,7 @@ Vec3 CmaPlanner::apply_braking(int agent, const Vec3& x, const Vec3& v_plan, con
   double best_change = std::numeric_limits<double>::infinity();
   bool safe_found = false;
   for (const Vec3& c : candidates) {
-    const double mg = margin(c);
+    const double mg = std::min(margin(c), wall_margin(c));
     const double change = (c - v_fly).squaredNorm();
     if (mg >= 0.0) {
       if (!safe_found || change < best_change) {
@@ -424,10 +542,11 @@ Vec3 CmaPlanner::apply_braking(int agent, const Vec3& x, const Vec3& v_plan, con
   return best;
 }
 
-Vec3 CmaPlanner::escape_velocity(Member& m, int agent, const Vec3& x, const Vec3& goal, double t) {
+Vec3 CmaPlanner::escape_velocity(Member& m, int agent, const Vec3& x, const GoalView& goal_view,
+                                 double t) {
   const bool planar = config_.planar;
   const double r_a = snap_.agents[agent].radius;
-  const Vec3 g = unit_or_zero(goal - x);
+  const Vec3 g = goal_direction(x, goal_view);
   // The nearest obstacle surface among those whose fields reach here, else the one followed.
   Eval e;
   int nearest = -1;
@@ -466,7 +585,7 @@ Vec3 CmaPlanner::escape_velocity(Member& m, int agent, const Vec3& x, const Vec3
     tangent.z() = 0.0;
     dir = unit_or_zero(tangent) + err * n;
   }
-  const double d_goal = (goal - x).norm();
+  const double d_goal = goal_distance(x, goal_view);
   const bool free = n.squaredNorm() == 0.0 || g.dot(n) >= 0.0;
   const bool closer = d_goal < m.d_hit - config_.stall_progress;
   if ((closer && free) || (m.wall < 0 && t - m.t_escape >= config_.stall_window)) {
@@ -517,19 +636,22 @@ void CmaPlanner::plan(const Snapshot& snapshot, const CommunityTask& task, doubl
     }
     const Vec3& x = p_[a];
     const Vec3& goal = goal_[i];
+    const GoalView gv{goal, i < fields_.size() ? fields_[i] : nullptr};
     const double d_goal = (goal - x).norm();
+    // Progress, for stall detection: along the geodesic where there is one.
+    const double d_path = gv.field != nullptr ? goal_distance(x, gv) : d_goal;
     const double t = snapshot.t;
 
     Vec3 v;
     PlanStatus status = PlanStatus::Moving;
     if (m.escaping) {
-      v = escape_velocity(m, a, x, goal, t);
+      v = escape_velocity(m, a, x, gv, t);
       status = m.escaping ? PlanStatus::Escaping : PlanStatus::Moving;
       m.curve_valid = false;
       if (m.escaping && config_.braking && config_.evasion) {
         // Boundary following knows only the followed surface: brake for moving threats too.
         Eval eval;
-        obstacle_sum(a, x, goal, Vec3::Zero(), unit_or_zero(goal - x), &eval);
+        obstacle_sum(a, x, gv, Vec3::Zero(), goal_direction(x, gv), &eval);
         bool braked = false;
         v = apply_braking(a, x, v, eval, &braked);
         if (braked) status = PlanStatus::Braking;
@@ -548,7 +670,7 @@ void CmaPlanner::plan(const Snapshot& snapshot, const CommunityTask& task, doubl
           m.ctrl[0] = chain ? m.ctrl[k] : x;
           Vec3 xp = m.ctrl[0], vp = m.v_prev;
           for (int s = 1; s <= k; ++s) {
-            vp = rule(a, xp, vp, vp, goal, nullptr);
+            vp = rule(a, xp, vp, vp, gv, nullptr);
             xp += vp * dt_;
             m.ctrl[s] = xp;
           }
@@ -569,13 +691,13 @@ void CmaPlanner::plan(const Snapshot& snapshot, const CommunityTask& task, doubl
           v = limit((target - x) / dt_, vmax);
         }
         if (config_.braking || config_.surface_guard) {
-          const Vec3 g = unit_or_zero(goal - x);
-          obstacle_sum(a, x, goal, Vec3::Zero(), g, &eval);
+          const Vec3 g = goal_direction(x, gv);
+          obstacle_sum(a, x, gv, Vec3::Zero(), g, &eval);
           if (config_.surface_guard && config_.allowance > 0.0 && config_.weights.separation > 0.0)
             separation_sum(a, x, Vec3::Zero(), g, &eval);
         }
       } else {
-        v = rule(a, x, v_[a], m.v_prev, goal,
+        v = rule(a, x, v_[a], m.v_prev, gv,
                  config_.braking || config_.surface_guard ? &eval : nullptr);
       }
       if (config_.surface_guard) v = guard(v, eval);
@@ -602,19 +724,19 @@ void CmaPlanner::plan(const Snapshot& snapshot, const CommunityTask& task, doubl
     // Stall detection (paused while braking on purpose) and the escape trigger.
     if (d_goal <= task.tolerance) {
       status = PlanStatus::Arrived;
-      m.stall.reset(t, d_goal);
+      m.stall.reset(t, d_path);
       m.escaping = false;
     } else if (status != PlanStatus::Braking && !m.escaping) {
-      if (m.stall.update(t, d_goal)) {
+      if (m.stall.update(t, d_path)) {
         status = PlanStatus::Stalled;
         if (config_.stall_escape) {
           m.escaping = true;
-          m.d_hit = d_goal;
+          m.d_hit = d_path;
           m.t_escape = t;
           m.n_wall.setZero();
           m.wall = -1;
           m.side = 1.0;
-          m.stall.reset(t, d_goal);
+          m.stall.reset(t, d_path);
         }
       }
     }

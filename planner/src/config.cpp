@@ -11,6 +11,7 @@ constexpr std::array<std::string_view, 4> kTypeNames = {"straight", "cma", "cma-
                                                         "astar-intervals"};
 constexpr std::array<std::string_view, 2> kMotionModes = {"paper", "closing"};
 constexpr std::array<std::string_view, 2> kBezierTracking = {"chord", "feedforward"};
+constexpr std::array<std::string_view, 2> kGuidanceModes = {"straight", "geodesic"};
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 #define CMASIM_NUM(KEY, FIELD, UNIT, LO, HI, EXCL, DOC)           \
@@ -26,7 +27,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
         [](PlannerConfig& c, double v) { c.FIELD = v != 0.0; }                \
   }
 
-const std::array<ParamDesc, 34> kParams = {
+const std::array<ParamDesc, 38> kParams = {
     CMASIM_NUM("rate", rate, "Hz", 0.0, 10000.0, true,
                "planner ticks per second of simulated time"),
     CMASIM_NUM("vmax", vmax, "m/s", 0.0, 100.0, true, "speed limit of every velocity setpoint"),
@@ -122,6 +123,26 @@ const std::array<ParamDesc, 34> kParams = {
                "its surface, so a lagging vehicle stops in time; 0 switches both off"),
     CMASIM_NUM("braking_horizon", braking_horizon, "s", 0.0, kInf, true,
                "cma (braking): look-ahead time of the collision-course test for moving obstacles"),
+    ParamDesc{"guidance", ParamKind::Choice, "-",
+              "cma: where the goal term points: `straight` at the goal (the paper), `geodesic` "
+              "toward the next corner of the shortest path to the goal through the static "
+              "geometry (the arena and every obstacle of mass 0, grown by the drone's bounding "
+              "radius plus guidance_margin), computed once per goal before the run",
+              0, 1, false, kGuidanceModes,
+              [](const PlannerConfig& c) -> double { return static_cast<double>(c.guidance); },
+              [](PlannerConfig& c, double v) { c.guidance = static_cast<GuidanceMode>(int(v)); }},
+    CMASIM_NUM("guidance_cell", guidance_cell, "m", 0.0, 100.0, true,
+               "cma (guidance: geodesic): edge of a cell of the guidance grid; a grid has at most "
+               "16 777 216 cells"),
+    CMASIM_NUM("guidance_margin", guidance_margin, "m", 0.0, kInf, false,
+               "cma (guidance: geodesic): the static geometry is grown by the drone's bounding "
+               "radius plus this before the shortest path is searched, so the path keeps about "
+               "this much clearance (at least this less guidance_cell x sqrt(3)/2); a guided "
+               "drone's static surfaces repel it within half of it"),
+    CMASIM_BOOL("arena_walls", arena_walls,
+                "cma: the arena's walls, floor and ceiling repel a drone within allowance of them "
+                "(half the guidance_margin for a guided drone) and guard it against closing on "
+                "them, like the surface of a static box"),
     CMASIM_NUM("replan", replan, "s", 0.0, kInf, true, "astar-intervals: replanning period"),
     CMASIM_NUM("cell", cell, "m", 0.0, kInf, true, "astar-intervals: grid cell size"),
 };
@@ -164,6 +185,8 @@ PlannerConfig default_planner_config(PlannerType type) {
     c.bezier_tracking = BezierTracking::Chord;
     c.max_accel = 0.0;
     c.soft_flock = false;
+    c.guidance = GuidanceMode::Straight;
+    c.arena_walls = false;
   }
   return c;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "cmasim/planner/guidance.hpp"
 #include "cmasim/planner/obstacle_geometry.hpp"
 #include "cmasim/planner/spatial_hash.hpp"
 
@@ -22,13 +23,44 @@ struct Simulator::Impl {
   std::vector<Vec3> positions;  // for the contact hash
   std::vector<char> touching;   // per agent, this tick
   SpatialHash hash;
+  GuidanceSet guidance;  // the fields of the geodesic-guided agents
   Result result;
   double t = 0.0;
   bool done = false;
 
   void check_contacts();
   void finish();
+  void build_guidance();
 };
+
+void Simulator::Impl::build_guidance() {
+  std::vector<GuidanceRequest> requests;
+  std::vector<std::pair<int, int>> who;  // (community, member) per request
+  for (std::size_t c = 0; c < members.size(); ++c) {
+    if (c >= sc.planners.size() || !planners[c]) continue;
+    const PlannerConfig& pc = sc.planners[c];
+    if (pc.type != PlannerType::Cma || pc.guidance != GuidanceMode::Geodesic) continue;
+    for (std::size_t k = 0; k < members[c].size(); ++k) {
+      const Agent& a = sc.agents[static_cast<std::size_t>(members[c][k])];
+      const double radius = pc.real_bodies ? a.radius : 0.0;
+      requests.push_back({a.goal_W, a.start_W, radius, radius + pc.guidance_margin,
+                          pc.guidance_cell, pc.planar || sc.planar});
+      who.emplace_back(static_cast<int>(c), static_cast<int>(k));
+    }
+  }
+  std::vector<ObstacleState> fixed;
+  for (const ObstacleState& o : obstacles)
+    if (o.fixed) fixed.push_back(o);
+  if (requests.empty() || fixed.empty()) return;  // a box: every geodesic is straight
+  guidance.build(sc.arena, fixed, requests, std::int64_t{1} << 31);
+  std::vector<std::vector<const NavigationField*>> per(members.size());
+  for (std::size_t c = 0; c < members.size(); ++c) per[c].assign(members[c].size(), nullptr);
+  for (std::size_t r = 0; r < requests.size(); ++r)
+    per[static_cast<std::size_t>(who[r].first)][static_cast<std::size_t>(who[r].second)] =
+        guidance.field(r);
+  for (std::size_t c = 0; c < members.size(); ++c)
+    if (planners[c]) planners[c]->set_guidance(per[c]);
+}
 
 Simulator::Simulator(Scenario scenario, PlannerFactory factory) : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
@@ -61,6 +93,9 @@ Simulator::Simulator(Scenario scenario, PlannerFactory factory) : impl_(std::mak
     }
   }
   s.obstacles = s.sc.obstacles;
+  // Obstacles that never move are the static geometry, which the guidance routes around.
+  for (ObstacleState& o : s.obstacles) o.fixed = o.fixed || o.v_W.squaredNorm() == 0.0;
+  s.build_guidance();
   s.statuses.assign(n, PlanStatus::Moving);
   s.frozen.assign(n, false);
   s.positions.resize(n);

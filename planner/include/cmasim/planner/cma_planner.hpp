@@ -59,6 +59,19 @@
 //     never shrinks the field of an obstacle that closes in (a parked vehicle dodges it);
 //     boundary following brakes for moving threats and follows only still obstacles.
 //   guard_lag: the surface_guard band around another vehicle grows by closing speed x guard_lag.
+//   guidance (geodesic): t4 points from p at the look-ahead point of the community's navigation
+//     field (the next corner of the shortest path through the static geometry toward the
+//     community's goal), until the member's own goal (the community's goal plus its formation
+//     offset) is within the look-ahead reach and in sight: then straight at it. Progress for
+//     stall detection is measured along the field's path (plus the offset). A fixed obstacle's
+//     region is then a shell of guidance_margin / 2 (plus the vehicle radius) about its shape
+//     rather than the shape scaled by W: the geodesic already routes around it, keeping the
+//     vehicle radius plus about guidance_margin from it, and a long shelf scaled by W would cover
+//     the aisle beside it. Members without a field (or cma-paper) seek the goal in a straight line.
+//   arena_walls: each arena face (planar: each wall) is a static surface: within its shell (the
+//     allowance, or guidance_margin / 2 for a guided member; plus the vehicle radius) it repels
+//     along its normal and guards, and outside it the stopping guard applies, as for a fixed
+//     obstacle.
 // planar: z is dropped from every position, velocity, shape query and setpoint.
 #include <array>
 #include <vector>
@@ -80,6 +93,7 @@ class CmaPlanner final : public Planner {
   void prepare(const ArenaBounds& /*arena*/, std::size_t agents, std::size_t obstacles) override {
     reserve(agents, obstacles);
   }
+  void set_guidance(std::span<const NavigationField* const> fields) override;
 
   // Preallocates for a world of this size, so that even the first plan() allocates nothing.
   void reserve(std::size_t agents, std::size_t obstacles);
@@ -108,12 +122,17 @@ class CmaPlanner final : public Planner {
       return false;
     }
     // surface_guard: unit directions toward what is too close, and that thing's velocity.
+    // A wall's guard is hard: it has the last word where guards conflict (an obstacle that
+    // chases the vehicle toward a wall is then escaped by braking's side steps, not by
+    // pressing into the wall).
     Vec3 guard_n[kMaxGuards];
     Vec3 guard_v[kMaxGuards];
+    bool guard_hard[kMaxGuards];
     int guard_count = 0;
-    void add_guard(const Vec3& n, const Vec3& v) {
+    void add_guard(const Vec3& n, const Vec3& v, bool hard = false) {
       if (guard_count < kMaxGuards) {
         guard_n[guard_count] = n;
+        guard_hard[guard_count] = hard;
         guard_v[guard_count++] = v;
       }
     }
@@ -132,15 +151,34 @@ class CmaPlanner final : public Planner {
   };
 
   void prepare(const Snapshot& snapshot, const CommunityTask& task);
-  Terms compute_terms(int agent, const Vec3& x, const Vec3& v_own, const Vec3& goal,
+  // The member's goal, as one rule evaluation sees it.
+  struct GoalView {
+    Vec3 goal;                               // the goal point (flattened when planar)
+    const NavigationField* field = nullptr;  // geodesic guidance toward it, if any
+  };
+  // A field leads to its community's goal; a member whose own goal (a formation offset away) is
+  // within the field's look-ahead reach and in sight flies straight at it instead.
+  bool own_goal_in_sight(const Vec3& x, const GoalView& g) const;
+  // t4 from x: toward the field's look-ahead point, else straight at the goal.
+  Vec3 goal_direction(const Vec3& x, const GoalView& g) const;
+  // The distance left to the goal: along the geodesic with a field, else straight.
+  double goal_distance(const Vec3& x, const GoalView& g) const;
+  Terms compute_terms(int agent, const Vec3& x, const Vec3& v_own, const GoalView& g,
                       Eval* eval) const;
-  Vec3 rule(int agent, const Vec3& x, const Vec3& v_own, const Vec3& v_prev, const Vec3& goal,
+  Vec3 rule(int agent, const Vec3& x, const Vec3& v_own, const Vec3& v_prev, const GoalView& g,
             Eval* eval) const;
   Vec3 separation_sum(int agent, const Vec3& x, const Vec3& right, const Vec3& ahead,
                       Eval* eval) const;
   Vec3 guard(const Vec3& v, const Eval& eval) const;
-  Vec3 obstacle_sum(int agent, const Vec3& x, const Vec3& goal, const Vec3& right,
+  Vec3 obstacle_sum(int agent, const Vec3& x, const GoalView& g, const Vec3& right,
                     const Vec3& ahead, Eval* eval) const;
+  // arena_walls: the repulsion of the arena faces within their shell, added to the t5 sum, and
+  // their guards (in the field and, outside it, the stopping guard).
+  Vec3 wall_sum(int agent, const Vec3& x, const GoalView& g, const Vec3& right, const Vec3& ahead,
+                Eval* eval) const;
+  // The thickness of a static surface's region for a guided member: half the guidance margin,
+  // inside the clearance its geodesic keeps (so the two never fight at a corner).
+  double guided_shell() const;
   // surface_guard: a guard against obstacle j, outside the vehicle's field of it, when the
   // vehicle closes on its surface faster than it can stop there.
   void stopping_guard(int agent, const ObstacleState& o, int j, const Vec3& x, Eval* eval) const;
@@ -150,7 +188,7 @@ class CmaPlanner final : public Planner {
   void add_course_threats(int agent, const Vec3& x, Eval* eval) const;
   Vec3 apply_braking(int agent, const Vec3& x, const Vec3& v_plan, const Eval& eval,
                      bool* braked) const;
-  Vec3 escape_velocity(Member& m, int agent, const Vec3& x, const Vec3& goal, double t);
+  Vec3 escape_velocity(Member& m, int agent, const Vec3& x, const GoalView& g, double t);
 
   PlannerConfig config_;
   std::vector<Member> members_;
@@ -168,8 +206,10 @@ class CmaPlanner final : public Planner {
   std::vector<Vec3> obs_c_, obs_v_;  // obstacle centres and velocities (flattened)
   std::vector<double> obs_amp_;      // paper: a_j; closing: unused
   std::vector<int> sorted_members_;
-  std::vector<int> slot_agent_;  // task.members of the last tick
-  std::vector<Vec3> goal_;       // goals of the last tick (flattened)
+  std::vector<int> slot_agent_;                 // task.members of the last tick
+  std::vector<Vec3> goal_;                      // goals of the last tick (flattened)
+  std::vector<const NavigationField*> fields_;  // per slot: geodesic guidance, or nullptr
+  ArenaBounds arena_;                           // of the last snapshot (flattened when planar)
   SpatialHash agent_hash_, obstacle_hash_, threat_hash_;
   Vec3 sum_p_ = Vec3::Zero(), sum_v_ = Vec3::Zero();
   int community_size_ = 0;

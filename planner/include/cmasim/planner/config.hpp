@@ -17,6 +17,9 @@ enum class MotionMode : std::uint8_t { Paper, Closing };
 // where the vehicle is, a position loop of gain 1/dt) or `feedforward` (the curve's own velocity
 // plus a bounded, low-gain correction toward it).
 enum class BezierTracking : std::uint8_t { Chord, Feedforward };
+// Where the goal-seeking term points: `straight` at the goal (the paper), or `geodesic` along the
+// shortest path through the static geometry (planner/guidance.hpp).
+enum class GuidanceMode : std::uint8_t { Straight, Geodesic };
 
 struct CmaWeights {
   double separation = 1.0;  // c1
@@ -60,6 +63,11 @@ struct PlannerConfig {
   double stall_progress = 0.2;  // less progress toward the goal than this per window is a stall [m]
   double guard_lag = 0.3;  // surface_guard: vehicle guard band grows by closing speed x this [s]
   double braking_horizon = 2.0;  // braking looks this far ahead for a collision course [s]
+  // Global guidance (cma): the goal term follows the geodesic through the static geometry.
+  GuidanceMode guidance = GuidanceMode::Geodesic;
+  double guidance_cell = 0.25;   // edge of a guidance grid cell [m]
+  double guidance_margin = 0.3;  // static geometry grows by the vehicle radius + this [m]
+  bool arena_walls = true;       // the arena's walls, floor and ceiling repel like static boxes
 
   // astar-intervals
   double replan = 0.5;  // replanning period [s]

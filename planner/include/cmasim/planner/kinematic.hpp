@@ -28,7 +28,8 @@ struct Agent {
 struct Scenario {
   ArenaBounds arena{Vec3::Zero(), Vec3(24.0, 18.0, 10.0)};
   std::vector<Agent> agents;
-  std::vector<ObstacleState> obstacles;  // static when v_W is zero
+  // Static (and `fixed`, the geometry a geodesic-guided cma routes around) when v_W is zero.
+  std::vector<ObstacleState> obstacles;
   // One config per community (index = Agent::community); used by the default factory.
   std::vector<PlannerConfig> planners;
   double tolerance = 0.25;        // an agent within this distance of its goal has arrived [m]

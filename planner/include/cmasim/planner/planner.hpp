@@ -9,6 +9,8 @@
 
 namespace cmasim::planner {
 
+class NavigationField;
+
 class Planner {
  public:
   virtual ~Planner() = default;
@@ -25,6 +27,11 @@ class Planner {
   // without it the first plan() sizes the buffers.
   virtual void prepare(const ArenaBounds& /*arena*/, std::size_t /*agents*/,
                        std::size_t /*obstacles*/) {}
+
+  // Global guidance, one field per task member (in task.members order), or nullptr where a
+  // member has none. The fields are built before the run and outlive the planner's use of them.
+  // Planners without guidance ignore it.
+  virtual void set_guidance(std::span<const NavigationField* const> /*fields*/) {}
 };
 
 // Builds the planner `config.type` names, for a community of `member_count` vehicles.

@@ -31,6 +31,7 @@ struct ObstacleState {
   // Sphere: (r, r, r). Box: half sizes along O's axes. Cylinder: (r, r, h/2), axis along z_O.
   Vec3 half_extents_O = Vec3::Zero();
   double bounding_radius = 0.0;  // radius of a sphere about p_W that contains the obstacle [m]
+  bool fixed = false;  // never moves (mass 0): part of the static geometry the guidance knows
 };
 
 // The axis-aligned arena box [min_W, max_W].
