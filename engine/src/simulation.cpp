@@ -7,6 +7,7 @@
 
 #include "cmasim/engine/quad_controller.hpp"
 #include "cmasim/planner/planner.hpp"
+#include "cmasim/spec/guidance.hpp"
 #include "cmasim/spec/shape_geometry.hpp"
 #include "external_setpoints.hpp"
 #include "physics/bullet_world.hpp"
@@ -38,6 +39,7 @@ planner::ObstacleState planner_obstacle_shape(const ObstacleSpec& o) {
   s.shape = planner_shape(o.shape);
   s.half_extents_O = o.geometry.half_extents_O;
   s.bounding_radius = o.geometry.bounding_radius;
+  s.fixed = o.mass == 0.0;
   return s;
 }
 
@@ -99,6 +101,7 @@ class Simulation::Impl {
   std::vector<ExternalSetpoints*> external;  // per community; nullptr for built-in planners
   ExternalPlanner* external_source = nullptr;
   ObstacleSource* obstacle_source = nullptr;
+  std::shared_ptr<const WorldGuidance> guidance;  // kept alive while the planners use it
 };
 
 Simulation::Simulation(const WorldSpec& spec, const SimulationOptions& options)
@@ -123,6 +126,15 @@ Simulation::Simulation(const WorldSpec& spec, const SimulationOptions& options)
   for (const VehicleModel& m : spec.models)
     I.motor_alpha.push_back(1.0 - std::exp(-h / m.motor_tau));
 
+  // Geodesic guidance: derived by the loader; a WorldSpec built by hand gets it here.
+  if (spec.guidance) {
+    I.guidance = spec.guidance;
+  } else if (wants_guidance(spec)) {
+    std::vector<GuidanceIssue> issues;
+    I.guidance = derive_guidance(spec, &issues);
+    if (!issues.empty()) throw std::invalid_argument("guidance: " + issues.front().message);
+  }
+
   // Communities: members in spec order, one planner each.
   I.communities.resize(spec.communities.size());
   for (int i = 0; i < n_drones; ++i) {
@@ -143,6 +155,12 @@ Simulation::Simulation(const WorldSpec& spec, const SimulationOptions& options)
     }
     rt.planner->prepare(planner::ArenaBounds{Vec3::Zero(), spec.arena.size}, spec.drones.size(),
                         spec.obstacles.size());
+    if (I.guidance) {
+      std::vector<const planner::NavigationField*> fields;
+      for (int m : rt.members)
+        fields.push_back(I.guidance->drone_field[static_cast<std::size_t>(m)]);
+      rt.planner->set_guidance(fields);
+    }
     rt.outputs.resize(rt.members.size());
     rt.tolerance = cs.tolerance;
     rt.period_s = 1.0 / cs.planner.rate;

@@ -42,6 +42,9 @@ FlightRun run_flight(const std::string& world, const FlightRunOptions& options) 
     }
   }
   if (options.no_obstacles) spec.obstacles.clear();
+  // The loader derived the guidance for the world as written; the simulation derives it anew
+  // for the edited copy.
+  if (options.planner || options.no_obstacles) spec.guidance.reset();
   RunOptions ro;
   run.result = run_world(spec, ro);
   run.drone_obstacle = run.result.collisions[static_cast<int>(ContactKind::DroneObstacle)];

@@ -85,7 +85,10 @@ std::vector<YAML::Node> read_communities(Reader& r, const YAML::Node& seq,
       }
     }
     if (n["start"].IsDefined()) r.opt_vec3(n, "start", c.start_W);
-    if (n["goal"].IsDefined()) r.opt_vec3(n, "goal", c.goal_W);
+    if (n["goal"].IsDefined()) {
+      r.opt_vec3(n, "goal", c.goal_W);
+      c.goal_loc = r.loc(n["goal"]);
+    }
     r.opt_number(n, "spacing", c.spacing, positive("m"));
     r.opt_number(n, "tolerance", c.tolerance, positive("m"));
     if (const YAML::Node f = n["formation"]; f.IsDefined()) {

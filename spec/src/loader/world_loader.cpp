@@ -7,6 +7,7 @@
 
 #include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/spec/embedded_files.hpp"
+#include "cmasim/spec/guidance.hpp"
 #include "cmasim/spec/world_tree.hpp"
 #include "loader/community_reader.hpp"
 #include "loader/mesh_loader.hpp"
@@ -445,6 +446,13 @@ std::unique_ptr<const WorldSpec> load_world_tree(const YAML::Node& root,
       warn_fixed_overlaps(diag, fixed, *w);
     }
     if (const YAML::Node n = root["render"]; n.IsDefined()) read_render(r, n, w->render);
+    // The compiler step of the guidance: only for a world that is otherwise sound, whose goals
+    // and obstacles are final.
+    if (fits && diag.error_count() == errors_before && wants_guidance(*w)) {
+      std::vector<GuidanceIssue> issues;
+      w->guidance = derive_guidance(*w, &issues);
+      report_guidance_issues(*w, issues, diag);
+    }
   } catch (const YAML::Exception& e) {
     // The readers check types before every access; this is a last line of defence.
     diag.error(r.loc(e.mark), std::string("cannot read the world file: ") + e.msg);

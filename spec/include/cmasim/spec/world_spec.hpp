@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -167,6 +168,7 @@ struct CommunitySpec {
   ObstacleInput obstacle_input;  // resolved like `planner`
   SourceLoc loc;
   SourceLoc planner_loc;
+  SourceLoc goal_loc;
 };
 
 // The name of a community's planner as world files write it: "external" or the built-in type.
@@ -233,6 +235,8 @@ struct SensorSpec {
   SourceLoc loc;
 };
 
+struct WorldGuidance;  // cmasim/spec/guidance.hpp
+
 struct WorldSpec {
   std::string name;      // `name:` or the file's stem
   std::string file;      // the world file, as given ("<embedded>/default.yaml" for the default)
@@ -253,6 +257,10 @@ struct WorldSpec {
   RecordSpec record;
   RenderSpec render;
   SourceLoc loc;  // the document itself
+  // Derived by the loader (derive_guidance, cmasim/spec/guidance.hpp): the geodesic guidance of
+  // every drone whose planner asks for it. Code that builds or edits a WorldSpec by hand leaves
+  // it empty (or resets it); the simulation then derives it itself.
+  std::shared_ptr<const WorldGuidance> guidance;
 };
 
 }  // namespace cmasim
