@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "cmasim/planner/guidance.hpp"
 #include "cmasim/planner/planner.hpp"
 
 namespace cmasim::planner::verify {
@@ -40,12 +41,10 @@ struct GridCmaRunner::Impl {
   GridCmaOptions options;
   int window = 2;  // half side of the presented window [cells]
   std::vector<ObstacleState> obstacles;
-  std::vector<double> geodesic;  // octile distance to the goal per cell [cells]
-  struct HeapEntry {
-    double d;
-    int index;
-  };
-  std::vector<HeapEntry> heap;
+  // The map as the guidance sees it, and the field of the current scenario's goal: its
+  // look-ahead is cma's goal direction (guidance: geodesic) and its distance the progress check.
+  GuidanceGrid grid;
+  NavigationField field;
 
   Impl(const grid2d::MovingAiMap& m, const PlannerConfig& c, const GridCmaOptions& o)
       : map(m), config(c), options(o) {
@@ -55,41 +54,28 @@ struct GridCmaRunner::Impl {
     const double reach = std::numbers::sqrt2 * 0.5 * config.field_weight;
     window = static_cast<int>(std::ceil(0.5 + reach)) + 1;
     obstacles.reserve(static_cast<std::size_t>((2 * window + 1) * (2 * window + 1)));
-    geodesic.resize(static_cast<std::size_t>(map.width) * map.height);
-    heap.reserve(1024);
+    // A map is at most kMaxMapSide^2 cells, which can exceed the guidance's limit: such a map is
+    // flown with straight guidance (the grid stays empty).
+    if (grid.reset(Vec3::Zero(), options.cell_m, map.width, map.height, 1, true).empty())
+      for (int y = 0; y < map.height; ++y)
+        for (int x = 0; x < map.width; ++x)
+          if (map.is_blocked(x, y)) grid.set_blocked(x, y, 0, true);
   }
 
   bool blocked(int x, int y) const { return map.is_blocked(x, y); }
 
-  void fill_geodesic(const grid2d::Cell& goal) {
-    std::fill(geodesic.begin(), geodesic.end(), kInf);
-    const auto later = [](const HeapEntry& a, const HeapEntry& b) {
-      return a.d > b.d || (a.d == b.d && a.index > b.index);
-    };
-    const int w = map.width;
-    heap.clear();
-    geodesic[static_cast<std::size_t>(goal.y) * w + goal.x] = 0.0;
-    heap.push_back({0.0, goal.y * w + goal.x});
-    while (!heap.empty()) {
-      std::pop_heap(heap.begin(), heap.end(), later);
-      const HeapEntry top = heap.back();
-      heap.pop_back();
-      if (top.d != geodesic[top.index]) continue;
-      const int x = top.index % w, y = top.index / w;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          if ((dx == 0 && dy == 0) || blocked(x + dx, y + dy)) continue;
-          const bool diagonal = dx != 0 && dy != 0;
-          if (diagonal && (blocked(x + dx, y) || blocked(x, y + dy))) continue;
-          const double nd = top.d + (diagonal ? std::numbers::sqrt2 : 1.0);
-          const int ni = (y + dy) * w + x + dx;
-          if (nd < geodesic[ni]) {
-            geodesic[ni] = nd;
-            heap.push_back({nd, ni});
-            std::push_heap(heap.begin(), heap.end(), later);
-          }
-        }
-    }
+  Vec3 centre_W(int x, int y) const {
+    return Vec3((x + 0.5) * options.cell_m, (y + 0.5) * options.cell_m, kZ);
+  }
+
+  // Settles the field over the cells around p_F [cells], which the planner's queries read.
+  void settle_around(const grid2d::Vec2& p_F) {
+    if (grid.empty()) return;
+    const int cx = static_cast<int>(std::floor(p_F.x())),
+              cy = static_cast<int>(std::floor(p_F.y()));
+    for (int y = cy - 1; y <= cy + 1; ++y)
+      for (int x = cx - 1; x <= cx + 1; ++x)
+        if (grid.inside(x, y, 0) && !grid.blocked(x, y, 0)) field.settle(grid.index(x, y, 0));
   }
 
   // The blocked cells (and cells outside the map) around cell c, as unit boxes [m].
@@ -105,6 +91,7 @@ struct GridCmaRunner::Impl {
         o.half_extents_O = Vec3(0.5 * s, 0.5 * s, kZ);
         // Planar: the field is the square's, so is the bounding circle (not the 3D box's).
         o.bounding_radius = std::numbers::sqrt2 * 0.5 * s;
+        o.fixed = true;
         obstacles.push_back(o);
       }
   }
@@ -170,15 +157,23 @@ GridCmaResult GridCmaRunner::run(const grid2d::Cell& start, const grid2d::Cell& 
   const GridCmaOptions& o = s.options;
   const double cell = o.cell_m;
   GridCmaResult r;
-  s.fill_geodesic(goal);
+  const grid2d::Vec2 start_F(start.x + 0.5, start.y + 0.5), goal_F(goal.x + 0.5, goal.y + 0.5);
+  // One field per scenario, focused on its start and settled as far as the flight needs: the
+  // planner's guidance and the progress check below read the same one.
+  const bool guided =
+      !s.grid.empty() && s.field.reset(&s.grid, s.centre_W(goal.x, goal.y)) == FieldStatus::Ready;
+  if (guided) s.field.focus_on(s.centre_W(start.x, start.y));
   const auto geodesic_at = [&](const grid2d::Vec2& p) {
     const int x = static_cast<int>(std::floor(p.x())), y = static_cast<int>(std::floor(p.y()));
     if (s.blocked(x, y)) return kInf;
-    return s.geodesic[static_cast<std::size_t>(y) * s.map.width + x];
+    if (!guided) return (p - goal_F).norm();  // a map past the guidance's limit
+    const std::int64_t i = s.grid.index(x, y, 0);
+    return s.field.settle(i) ? s.field.distance(i) / cell : kInf;
   };
-  const grid2d::Vec2 start_F(start.x + 0.5, start.y + 0.5), goal_F(goal.x + 0.5, goal.y + 0.5);
   const double optimal = geodesic_at(start_F);
   const std::unique_ptr<Planner> planner = make_planner(s.config, 1);
+  const NavigationField* field = guided ? &s.field : nullptr;
+  planner->set_guidance(std::span<const NavigationField* const>(&field, 1));
   const ArenaBounds arena{Vec3::Zero(), Vec3(s.map.width * cell, s.map.height * cell, 1.0)};
   planner->prepare(arena, 1, s.obstacles.capacity());
   const double dt = 1.0 / s.config.rate;
@@ -214,6 +209,7 @@ GridCmaResult GridCmaRunner::run(const grid2d::Cell& start, const grid2d::Cell& 
       break;
     }
     s.present({static_cast<int>(std::floor(p_F.x())), static_cast<int>(std::floor(p_F.y()))});
+    if (guided) s.settle_around(p_F);
     const Snapshot snap{t, std::span<const AgentState>(&agent, 1), s.obstacles, arena};
     const CommunityTask task{std::span<const int>(&member, 1), std::span<const Vec3>(&goal_W, 1),
                              tolerance};

@@ -18,10 +18,12 @@
 //   oscillating no progress for a whole window while it kept moving: a limit cycle, or boundary
 //               following that leads nowhere;
 //   timeout     the time budget ran out while it still made progress.
-// Progress is measured along the map, not through walls: the geodesic (octile) distance to the
-// goal of the vehicle's cell, from one Dijkstra fill per scenario. A window without progress is
-// `no_progress_s` of simulated time in which the best geodesic distance reached did not shrink
-// by one cell.
+// Progress is measured along the map, not through walls: the geodesic (any-angle) distance to
+// the goal of the vehicle's cell, from the scenario's navigation field (planner/guidance.hpp),
+// the same field that guides `cma` (guidance: geodesic). The field is a search out of the goal
+// focused on the start, settled only as far as the flight reaches, so a scenario costs what its
+// corridor covers, not the map's area. A window without progress is `no_progress_s` of
+// simulated time in which the best geodesic distance reached did not shrink by one cell.
 #include <cstdint>
 #include <memory>
 #include <string_view>
