@@ -6,6 +6,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include "cmasim/spec/guidance.hpp"
+#include "cmasim/spec/world_loader.hpp"
 #include "flight_runs.hpp"
 
 namespace cmasim::test {
@@ -99,6 +101,46 @@ INSTANTIATE_TEST_SUITE_P(Worlds, ScenarioWorld, ::testing::ValuesIn(scenario_wor
                          [](const auto& info) {
                            return std::filesystem::path(info.param).stem().string();
                          });
+
+// The longest member's geodesic through the static geometry, start to goal [m]: the community
+// field's distance plus the member's formation offset (an upper bound of its own geodesic).
+double longest_geodesic(const std::string& world) {
+  Diagnostics diag;
+  const auto spec = load_world_file(std::string(CMASIM_SOURCE_DIR) + "/" + world, {}, diag);
+  EXPECT_TRUE(spec && spec->guidance);
+  if (!spec || !spec->guidance) return 0.0;
+  double longest = 0.0;
+  for (std::size_t i = 0; i < spec->drones.size(); ++i) {
+    const planner::NavigationField* f = spec->guidance->drone_field[i];
+    EXPECT_NE(f, nullptr);
+    if (f == nullptr) continue;
+    const DroneSpec& d = spec->drones[i];
+    longest = std::max(longest, f->distance_at(d.start_W) + (d.goal_W - f->goal_W()).norm());
+  }
+  return longest;
+}
+
+// Structured spaces (issue 24): `cma` arrives along the geodesic with no contact of any kind,
+// within 1.3 x the geodesic time at vmax plus 3 s (take-off, the 0.25 s the 4 m/s^2 setpoint slew
+// needs to reach vmax, and the arrival ramp over braking_distance, which adds ~0.4 s); cma-paper
+// does not arrive clean. Measured: serpentine 53.3 s (geodesic 50.8 m), room_door 15.5 s
+// (14.8 m), warehouse 34.1 s (32.0 m).
+TEST(Flight, StructuredScenariosArriveAlongTheGeodesicWhereThePaperRuleFails) {
+  for (const char* world : {"worlds/scenarios/serpentine.yaml", "worlds/scenarios/room_door.yaml",
+                            "worlds/warehouse.yaml"}) {
+    const FlightRun cma = run_flight(world);
+    EXPECT_TRUE(cma.clean()) << world << ": " << cma.describe();
+    double last = 0.0;
+    for (const CommunityResult& c : cma.result.communities) last = std::max(last, c.time_to_goal);
+    const double geodesic = longest_geodesic(world);
+    EXPECT_GT(geodesic, 0.0) << world;
+    EXPECT_LE(last, 1.3 * geodesic / 1.0 + 3.0) << world << ": geodesic " << geodesic << " m";
+    FlightRunOptions paper;
+    paper.planner = PlannerType::CmaPaper;
+    const FlightRun p = run_flight(world, paper);
+    EXPECT_FALSE(p.clean()) << world << ": " << p.describe();
+  }
+}
 
 TEST(Flight, Flock30KeepsItsOrder) {
   const FlightRun r = run_flight("worlds/flock30.yaml");
