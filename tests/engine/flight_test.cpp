@@ -123,8 +123,8 @@ double longest_geodesic(const std::string& world) {
 // Structured spaces (issue 24): `cma` arrives along the geodesic with no contact of any kind,
 // within 1.3 x the geodesic time at vmax plus 3 s (take-off, the 0.25 s the 4 m/s^2 setpoint slew
 // needs to reach vmax, and the arrival ramp over braking_distance, which adds ~0.4 s); cma-paper
-// does not arrive clean. Measured: serpentine 53.3 s (geodesic 50.8 m), room_door 15.5 s
-// (14.8 m), warehouse 34.1 s (32.0 m).
+// does not arrive clean. Measured: serpentine 53.3 s (longest geodesic 52.9 m), room_door
+// 15.5 s (15.4 m), warehouse 34.1 s (33.3 m).
 TEST(Flight, StructuredScenariosArriveAlongTheGeodesicWhereThePaperRuleFails) {
   for (const char* world : {"worlds/scenarios/serpentine.yaml", "worlds/scenarios/room_door.yaml",
                             "worlds/warehouse.yaml"}) {
