@@ -39,7 +39,7 @@ std::string GuidanceGrid::reset(const Vec3& origin_W, double cell, int nx, int n
 
 std::string GuidanceGrid::build(const ArenaBounds& arena,
                                 std::span<const ObstacleState> static_obstacles, double cell,
-                                double inflate, double hard, bool planar) {
+                                double inflate, double hard, bool planar, bool grow_arena) {
   const Vec3 extent = arena.max_W - arena.min_W;
   if (!(cell > 0.0) || !std::isfinite(cell)) return "the guidance cell must be a positive size";
   const double fx = cells_along(extent.x(), cell), fy = cells_along(extent.y(), cell),
@@ -53,16 +53,21 @@ std::string GuidanceGrid::build(const ArenaBounds& arena,
                           static_cast<int>(fz), planar);
   if (!err.empty()) return err;
   inflate_ = inflate;
+  // Hard where the centre is nearer than the radius less half a cell, so that a gap the vehicle
+  // fits through stays open on the grid wherever it lies against the cells (one narrower by less
+  // than half a cell may stay open too: the reactive layer keeps the surfaces); and at least
+  // within half a cell, so that a wall thinner than a cell never vanishes between centres.
+  const double hard_cut = std::max(hard - 0.5 * cell, 0.5 * cell);
   const auto mark = [&](std::int64_t i, double d) {
     std::uint8_t& v = blocked_[static_cast<std::size_t>(i)];
-    if (d <= 0.0 || d < hard)
+    if (d <= 0.0 || d < hard_cut)
       v = kHard;
     else if (d < inflate && v == kFree)
       v = kSoft;
   };
 
   // The arena: a cell whose centre is within `inflate` of a face (planar: of a wall) or outside.
-  for (std::int64_t i = 0; i < size(); ++i) {
+  for (std::int64_t i = 0; grow_arena && i < size(); ++i) {
     const Vec3 c = centre_W(i);
     double d = std::min({c.x() - arena.min_W.x(), arena.max_W.x() - c.x(), c.y() - arena.min_W.y(),
                          arena.max_W.y() - c.y()});

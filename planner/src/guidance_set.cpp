@@ -1,9 +1,12 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <tuple>
 
 #include "cmasim/planner/guidance.hpp"
+#include "cmasim/planner/obstacle_geometry.hpp"
 
 namespace cmasim::planner {
 namespace {
@@ -28,7 +31,7 @@ std::vector<GuidanceProblem> GuidanceSet::build(const ArenaBounds& arena,
   // world always produces the same numbers.
   struct GridKey {
     double cell, inflate, radius;
-    bool planar;
+    bool planar, arena_walls;
   };
   std::vector<GridKey> grid_keys;
   std::map<std::tuple<int, double, double, double>, int> field_of;  // (grid, goal) -> field
@@ -38,19 +41,20 @@ std::vector<GuidanceProblem> GuidanceSet::build(const ArenaBounds& arena,
     int gi = -1;
     for (std::size_t j = 0; j < grid_keys.size(); ++j)
       if (grid_keys[j].cell == r.cell && grid_keys[j].inflate == r.inflate &&
-          grid_keys[j].radius == r.radius && grid_keys[j].planar == r.planar)
+          grid_keys[j].radius == r.radius && grid_keys[j].planar == r.planar &&
+          grid_keys[j].arena_walls == r.arena_walls)
         gi = static_cast<int>(j);
     if (gi < 0) {
       auto grid = std::make_unique<GuidanceGrid>();
-      const std::string err =
-          grid->build(arena, static_obstacles, r.cell, r.inflate, r.radius, r.planar);
+      const std::string err = grid->build(arena, static_obstacles, r.cell, r.inflate, r.radius,
+                                          r.planar, r.arena_walls);
       if (!err.empty()) {
         problems.push_back({k, GuidanceProblemKind::TooLarge, err});
         continue;
       }
       gi = static_cast<int>(grids_.size());
       grids_.push_back(std::move(grid));
-      grid_keys.push_back({r.cell, r.inflate, r.radius, r.planar});
+      grid_keys.push_back({r.cell, r.inflate, r.radius, r.planar, r.arena_walls});
     }
     const GuidanceGrid& grid = *grids_[static_cast<std::size_t>(gi)];
     const auto key = std::make_tuple(gi, r.goal_W.x(), r.goal_W.y(), r.goal_W.z());
@@ -69,7 +73,14 @@ std::vector<GuidanceProblem> GuidanceSet::build(const ArenaBounds& arena,
         continue;
       }
       auto field = std::make_unique<NavigationField>();
-      const FieldStatus status = field->reset(&grid, r.goal_W);
+      // The goal itself is checked exactly: a vehicle there would touch a static surface.
+      double clear = std::numeric_limits<double>::infinity();
+      for (int k = 0; r.arena_walls && k < (r.planar ? 2 : 3); ++k)
+        clear = std::min({clear, r.goal_W[k] - arena.min_W[k], arena.max_W[k] - r.goal_W[k]});
+      for (const ObstacleState& o : static_obstacles)
+        clear = std::min(clear, distance_to_shape(o, r.goal_W, 1.0, r.planar));
+      const FieldStatus status =
+          clear < r.radius ? FieldStatus::GoalBlocked : field->reset(&grid, r.goal_W);
       if (status != FieldStatus::Ready) {
         problems.push_back({k,
                             status == FieldStatus::GoalBlocked ? GuidanceProblemKind::GoalBlocked
@@ -77,8 +88,8 @@ std::vector<GuidanceProblem> GuidanceSet::build(const ArenaBounds& arena,
                             status == FieldStatus::GoalBlocked
                                 ? "the goal lies closer than the drone's bounding radius " +
                                       metres(r.radius) +
-                                      " to a wall or a static obstacle (on the guidance grid of " +
-                                      metres(r.cell) + " cells): a drone there would touch it"
+                                      " to a wall or a static obstacle: a drone there would "
+                                      "touch it"
                                 : "the goal lies outside the arena"});
         continue;
       }
@@ -92,9 +103,10 @@ std::vector<GuidanceProblem> GuidanceSet::build(const ArenaBounds& arena,
     if (!std::isfinite(f.distance_at(r.start_W))) {
       problems.push_back(
           {k, GuidanceProblemKind::Unreachable,
-           "the goal cannot be reached from the start through the static geometry (walls and "
-           "obstacles grown by " +
-               metres(r.inflate) + ", the drone's bounding radius plus guidance_margin)"});
+           "the goal cannot be reached from the start through the static geometry: every way "
+           "passes closer than the drone's bounding radius " +
+               metres(r.radius) + " to a wall or a static obstacle (on the guidance grid of " +
+               metres(r.cell) + " cells)"});
       continue;
     }
     request_field_[k] = fi;

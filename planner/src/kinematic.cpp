@@ -44,7 +44,7 @@ void Simulator::Impl::build_guidance() {
       const Agent& a = sc.agents[static_cast<std::size_t>(members[c][k])];
       const double radius = pc.real_bodies ? a.radius : 0.0;
       requests.push_back({a.goal_W, a.start_W, radius, radius + pc.guidance_margin,
-                          pc.guidance_cell, pc.planar || sc.planar});
+                          pc.guidance_cell, pc.planar || sc.planar, pc.arena_walls});
       who.emplace_back(static_cast<int>(c), static_cast<int>(k));
     }
   }

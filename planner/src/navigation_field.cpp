@@ -113,15 +113,22 @@ void NavigationField::expand_one() {
                                         {1, 1, 0}, {1, -1, 0}, {-1, 1, 0}, {-1, -1, 0}};
   static constexpr int kFaces[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
                                        {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+  // Soft cells (nearer static geometry than the margin, but clear of the bounding radius) are
+  // crossed at kSoftCost times their length, by grid steps only (no line of sight passes them):
+  // a gap too narrow for the margin is a costly way through, not a wall.
+  const auto hard = [&](int x, int y, int z) {
+    return !G.inside(x, y, z) || G.hard(G.index(x, y, z));
+  };
   const auto neighbour = [&](int k, std::int64_t* n) {
     const int* d = planar ? kPlanar[k] : kFaces[k];
     const int x = sx + d[0], y = sy + d[1], z = sz + d[2];
-    if (G.blocked(x, y, z)) return false;
-    if (d[0] != 0 && d[1] != 0 && (G.blocked(sx + d[0], sy, sz) || G.blocked(sx, sy + d[1], sz)))
+    if (hard(x, y, z)) return false;
+    if (d[0] != 0 && d[1] != 0 && (hard(sx + d[0], sy, sz) || hard(sx, sy + d[1], sz)))
       return false;
     *n = G.index(x, y, z);
     return true;
   };
+  const double soft_s = G.blocked(s) ? kSoftCost : 1.0;
   // Lazy Theta*: s was queued through its parent's line of sight, unchecked. Check it now; if it
   // fails, s hangs off its best settled neighbour instead.
   const std::int64_t p = parent_[su];
@@ -138,7 +145,7 @@ void NavigationField::expand_one() {
       if (d[0] != 0 && d[1] != 0 &&
           (G.hard(G.index(sx + d[0], sy, sz)) || G.hard(G.index(sx, sy + d[1], sz))))
         continue;
-      const double c = g_[static_cast<std::size_t>(n)] + step_length(n, s);
+      const double c = g_[static_cast<std::size_t>(n)] + soft_s * step_length(n, s);
       if (c < best) {
         best = c;
         best_parent = n;
@@ -169,7 +176,11 @@ void NavigationField::expand_one() {
     const double hop = (kParentReach - 1.0) * G.cell();
     std::int64_t from = ps;
     double c = g_[static_cast<std::size_t>(ps)] + len;
-    if (len > kParentReach * G.cell()) {
+    if (G.blocked(n)) {  // soft: one grid step from s, at its cost
+      from = s;
+      c = g_[su] +
+          kSoftCost * G.cell() * std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
+    } else if (len > kParentReach * G.cell()) {
       const std::int64_t q = G.cell_of(p_n + (p_ps - p_n) * (hop / len));
       from = q >= 0 && q != n && settled(q) ? q : s;
       c = g_[static_cast<std::size_t>(from)] + (position(from) - p_n).norm();
@@ -200,8 +211,11 @@ double NavigationField::distance(std::int64_t i) const {
 std::int64_t NavigationField::query_cell(const Vec3& p_W) const {
   const GuidanceGrid& G = *grid_;
   const std::int64_t c = G.cell_of(p_W);
-  if (c >= 0 && settled(c)) return c;
-  // Blocked, unsettled or just outside: the settled neighbour that leaves the least to go.
+  if (c >= 0 && settled(c) && !G.blocked(c)) return c;
+  // Soft, blocked, unsettled or just outside: the settled neighbour that leaves the least to
+  // go, a free one if there is one. A soft cell's distance carries the soft cost, so a vehicle
+  // that strays a little into a grown layer keeps its free neighbours' path and progress; only
+  // deep in a narrow way do the soft cells lead.
   const Vec3 u = (p_W - G.centre_W(0)) / G.cell();
   const int cx = static_cast<int>(std::lround(std::clamp(u.x(), -1.0, G.nx() + 0.0)));
   const int cy = static_cast<int>(std::lround(std::clamp(u.y(), -1.0, G.ny() + 0.0)));
@@ -210,20 +224,23 @@ std::int64_t NavigationField::query_cell(const Vec3& p_W) const {
   const int zr = G.planar() ? 0 : 1;
   double best = kInf;
   std::int64_t best_cell = -1;
-  for (int dz = -zr; dz <= zr; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (!G.inside(cx + dx, cy + dy, cz + dz)) continue;
-        const std::int64_t n = G.index(cx + dx, cy + dy, cz + dz);
-        if (!settled(n)) continue;
-        Vec3 d = G.centre_W(n) - p_W;
-        if (G.planar()) d.z() = 0.0;
-        const double cost = g_[static_cast<std::size_t>(n)] + d.norm();
-        if (cost < best) {
-          best = cost;
-          best_cell = n;
+  for (int pass = 0; pass < 2 && best_cell < 0; ++pass) {
+    if (pass == 1 && c >= 0 && settled(c)) return c;
+    for (int dz = -zr; dz <= zr; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (!G.inside(cx + dx, cy + dy, cz + dz)) continue;
+          const std::int64_t n = G.index(cx + dx, cy + dy, cz + dz);
+          if (!settled(n) || (pass == 0 && G.blocked(n))) continue;
+          Vec3 d = G.centre_W(n) - p_W;
+          if (G.planar()) d.z() = 0.0;
+          const double cost = g_[static_cast<std::size_t>(n)] + d.norm();
+          if (cost < best) {
+            best = cost;
+            best_cell = n;
+          }
         }
-      }
+  }
   if (best_cell >= 0) return best_cell;
   // Deeper in a soft-blocked layer (nearer static geometry than the margin, as a start may be):
   // the settled cell within the margin's reach that p_W sees past the hard cells.

@@ -56,6 +56,7 @@ std::shared_ptr<const WorldGuidance> derive_guidance(const WorldSpec& world,
     r.inflate = r.radius + c.planner.guidance_margin;
     r.cell = c.planner.guidance_cell;
     r.planar = c.planner.planar;
+    r.arena_walls = c.planner.arena_walls;
     requests.push_back(r);
     request_drone.push_back(static_cast<int>(i));
   }
@@ -85,8 +86,8 @@ std::shared_ptr<const WorldGuidance> derive_guidance(const WorldSpec& world,
     else if (!std::isfinite(f->distance_at(d.goal_W)))
       issues->push_back({i, planner::GuidanceProblemKind::Unreachable,
                          "the goal (with its formation offset) is cut off from the community's "
-                         "goal by the static geometry (grown by the drone's bounding radius plus "
-                         "guidance_margin)"});
+                         "goal by the static geometry (every way passes closer than the drone's "
+                         "bounding radius to it)"});
   }
   return out;
 }

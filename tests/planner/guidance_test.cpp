@@ -80,7 +80,9 @@ TEST(NavigationField, InFreeSpaceDistancesAreStraightAndTheLookaheadPointsAtTheG
   const Vec3 goal(8.3, 6.1, 2.2);
   ASSERT_EQ(f.reset(&g, goal), FieldStatus::Ready);
   f.settle_all();
-  EXPECT_EQ(f.settled_count(), g.free_cells());
+  std::int64_t not_hard = 0;  // every cell the vehicle can be in is settled, soft ones too
+  for (std::int64_t i = 0; i < g.size(); ++i) not_hard += !g.hard(i);
+  EXPECT_EQ(f.settled_count(), not_hard);
   Lcg rng;
   double worst_ratio = 0.0, worst_angle = 0.0;
   for (int k = 0; k < 400; ++k) {
@@ -199,9 +201,9 @@ TEST(GuidanceSet, AGoalNearerAWallThanTheMarginIsReachedStraightFromTheFreeSpace
   ASSERT_TRUE(set.build(arena, shelf, std::span(&r, 1), 1LL << 30).empty());
   const NavigationField* f = set.field(0);
   ASSERT_NE(f, nullptr);
-  // From the start (inside the wall's grown layer too) to the goal: the straight 4.65 m, within
-  // the grid's 2 %.
-  EXPECT_NEAR(f->distance_at(r.start_W), 4.65, 0.02 * 4.65 + 0.2);
+  // From the start (0.25 m deep in the wall's grown layer, which costs three times its length)
+  // to the goal: the straight 4.65 m plus 2 x 0.25 m, within the grid's 2 % and a cell.
+  EXPECT_NEAR(f->distance_at(r.start_W), 4.65 + 0.5, 0.02 * 5.15 + 0.2);
   for (const Vec3& p : {Vec3(4.5, 3.1, 1.5), Vec3(4.7, 2.9, 1.4), Vec3(4.0, 3.0, 1.5)}) {
     Vec3 w;
     ASSERT_TRUE(f->lookahead(p, &w));

@@ -8,14 +8,18 @@
 //                   free or blocked; a cell is blocked when its centre lies closer than
 //                   `inflate` (the vehicle's bounding radius plus a margin) to a static shape or
 //                   to an arena face, or outside the arena. A blocked cell is *hard* when its
-//                   centre lies closer than the bounding radius alone (the vehicle cannot be
-//                   there at all), else *soft* (only the margin is missing).
+//                   centre lies closer than the bounding radius less half a cell, or than half
+//                   a cell (the vehicle cannot be there), else *soft* (only the margin is
+//                   missing).
 //   NavigationField a search out of the goal over the free cells: for each settled cell its
 //                   any-angle distance to the goal [m] and its parent, a cell in line of sight
 //                   of it, at most 16 cells away, that lies on its shortest path (Lazy Theta*,
 //                   Nash, Koenig and Tovey 2010, run backwards from the goal). The parent's
 //                   centre is the look-ahead point: the next corner of the geodesic, or the goal
 //                   itself once it is in sight.
+// Soft cells are crossed too, at three times their length and by grid steps only, so that a gap
+// narrower than the margin (but wider than the vehicle) is a costly way through, not a wall;
+// only hard cells stop the search.
 // The search settles cells in order of distance (plus, optionally, a consistent heuristic
 // toward one start, which focuses a single-query search); settle_all() fills every reachable
 // cell, settle() continues only until a given cell is settled. Queries are O(1) and const.
@@ -45,10 +49,11 @@ class GuidanceGrid {
   std::string reset(const Vec3& origin_W, double cell, int nx, int ny, int nz, bool planar);
 
   // The arena and the static obstacles, grown by `inflate` [m] (hard within `hard` <= inflate),
-  // on cells of edge `cell` [m] covering the arena. Returns an error (and allocates nothing)
-  // past the bounds.
+  // on cells of edge `cell` [m] covering the arena; the arena's faces are grown too unless
+  // grow_arena is false (then they only bound the centre). Returns an error (and allocates
+  // nothing) past the bounds.
   std::string build(const ArenaBounds& arena, std::span<const ObstacleState> static_obstacles,
-                    double cell, double inflate, double hard, bool planar);
+                    double cell, double inflate, double hard, bool planar, bool grow_arena = true);
 
   int nx() const { return nx_; }
   int ny() const { return ny_; }
@@ -107,7 +112,7 @@ class GuidanceGrid {
 
 enum class FieldStatus : std::uint8_t {
   Ready,        // the goal's cell is free, or soft-blocked: the search can run
-  GoalBlocked,  // the goal lies in a hard-blocked cell (closer than the bounding radius)
+  GoalBlocked,  // the goal lies in a hard-blocked cell
   GoalOutside,  // the goal lies outside the grid
 };
 
@@ -130,7 +135,8 @@ class NavigationField {
   const GuidanceGrid& grid() const { return *grid_; }
   const Vec3& goal_W() const { return goal_W_; }
   bool settled(std::int64_t i) const { return state_[static_cast<std::size_t>(i)] == kClosed; }
-  // Any-angle distance from cell i's centre to the goal [m]; +inf if not settled.
+  // Any-angle distance from cell i's centre to the goal [m] (soft cells counted three times);
+  // +inf if not settled.
   double distance(std::int64_t i) const;
   // The geodesic distance from p_W to the goal [m]: its cell's distance plus the offset from the
   // cell centre; a point in a blocked or unsettled cell takes its best settled neighbour's.
@@ -150,6 +156,8 @@ class NavigationField {
   // A parent is taken over only within this many cells, which bounds each line-of-sight check;
   // paths stay any-angle, as chains of segments up to this long.
   static constexpr double kParentReach = 16.0;
+  // A step into a soft cell costs this many times its length.
+  static constexpr double kSoftCost = 3.0;
   struct Entry {
     double f;
     std::int64_t index;
@@ -186,6 +194,7 @@ struct GuidanceRequest {
   double inflate = 0.0;  // the vehicle's bounding radius + the planner's margin [m]
   double cell = 0.2;     // [m]
   bool planar = false;
+  bool arena_walls = true;  // the arena's faces are grown like obstacles (else they bound p only)
 };
 
 enum class GuidanceProblemKind : std::uint8_t { TooLarge, GoalBlocked, GoalOutside, Unreachable };
