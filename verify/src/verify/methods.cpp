@@ -53,6 +53,14 @@ PlannerConfig cma_config(Method method, const ProtocolOptions& options) {
     c.bezier_order = 0;
   }
   c.planar = true;
+  // The field is the default arena at 1:10, but its gaps are not: obstacles of 5 cm (0.5 m as
+  // flown) a few cm apart. The guidance grid and its margin follow the field's scale (1 cm cells,
+  // 0.5 cm margin beyond the clearance), or the margin alone would close gaps the optimum uses.
+  c.guidance_cell = 0.1;
+  c.guidance_margin = 0.05;
+  // The protocol's walls bound the vehicle's centre, as they bound the optimum's path: they are
+  // no obstacles (grown by the clearance) to `cma` either.
+  c.arena_walls = false;
   if (options.cma_rate > 0) c.rate = options.cma_rate;
   return c;
 }
