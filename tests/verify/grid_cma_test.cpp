@@ -71,7 +71,62 @@ TEST(GridCma, CmaNeverEntersABlockedCellOnMapsOfEveryKind) {
     runs += t.runs;
   }
   EXPECT_EQ(runs, 125);
-  EXPECT_GT(arrived, 0);  // it does arrive somewhere (it is a reactive planner in mazes)
+  // With the geodesic guidance it arrives everywhere (measured: 125/125).
+  EXPECT_GE(arrived, 0.95 * runs);
+}
+
+// Serpentine aisles: full-height walls across the map every `pitch` cells, each open at
+// alternating ends by a gap of `gap` cells, the gap's side and the walls' thickness (1-2 cells)
+// drawn from the seed.
+MovingAiMap serpentine(int width, int height, int pitch, int gap, std::uint64_t seed) {
+  MovingAiMap m{width, height, std::vector<std::uint8_t>(std::size_t(width) * height, 0)};
+  std::uint64_t s = seed;
+  const auto next = [&] {  // SplitMix64
+    std::uint64_t z = (s += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+  };
+  bool top = next() & 1;
+  for (int x = pitch; x < width - 2; x += pitch, top = !top) {
+    const int thick = 1 + static_cast<int>(next() % 2);
+    for (int t = 0; t < thick && x + t < width; ++t)
+      for (int y = 0; y < height; ++y)
+        if (top ? y < height - gap : y >= gap) m.blocked[std::size_t(y) * width + x + t] = 1;
+  }
+  return m;
+}
+
+// Point 6 of issue 24: arrival on layouts nobody tuned for. Rooms with doors, serpentine aisles
+// and random clutter, at seeds used nowhere else (7001-7012): >= 95 % of the runs of each kind
+// arrive, none ends in a wall. Measured: 100 % on every kind.
+TEST(GridCma, ArrivesOnFreshLayoutsOfEveryKind) {
+  struct Kind {
+    const char* name;
+    std::vector<MovingAiMap> maps;
+  };
+  std::vector<Kind> kinds(3);
+  kinds[0].name = "rooms with doors";
+  kinds[1].name = "serpentine aisles";
+  kinds[2].name = "random clutter";
+  for (std::uint64_t k = 0; k < 4; ++k) {
+    kinds[0].maps.push_back(grid2d::generate_rooms(61, 45, 9, 2, 0.25, 7001 + k));
+    kinds[1].maps.push_back(serpentine(60, 30, 6 + int(k), 2 + int(k % 2), 7005 + k));
+    kinds[2].maps.push_back(grid2d::generate_random(50, 50, 0.2 + 0.05 * double(k), 7009 + k));
+  }
+  for (const Kind& kind : kinds) {
+    int arrived = 0, runs = 0, walls = 0;
+    std::uint64_t seed = 7100;
+    for (const MovingAiMap& map : kind.maps) {
+      const Tally t = fly(map, 10, ++seed, Method::Cma);
+      arrived += t.arrived;
+      runs += t.runs;
+      walls += t.ends[static_cast<int>(GridEnd::Wall)];
+    }
+    EXPECT_EQ(runs, 40) << kind.name;
+    EXPECT_GE(arrived, 0.95 * runs) << kind.name << ": " << arrived << "/" << runs;
+    EXPECT_EQ(walls, 0) << kind.name;
+  }
 }
 
 TEST(GridCma, ThePublishedRuleIsReportedWhenItCutsThroughWalls) {
