@@ -252,5 +252,77 @@ TEST(CmaGuidance, GeodesicLeavesAUTrapOnTheShortWayRound) {
               straight.agents[0].stall_ticks > 0);
 }
 
+// Seeded 3D layouts nobody tuned for (point 6 of issue 24), flown kinematically by one cma
+// vehicle (radius 0.06 m, a crazyflie2's bounding sphere) from the west end to the east end of a
+// 24 x 14 x 3 m hall: rooms with doors, serpentine shelves, random clutter.
+struct Layout {
+  std::vector<ObstacleState> obstacles;
+  Vec3 start, goal;
+};
+
+Layout make_layout(int kind, std::uint64_t seed) {
+  Lcg rng;
+  rng.s = seed * 0x9E3779B97F4A7C15ULL + 1;
+  const auto u = [&](double lo, double hi) { return lo + (hi - lo) * rng.next(); };
+  Layout l;
+  const double W = 24, H = 14, Z = 3;
+  l.start = Vec3(1.5, u(2, H - 2), u(1, 2));
+  l.goal = Vec3(W - 1.5, u(2, H - 2), u(1, 2));
+  if (kind == 0) {  // rooms: three walls across the hall, each with a door 1-1.6 m wide, 2 m high
+    for (double x : {6.0, 12.0, 18.0}) {
+      const double w = u(1.0, 1.6), y0 = u(0.5, H - 0.5 - w);
+      l.obstacles.push_back(box(Vec3(x, 0.5 * y0, 0.5 * Z), Vec3(0.15, 0.5 * y0, 0.5 * Z)));
+      const double y1 = y0 + w;
+      l.obstacles.push_back(
+          box(Vec3(x, 0.5 * (y1 + H), 0.5 * Z), Vec3(0.15, 0.5 * (H - y1), 0.5 * Z)));
+      l.obstacles.push_back(box(Vec3(x, y0 + 0.5 * w, 2.5), Vec3(0.15, 0.5 * w, 0.5)));
+    }
+  } else if (kind == 1) {  // serpentine: 3-4 full-height shelves, gaps 2-3 m at alternating ends
+    const int n = 3 + static_cast<int>(rng.next() * 2);
+    bool top = rng.next() < 0.5;
+    for (int k = 0; k < n; ++k, top = !top) {
+      const double x = W * (k + 1) / (n + 1), gap = u(2, 3);
+      const double y_lo = top ? 0.0 : gap, y_hi = top ? H - gap : H;
+      l.obstacles.push_back(
+          box(Vec3(x, 0.5 * (y_lo + y_hi), 0.5 * Z), Vec3(0.5, 0.5 * (y_hi - y_lo), 0.5 * Z)));
+    }
+  } else {  // clutter: 25 boxes 0.5-2 m, full height or floating, away from start and goal
+    while (l.obstacles.size() < 25) {
+      const Vec3 half(u(0.25, 1.0), u(0.25, 1.0), rng.next() < 0.5 ? 0.5 * Z : u(0.25, 0.75));
+      const Vec3 c(u(3, W - 3), u(0, H), half.z() == 0.5 * Z ? 0.5 * Z : u(half.z(), Z - half.z()));
+      l.obstacles.push_back(box(c, half));
+    }
+  }
+  return l;
+}
+
+TEST(CmaGuidance, ArrivesOnFresh3DLayoutsOfEveryKind) {
+  const char* names[] = {"rooms with doors", "serpentine shelves", "random clutter"};
+  for (int kind = 0; kind < 3; ++kind) {
+    int arrived = 0, contacts = 0, runs = 0;
+    for (std::uint64_t seed = 8001; seed <= 8012; ++seed) {
+      const Layout l = make_layout(kind, seed);
+      kinematic::Scenario sc;
+      sc.arena = {Vec3::Zero(), Vec3(24, 14, 3)};
+      sc.obstacles = l.obstacles;
+      kinematic::Agent a;
+      a.start_W = l.start;
+      a.goal_W = l.goal;
+      a.radius = 0.06;
+      sc.agents.push_back(a);
+      sc.planners.push_back(default_planner_config(PlannerType::Cma));
+      sc.duration = 200.0;
+      sc.record_paths = false;
+      const kinematic::Result r = kinematic::run(sc);
+      ++runs;
+      arrived += r.all_arrived;
+      contacts += r.contact_ticks;
+    }
+    // Target >= 95 % (measured: 12/12 of every kind), and no contact at all.
+    EXPECT_GE(arrived, 0.95 * runs) << names[kind] << ": " << arrived << "/" << runs;
+    EXPECT_EQ(contacts, 0) << names[kind];
+  }
+}
+
 }  // namespace
 }  // namespace cmasim::planner
