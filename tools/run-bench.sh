@@ -42,7 +42,7 @@ for size in "10 50" "100 200" "1000 1000"; do
   printf '%-12s %14s %10s %14s %10s %8s %9.2f %9s\n' "$1x$2" "$raw_sps" "$raw_rtf" "$full_sps" \
     "$full_rtf" "$ratio" "$cli_rtf" "$cli_ratio"
 done
-for b in planner/planner_bench planner/grid_search_bench recording/fixed_format_bench render/render_bench \
+for b in planner/planner_bench planner/guidance_bench planner/grid_search_bench recording/fixed_format_bench render/render_bench \
   perception_caster/caster_bench; do
   if [[ -x "$build/bench/$b" ]]; then
     echo "== $b"

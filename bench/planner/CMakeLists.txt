@@ -8,3 +8,9 @@ cmasim_defaults(planner_bench)
 add_executable(grid_search_bench grid_search_bench.cpp)
 target_link_libraries(grid_search_bench PRIVATE cmasim_verify benchmark::benchmark_main)
 cmasim_defaults(grid_search_bench)
+
+# guidance_bench: the build time of one navigation field (once per goal, before a run): a
+# 30 x 20 x 5 m hall of shelves at the default cell, and a 512 x 512 maze, whole and focused.
+add_executable(guidance_bench guidance_bench.cpp)
+target_link_libraries(guidance_bench PRIVATE cmasim_verify benchmark::benchmark_main)
+cmasim_defaults(guidance_bench)
