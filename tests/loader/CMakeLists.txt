@@ -1,5 +1,6 @@
 cmasim_add_test(loader_tests
   SOURCES good_world_test.cpp bad_corpus_test.cpp diagnostics_test.cpp random_placement_test.cpp
+          guidance_errors_test.cpp
           planner_keys_test.cpp model_test.cpp shipped_worlds_test.cpp
           spawn_checks_test.cpp sphere_grid_test.cpp run_size_test.cpp fuzz_regressions_test.cpp
           shape_geometry_test.cpp plain_obj_test.cpp
