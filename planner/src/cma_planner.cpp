@@ -207,9 +207,7 @@ void CmaPlanner::stopping_guard(int agent, const ObstacleState& o, int j, const 
   // within that distance of the surface, stop closing on it now (a thin, goal-shrunk field
   // would otherwise be entered too fast to stop).
   const double r_a = config_.real_bodies ? snap_.agents[agent].radius : 0.0;
-  double band = config_.guard_lag * closing;
-  if (config_.max_accel > 0.0) band += closing * closing / (2.0 * config_.max_accel);
-  if (dist - r_a < band) eval->add_guard(toward, obs_v_[j]);
+  if (dist - r_a < stopping_distance(closing)) eval->add_guard(toward, obs_v_[j]);
 }
 
 void CmaPlanner::add_course_threats(int agent, const Vec3& x, Eval* eval) const {
@@ -324,6 +322,13 @@ Vec3 CmaPlanner::obstacle_sum(int agent, const Vec3& x, const GoalView& g, const
   return sum;
 }
 
+double CmaPlanner::stopping_distance(double closing) const {
+  // The vehicle lags its setpoint by about guard_lag, then decelerates at about max_accel.
+  double d = config_.guard_lag * closing;
+  if (config_.max_accel > 0.0) d += closing * closing / (2.0 * config_.max_accel);
+  return d;
+}
+
 double CmaPlanner::guided_shell() const {
   return 0.5 * config_.guidance_margin;
 }
@@ -349,9 +354,7 @@ Vec3 CmaPlanner::wall_sum(int agent, const Vec3& x, const GoalView& g, const Vec
       // Outside the face's field: the stopping guard, as for a fixed obstacle's surface.
       const double closing = -v_[agent].dot(n);
       if (eval && config_.surface_guard && config_.guard_lag > 0.0 && closing > 0.0) {
-        double band = config_.guard_lag * closing;
-        if (config_.max_accel > 0.0) band += closing * closing / (2.0 * config_.max_accel);
-        if (dist - r_a < band) eval->add_guard(-n, Vec3::Zero(), true);
+        if (dist - r_a < stopping_distance(closing)) eval->add_guard(-n, Vec3::Zero(), true);
       }
       continue;
     }
@@ -487,9 +490,7 @@ Vec3 CmaPlanner::apply_braking(int agent, const Vec3& x, const Vec3& v_plan, con
       const double closing = low ? -vc[axis] : vc[axis];
       if (!(closing > 0.0)) continue;
       const double gap = low ? x[axis] - arena_.min_W[axis] : arena_.max_W[axis] - x[axis];
-      double stop = config_.guard_lag * closing;
-      if (config_.max_accel > 0.0) stop += closing * closing / (2.0 * config_.max_accel);
-      worst = std::min(worst, gap - r_a - stop);
+      worst = std::min(worst, gap - r_a - stopping_distance(closing));
     }
     return worst;
   };

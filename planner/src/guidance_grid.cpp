@@ -184,8 +184,4 @@ bool GuidanceGrid::line_of_sight(const Vec3& a_W, const Vec3& b_W, bool hard_onl
   return true;
 }
 
-std::int64_t GuidanceGrid::free_cells() const {
-  return static_cast<std::int64_t>(std::count(blocked_.begin(), blocked_.end(), 0));
-}
-
 }  // namespace cmasim::planner

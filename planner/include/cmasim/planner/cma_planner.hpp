@@ -176,6 +176,9 @@ class CmaPlanner final : public Planner {
   // their guards (in the field and, outside it, the stopping guard).
   Vec3 wall_sum(int agent, const Vec3& x, const GoalView& g, const Vec3& right, const Vec3& ahead,
                 Eval* eval) const;
+  // How far a vehicle closing on a surface at `closing` [m/s] travels before it stops: the
+  // stopping guard's band, guard_lag x s + s^2 / (2 max_accel).
+  double stopping_distance(double closing) const;
   // The thickness of a static surface's region for a guided member: half the guidance margin,
   // inside the clearance its geodesic keeps (so the two never fight at a corner).
   double guided_shell() const;

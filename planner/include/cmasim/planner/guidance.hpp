@@ -94,8 +94,6 @@ class GuidanceGrid {
   // blocked cells. The grid's outside counts as hard.
   bool line_of_sight(const Vec3& a_W, const Vec3& b_W, bool hard_only = false) const;
 
-  std::int64_t free_cells() const;
-
  private:
   static constexpr std::uint8_t kFree = 0, kSoft = 1, kHard = 2;
   bool stops(std::int64_t i, bool hard_only) const {
