@@ -22,7 +22,8 @@ std::string metres(double v) {
 std::vector<GuidanceProblem> GuidanceSet::build(const ArenaBounds& arena,
                                                 std::span<const ObstacleState> static_obstacles,
                                                 std::span<const GuidanceRequest> requests,
-                                                std::int64_t max_bytes) {
+                                                std::int64_t max_bytes,
+                                                std::int64_t max_search_cells) {
   grids_.clear();
   fields_.clear();
   request_field_.assign(requests.size(), -1);
@@ -35,7 +36,7 @@ std::vector<GuidanceProblem> GuidanceSet::build(const ArenaBounds& arena,
   };
   std::vector<GridKey> grid_keys;
   std::map<std::tuple<int, double, double, double>, int> field_of;  // (grid, goal) -> field
-  std::int64_t bytes = 0;
+  std::int64_t bytes = 0, searched = 0;
   for (std::size_t k = 0; k < requests.size(); ++k) {
     const GuidanceRequest& r = requests[k];
     int gi = -1;
@@ -62,6 +63,15 @@ std::vector<GuidanceProblem> GuidanceSet::build(const ArenaBounds& arena,
     int fi = found == field_of.end() ? -1 : found->second;
     if (fi < 0) {
       const std::int64_t need = grid.size() * kGuidanceFieldBytesPerCell;
+      if (searched + grid.size() > max_search_cells) {
+        problems.push_back({k, GuidanceProblemKind::TooLarge,
+                            "the guidance fields would search more than " +
+                                std::to_string(max_search_cells) + " cells together (" +
+                                std::to_string(fields_.size() + 1) + " distinct goals x " +
+                                std::to_string(grid.size()) +
+                                " cells); use a larger guidance_cell or fewer distinct goals"});
+        continue;
+      }
       if (bytes + need > max_bytes) {
         problems.push_back({k, GuidanceProblemKind::TooLarge,
                             "the guidance fields would need more than " +
@@ -95,6 +105,7 @@ std::vector<GuidanceProblem> GuidanceSet::build(const ArenaBounds& arena,
       }
       field->settle_all();
       bytes += need;
+      searched += grid.size();
       fi = static_cast<int>(fields_.size());
       fields_.push_back(std::move(field));
       field_of.emplace(key, fi);

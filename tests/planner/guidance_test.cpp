@@ -178,6 +178,17 @@ TEST(GuidanceSet, SharesFieldsAndNamesBlockedAndUnreachableGoals) {
   EXPECT_NE(set.field(0), nullptr);
   EXPECT_EQ(set.field(2), nullptr);
   EXPECT_EQ(set.field(3), nullptr);
+  // The search limit refuses a second field of the same grid before searching it.
+  GuidanceSet searched;
+  std::vector<GuidanceRequest> two = {req[0], req[0]};
+  two[1].goal_W = Vec3(8, 2, 1.5);
+  const std::int64_t cells = 40 * 40 * 12;  // the grid: 10 x 10 x 3 m at 0.25 m
+  const auto over = searched.build(arena, walls, two, 1LL << 30, cells + cells / 2);
+  ASSERT_EQ(over.size(), 1u);
+  EXPECT_EQ(over[0].request, 1u);
+  EXPECT_EQ(over[0].kind, GuidanceProblemKind::TooLarge);
+  EXPECT_NE(over[0].message.find("would search more than"), std::string::npos);
+  EXPECT_EQ(searched.field_count(), 1u);
   // The byte limit refuses a field before allocating it.
   GuidanceSet small;
   const auto refused = small.build(arena, walls, std::span(req).first(1), 1000);

@@ -38,6 +38,9 @@ namespace cmasim::planner {
 
 inline constexpr std::int64_t kMaxGuidanceCells = std::int64_t{1} << 24;  // 16.8 M cells
 inline constexpr std::int64_t kGuidanceFieldBytesPerCell = 13;            // distance, parent, state
+// The fields of one GuidanceSet together search at most this many cells (a few seconds), so that
+// no world file can make the loader search for minutes.
+inline constexpr std::int64_t kMaxGuidanceSearchCells = std::int64_t{1} << 24;
 
 class GuidanceGrid {
  public:
@@ -206,11 +209,12 @@ class GuidanceSet {
  public:
   // Builds every grid and field the requests need. A request with a problem gets no field.
   // Refuses (TooLarge, nothing allocated for it) a grid past kMaxGuidanceCells, or fields whose
-  // bytes together would pass max_bytes.
+  // bytes together would pass max_bytes or whose cells together would pass max_search_cells.
   std::vector<GuidanceProblem> build(const ArenaBounds& arena,
                                      std::span<const ObstacleState> static_obstacles,
                                      std::span<const GuidanceRequest> requests,
-                                     std::int64_t max_bytes);
+                                     std::int64_t max_bytes,
+                                     std::int64_t max_search_cells = kMaxGuidanceSearchCells);
 
   // The field of request k, or nullptr.
   const NavigationField* field(std::size_t request) const;
