@@ -23,7 +23,8 @@ bool wants_guidance(const WorldSpec& world) {
 }
 
 std::shared_ptr<const WorldGuidance> derive_guidance(const WorldSpec& world,
-                                                     std::vector<GuidanceIssue>* issues) {
+                                                     std::vector<GuidanceIssue>* issues,
+                                                     std::int64_t max_search_cells) {
   auto out = std::make_shared<WorldGuidance>();
   out->drone_field.assign(world.drones.size(), nullptr);
   std::vector<planner::ObstacleState> fixed;
@@ -63,7 +64,7 @@ std::shared_ptr<const WorldGuidance> derive_guidance(const WorldSpec& world,
   if (requests.empty()) return out;
   const planner::ArenaBounds arena{Vec3::Zero(), world.arena.size};
   const std::vector<planner::GuidanceProblem> problems =
-      out->set.build(arena, fixed, requests, kMaxGuidanceBytes);
+      out->set.build(arena, fixed, requests, kMaxGuidanceBytes, max_search_cells);
   for (std::size_t k = 0; k < requests.size(); ++k)
     out->drone_field[static_cast<std::size_t>(request_drone[k])] = out->set.field(k);
   if (issues == nullptr) return out;

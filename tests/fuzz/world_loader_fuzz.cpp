@@ -35,7 +35,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
 
   cmasim::Diagnostics diag;
-  const auto world = cmasim::load_world_text(text, kName, CMASIM_FUZZ_BASE_DIR, {}, diag);
+  // The guidance is searched on small grids only: a field of millions of cells is legitimate
+  // work of seconds, which the fuzzer's 5 s limit (under ASan) would report as a hang.
+  cmasim::LoadOptions options;
+  options.max_guidance_search_cells = std::int64_t{1} << 16;
+  const auto world = cmasim::load_world_text(text, kName, CMASIM_FUZZ_BASE_DIR, options, diag);
   if (world && diag.has_errors()) fail("a world was returned together with errors", diag);
   if (!world && !diag.has_errors()) fail("no world and no error", diag);
   if (world) return 0;

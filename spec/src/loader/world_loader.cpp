@@ -450,7 +450,7 @@ std::unique_ptr<const WorldSpec> load_world_tree(const YAML::Node& root,
     // and obstacles are final.
     if (fits && diag.error_count() == errors_before && wants_guidance(*w)) {
       std::vector<GuidanceIssue> issues;
-      w->guidance = derive_guidance(*w, &issues);
+      w->guidance = derive_guidance(*w, &issues, options.max_guidance_search_cells);
       report_guidance_issues(*w, issues, diag);
     }
   } catch (const YAML::Exception& e) {

@@ -34,8 +34,9 @@ struct GuidanceIssue {
 bool wants_guidance(const WorldSpec& world);
 
 // Builds the fields; a drone with an issue gets none. Never throws for bad geometry.
-std::shared_ptr<const WorldGuidance> derive_guidance(const WorldSpec& world,
-                                                     std::vector<GuidanceIssue>* issues);
+std::shared_ptr<const WorldGuidance> derive_guidance(
+    const WorldSpec& world, std::vector<GuidanceIssue>* issues,
+    std::int64_t max_search_cells = planner::kMaxGuidanceSearchCells);
 
 // Reports the issues as errors at the community's goal (or planner, for a grid too large), one
 // per community and kind, naming the first drone and how many share the problem.

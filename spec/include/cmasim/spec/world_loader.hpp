@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "cmasim/planner/guidance.hpp"
 #include "cmasim/spec/diagnostics.hpp"
 #include "cmasim/spec/world_spec.hpp"
 
@@ -15,6 +16,9 @@ namespace cmasim {
 struct LoadOptions {
   std::optional<std::uint64_t> seed;  // overrides `seed:` (random blocks are placed with it)
   std::optional<double> duration;     // overrides `duration:` [s]
+  // The guidance fields of the world may search at most this many cells together (a world past
+  // it is an error); a caller on a time budget (the fuzz target) lowers it.
+  std::int64_t max_guidance_search_cells = planner::kMaxGuidanceSearchCells;
 };
 
 // Loads a world file. Relative paths inside it resolve against the file's directory.
