@@ -101,6 +101,10 @@ void CmaPlanner::reserve(std::size_t agents, std::size_t obstacles) {
                          std::max<std::size_t>(1024, 4 * obstacles));
   threat_lo_.reserve(obstacles);
   threat_hi_.reserve(obstacles);
+  for (BuiltBoxes* b : {&obstacle_built_, &threat_built_}) {
+    b->lo.reserve(obstacles);
+    b->hi.reserve(obstacles);
+  }
   threat_hash_.reserve(obstacles, 64 * obstacles + 1024,
                        std::max<std::size_t>(1024, 4 * obstacles));
 }
@@ -163,9 +167,10 @@ void CmaPlanner::prepare(const Snapshot& s, const CommunityTask& task) {
     obs_hi_[j] = obs_c_[j] + Vec3::Constant(reach);
   }
   if (m > 0 && config_.weights.obstacle > 0.0)
-    obstacle_hash_.build_boxes(obs_lo_, obs_hi_, std::max(2.0 * radius_sum / m, 1e-3), planar);
+    build_if_changed(obstacle_hash_, obstacle_built_, obs_lo_, obs_hi_,
+                     std::max(2.0 * radius_sum / m, 1e-3));
   else
-    obstacle_hash_.build_boxes({}, {}, 1.0, planar);
+    build_if_changed(obstacle_hash_, obstacle_built_, {}, {}, 1.0);
 
   // evasion looks for collision courses beyond the fields: a sphere at twice vmax crosses a
   // field in a fraction of braking_horizon, too late to step aside once it is inside.
@@ -187,9 +192,25 @@ void CmaPlanner::prepare(const Snapshot& s, const CommunityTask& task) {
     threat_sum += 0.5 * (threat_hi_[j] - threat_lo_[j]).maxCoeff();
   }
   if (m > 0 && config_.weights.obstacle > 0.0 && config_.evasion && config_.braking)
-    threat_hash_.build_boxes(threat_lo_, threat_hi_, std::max(2.0 * threat_sum / m, 1e-3), planar);
+    build_if_changed(threat_hash_, threat_built_, threat_lo_, threat_hi_,
+                     std::max(2.0 * threat_sum / m, 1e-3));
   else
-    threat_hash_.build_boxes({}, {}, 1.0, planar);
+    build_if_changed(threat_hash_, threat_built_, {}, {}, 1.0);
+}
+
+void CmaPlanner::build_if_changed(SpatialHash& hash, BuiltBoxes& built, std::span<const Vec3> lo,
+                                  std::span<const Vec3> hi, double cell) {
+  // The same boxes give the same hash: among still obstacles (a grid map's window between two
+  // cell changes of the vehicle) it is not rebuilt every tick.
+  if (built.valid && cell == built.cell &&
+      std::equal(lo.begin(), lo.end(), built.lo.begin(), built.lo.end()) &&
+      std::equal(hi.begin(), hi.end(), built.hi.begin(), built.hi.end()))
+    return;
+  hash.build_boxes(lo, hi, cell, config_.planar);
+  built.lo.assign(lo.begin(), lo.end());
+  built.hi.assign(hi.begin(), hi.end());
+  built.cell = cell;
+  built.valid = true;
 }
 
 void CmaPlanner::stopping_guard(int agent, const ObstacleState& o, int j, const Vec3& x,

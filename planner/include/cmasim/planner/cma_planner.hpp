@@ -214,6 +214,15 @@ class CmaPlanner final : public Planner {
   std::vector<const NavigationField*> fields_;  // per slot: geodesic guidance, or nullptr
   ArenaBounds arena_;                           // of the last snapshot (flattened when planar)
   SpatialHash agent_hash_, obstacle_hash_, threat_hash_;
+  // The boxes each obstacle hash was last built from.
+  struct BuiltBoxes {
+    std::vector<Vec3> lo, hi;
+    double cell = 0.0;
+    bool valid = false;
+  };
+  BuiltBoxes obstacle_built_, threat_built_;
+  void build_if_changed(SpatialHash& hash, BuiltBoxes& built, std::span<const Vec3> lo,
+                        std::span<const Vec3> hi, double cell);
   Vec3 sum_p_ = Vec3::Zero(), sum_v_ = Vec3::Zero();
   int community_size_ = 0;
   double r_max_ = 0.0;
