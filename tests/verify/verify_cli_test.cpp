@@ -1,9 +1,6 @@
 // `cmasim verify` end to end: runs the built executable (CMASIM_EXE, set by CMake) with an argv
 // through posix_spawn, on tiny configurations, and checks its exit codes and output files.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,8 +14,7 @@
 #include <vector>
 
 #include "cmasim/render/png_io.hpp"
-
-extern char** environ;
+#include "spawn_to_files.hpp"
 
 namespace cmasim {
 namespace {
@@ -30,12 +26,7 @@ struct Result {
   std::string out, err;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using test::slurp;
 
 // A fresh, empty directory for one test, unique to this process (builds may run their tests
 // at the same time); removed at the end unless the test failed, to look at.
@@ -61,29 +52,16 @@ class Scratch {
 
 // Runs `cmasim verify ARGS...`; stdout and stderr go to files in `dir`.
 Result run_verify(const fs::path& dir, std::vector<std::string> args) {
-  args.insert(args.begin(), {CMASIM_EXE, "verify"});
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  pid_t pid = 0;
+  args.insert(args.begin(), "verify");
   Result r;
-  const int rc = posix_spawn(&pid, CMASIM_EXE, &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) {
-    r.err = "posix_spawn failed: " + std::to_string(rc);
+  int spawn_error = 0;
+  r.exit_code = test::spawn_to_files(CMASIM_EXE, std::move(args), dir, &spawn_error);
+  if (spawn_error != 0) {
+    r.err = "posix_spawn failed: " + std::to_string(spawn_error);
     return r;
   }
-  int status = 0;
-  if (waitpid(pid, &status, 0) == pid && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
+  r.out = slurp(dir / "stdout.txt");
+  r.err = slurp(dir / "stderr.txt");
   return r;
 }
 
