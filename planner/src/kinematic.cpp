@@ -52,7 +52,7 @@ void Simulator::Impl::build_guidance() {
   for (const ObstacleState& o : obstacles)
     if (o.fixed) fixed.push_back(o);
   if (requests.empty() || fixed.empty()) return;  // a box: every geodesic is straight
-  guidance.build(sc.arena, fixed, requests, std::int64_t{1} << 31);
+  guidance.build(sc.arena, fixed, requests);
   std::vector<std::vector<const NavigationField*>> per(members.size());
   for (std::size_t c = 0; c < members.size(); ++c) per[c].assign(members[c].size(), nullptr);
   for (std::size_t r = 0; r < requests.size(); ++r)

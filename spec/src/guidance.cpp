@@ -64,7 +64,7 @@ std::shared_ptr<const WorldGuidance> derive_guidance(const WorldSpec& world,
   if (requests.empty()) return out;
   const planner::ArenaBounds arena{Vec3::Zero(), world.arena.size};
   const std::vector<planner::GuidanceProblem> problems =
-      out->set.build(arena, fixed, requests, kMaxGuidanceBytes, max_search_cells);
+      out->set.build(arena, fixed, requests, planner::kMaxGuidanceBytes, max_search_cells);
   for (std::size_t k = 0; k < requests.size(); ++k)
     out->drone_field[static_cast<std::size_t>(request_drone[k])] = out->set.field(k);
   if (issues == nullptr) return out;

@@ -41,6 +41,8 @@ inline constexpr std::int64_t kGuidanceFieldBytesPerCell = 13;            // dis
 // The fields of one GuidanceSet together search at most this many cells (a few seconds), so that
 // no world file can make the loader search for minutes.
 inline constexpr std::int64_t kMaxGuidanceSearchCells = std::int64_t{1} << 24;
+// The fields of one GuidanceSet together use at most this much memory.
+inline constexpr std::int64_t kMaxGuidanceBytes = std::int64_t{2} << 30;  // 2 GiB
 
 class GuidanceGrid {
  public:
@@ -213,7 +215,7 @@ class GuidanceSet {
   std::vector<GuidanceProblem> build(const ArenaBounds& arena,
                                      std::span<const ObstacleState> static_obstacles,
                                      std::span<const GuidanceRequest> requests,
-                                     std::int64_t max_bytes,
+                                     std::int64_t max_bytes = kMaxGuidanceBytes,
                                      std::int64_t max_search_cells = kMaxGuidanceSearchCells);
 
   // The field of request k, or nullptr.

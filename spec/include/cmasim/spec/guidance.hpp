@@ -16,9 +16,6 @@
 
 namespace cmasim {
 
-// All the guidance fields of one world together may use at most this much memory.
-inline constexpr std::int64_t kMaxGuidanceBytes = std::int64_t{2} << 30;  // 2 GiB
-
 struct WorldGuidance {
   planner::GuidanceSet set;
   std::vector<const planner::NavigationField*> drone_field;  // per drone, or nullptr
