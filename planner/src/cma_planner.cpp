@@ -350,6 +350,21 @@ double CmaPlanner::stopping_distance(double closing) const {
   return d;
 }
 
+int CmaPlanner::arena_faces() const {
+  return config_.planar ? 4 : 6;
+}
+
+Vec3 CmaPlanner::face_normal(int f) {
+  Vec3 n = Vec3::Zero();
+  n[f / 2] = f % 2 == 0 ? 1.0 : -1.0;
+  return n;
+}
+
+double CmaPlanner::face_gap(const Vec3& q, int f) const {
+  const int axis = f / 2;
+  return f % 2 == 0 ? q[axis] - arena_.min_W[axis] : arena_.max_W[axis] - q[axis];
+}
+
 double CmaPlanner::guided_shell() const {
   return 0.5 * config_.guidance_margin;
 }
@@ -359,18 +374,11 @@ Vec3 CmaPlanner::wall_sum(int agent, const Vec3& x, const GoalView& g, const Vec
   const Vec3& goal = g.goal;
   Vec3 sum = Vec3::Zero();
   const double r_a = config_.real_bodies ? snap_.agents[agent].radius : 0.0;
-  const int faces = config_.planar ? 4 : 6;
-  for (int f = 0; f < faces; ++f) {
-    const int axis = f / 2;
-    const bool low = f % 2 == 0;
-    const auto gap = [&](const Vec3& q) {
-      return low ? q[axis] - arena_.min_W[axis] : arena_.max_W[axis] - q[axis];
-    };
-    Vec3 n = Vec3::Zero();  // into the arena
-    n[axis] = low ? 1.0 : -1.0;
-    const double dist = gap(x);
+  for (int f = 0; f < arena_faces(); ++f) {
+    const Vec3 n = face_normal(f);
+    const double dist = face_gap(x, f);
     double shell = g.field != nullptr ? guided_shell() : config_.allowance;
-    if (config_.goal_clearance) shell = std::min(shell, 0.9 * (gap(goal) - r_a));
+    if (config_.goal_clearance) shell = std::min(shell, 0.9 * (face_gap(goal, f) - r_a));
     if (dist > r_a + std::max(0.0, shell)) {
       // Outside the face's field: the stopping guard, as for a fixed obstacle's surface.
       const double closing = -v_[agent].dot(n);
@@ -505,13 +513,9 @@ Vec3 CmaPlanner::apply_braking(int agent, const Vec3& x, const Vec3& v_plan, con
   const auto wall_margin = [&](const Vec3& vc) {
     double worst = std::numeric_limits<double>::infinity();
     if (!config_.arena_walls) return worst;
-    for (int f = 0; f < (config_.planar ? 4 : 6); ++f) {
-      const int axis = f / 2;
-      const bool low = f % 2 == 0;
-      const double closing = low ? -vc[axis] : vc[axis];
-      if (!(closing > 0.0)) continue;
-      const double gap = low ? x[axis] - arena_.min_W[axis] : arena_.max_W[axis] - x[axis];
-      worst = std::min(worst, gap - r_a - stopping_distance(closing));
+    for (int f = 0; f < arena_faces(); ++f) {
+      const double closing = -vc.dot(face_normal(f));
+      if (closing > 0.0) worst = std::min(worst, face_gap(x, f) - r_a - stopping_distance(closing));
     }
     return worst;
   };

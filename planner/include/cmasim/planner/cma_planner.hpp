@@ -176,6 +176,11 @@ class CmaPlanner final : public Planner {
   // their guards (in the field and, outside it, the stopping guard).
   Vec3 wall_sum(int agent, const Vec3& x, const GoalView& g, const Vec3& right, const Vec3& ahead,
                 Eval* eval) const;
+  // The arena's faces (planar: its four walls), face f lying across axis f / 2, at the low end for
+  // even f: its count, its unit normal into the arena, and the distance of q from it.
+  int arena_faces() const;
+  static Vec3 face_normal(int f);
+  double face_gap(const Vec3& q, int f) const;
   // How far a vehicle closing on a surface at `closing` [m/s] travels before it stops: the
   // stopping guard's band, guard_lag x s + s^2 / (2 max_accel).
   double stopping_distance(double closing) const;
