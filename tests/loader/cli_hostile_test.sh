@@ -5,20 +5,9 @@
 # frames never survive --force; SIGHUP stops a run like SIGTERM.
 # Usage: cli_hostile_test.sh CMASIM [SECTION]. SECTION is one of args, links, force, signals,
 # stress (default: all of them); ctest runs each as its own test, in parallel.
-set -uo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"  # before any cd: the shared test data lies beside
-cmasim="$1"
-section="${2:-all}"
-want() { [[ "$section" == all || "$section" == "$1" ]]; }
-root="$(cd "$(dirname "$0")/../.." && pwd)"
-work="$(mktemp -d /tmp/cmasim-cli-hostile.XXXXXX)"
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-failures=0
-fail() {
-  echo "FAIL: $*" >&2
-  failures=$((failures + 1))
-}
+# shellcheck source=hostile_common.sh
+source "$here/hostile_common.sh"
 
 tiny="$work/tiny.yaml"
 cp "$here/../data/tiny_render.yaml" "$tiny"
@@ -27,21 +16,6 @@ ln -s loop_b "$work/loop_a"
 ln -s loop_a "$work/loop_b"
 long="$work/$(printf 'd%.0s' $(seq 1 300))/$(printf 'e%.0s' $(seq 1 300))"
 long="$long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long"
-
-# expect CODE NEEDLE -- ARGS...: runs cmasim ARGS (30 s at most), checks the exit code and that
-# stderr (or stdout) contains NEEDLE.
-expect() {
-  local code="$1" needle="$2"
-  shift 3
-  local out rc
-  out="$(timeout 60 "$cmasim" "$@" 2>&1 </dev/null)"
-  rc=$?
-  if [[ $rc -ne $code ]]; then
-    fail "cmasim $* -> exit $rc, expected $code; output: ${out:0:400}"
-  elif [[ -n "$needle" && "$out" != *"$needle"* ]]; then
-    fail "cmasim $* -> no '$needle' in: ${out:0:400}"
-  fi
-}
 
 # --- Bad arguments, every command ------------------------------------------------------------
 if want args; then
@@ -259,8 +233,4 @@ rc=$?
 grep -q "INTERRUPTED" "$work/stress.out" || fail "stress interrupted: no INTERRUPTED in output"
 fi
 
-if [[ $failures -gt 0 ]]; then
-  echo "$failures CLI check(s) failed" >&2
-  exit 1
-fi
-echo "CLI hostile-input checks passed ($section)"
+finish
