@@ -3,7 +3,7 @@ cmasim_add_test(loader_tests
           guidance_errors_test.cpp
           planner_keys_test.cpp model_test.cpp shipped_worlds_test.cpp
           spawn_checks_test.cpp sphere_grid_test.cpp run_size_test.cpp fuzz_regressions_test.cpp
-          shape_geometry_test.cpp plain_obj_test.cpp
+          shape_geometry_test.cpp plain_obj_test.cpp ply_reader_test.cpp
           alias_test.cpp text_check_test.cpp hostile_input_test.cpp sensor_keys_test.cpp
           ${CMASIM_ALLOCATION_HOOK}
   LIBS cmasim_spec yaml-cpp)

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "loader/plain_obj.hpp"
+#include "loader/ply_reader.hpp"
 #include "loader/yaml_parse.hpp"
 
 #include "cmasim/spec/embedded_files.hpp"
@@ -73,82 +74,6 @@ std::size_t count_word(std::string_view t, std::string_view word) {
   return n;
 }
 
-// The size in bytes of a PLY scalar type, 0 if `type` is not one.
-std::uint64_t ply_type_bytes(std::string_view type) {
-  if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
-  if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
-  if (type == "int" || type == "uint" || type == "int32" || type == "uint32" || type == "float" ||
-      type == "float32")
-    return 4;
-  if (type == "double" || type == "float64") return 8;
-  return 0;
-}
-
-// Reads a PLY header strictly: "ply", one "format", comments, and "element NAME COUNT" lines
-// each followed by "property TYPE NAME" or "property list TYPE TYPE NAME" lines, up to
-// "end_header". Any other line (assimp's PLY reader loops for minutes on some garbled headers)
-// makes it false. Gives the vertex and face counts, whether the body is binary, where the
-// header ends, and the fewest bytes a binary body with these counts takes (`min_body`, lists
-// empty); every element count is at most kMaxMeshVertices.
-bool ply_header(std::string_view t, std::uint64_t& vertices, std::uint64_t& faces, bool& binary,
-                std::size_t& header_end, std::uint64_t& min_body) {
-  const std::size_t end = t.find("end_header");
-  if (end == std::string_view::npos || end > 65536) return false;
-  header_end = end;
-  const std::string header(t.substr(0, end));
-  std::istringstream in(header);
-  std::string line;
-  bool formats = false, in_element = false;
-  std::uint64_t count = 0, element_bytes = 0;
-  min_body = 0;
-  for (int n = 0; std::getline(in, line); ++n) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    for (const char c : line)
-      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f)
-        return false;
-    std::istringstream ls(line);
-    std::vector<std::string> w;
-    for (std::string x; ls >> x;) w.push_back(x);
-    if (n == 0) {
-      if (w.size() != 1 || w[0] != "ply") return false;
-      continue;
-    }
-    if (w.empty()) return false;
-    if (w[0] == "comment" || w[0] == "obj_info") continue;
-    if (w[0] == "format") {
-      if (formats || w.size() != 3 || w[2] != "1.0") return false;
-      if (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian")
-        return false;
-      binary = w[1] != "ascii";
-      formats = true;
-    } else if (w[0] == "element") {
-      if (w.size() != 3) return false;
-      const auto [p, ec] = std::from_chars(w[2].data(), w[2].data() + w[2].size(), count);
-      if (ec != std::errc() || p != w[2].data() + w[2].size() || count > kMaxMeshVertices)
-        return false;
-      if (in_element) min_body += count * element_bytes;
-      if (w[1] == "vertex") vertices = count;
-      if (w[1] == "face") faces = count;
-      in_element = true;
-      element_bytes = 0;
-    } else if (w[0] == "property") {
-      if (!in_element) return false;
-      if (w.size() == 3 && ply_type_bytes(w[1]) > 0) {
-        element_bytes += ply_type_bytes(w[1]);
-      } else if (w.size() == 5 && w[1] == "list" && ply_type_bytes(w[2]) > 0 &&
-                 ply_type_bytes(w[3]) > 0) {
-        element_bytes += ply_type_bytes(w[2]);  // the list's length; the list may be empty
-      } else {
-        return false;
-      }
-    } else {
-      return false;
-    }
-  }
-  if (in_element) min_body += count * element_bytes;
-  return formats;
-}
-
 }  // namespace
 
 std::string check_mesh_file(const std::string& path, std::uint64_t size, std::string_view head,
@@ -185,9 +110,6 @@ std::string check_mesh_file(const std::string& path, std::uint64_t size, std::st
     return {};
   }
   if (ext == ".ply") {
-    std::uint64_t v = 0, f = 0, min_body = 0;
-    bool binary = false;
-    std::size_t header_end = 0;
     // A vertex count above the limit is named as such (the strict header check refuses it too).
     if (const std::size_t at = text.substr(0, 65536).find("element vertex ");
         at != std::string_view::npos) {
@@ -196,18 +118,16 @@ std::string check_mesh_file(const std::string& path, std::uint64_t size, std::st
       std::from_chars(rest.data(), rest.data() + rest.size(), n);
       if (n > kMaxMeshVertices) return too_many("vertices", n, kMaxMeshVertices);
     }
-    if (!ply_header(text, v, f, binary, header_end, min_body))
-      return name +
-             " has no valid PLY header (ply, format, element and property lines and "
-             "end_header in the first 64 KiB; element counts at most " +
-             std::to_string(kMaxMeshVertices) + ")";
-    if (v > kMaxMeshVertices) return too_many("vertices", v, kMaxMeshVertices);
-    if (f > kMaxMeshTriangles) return too_many("faces", f, kMaxMeshTriangles);
+    PlyHeader h;
+    if (std::string e = parse_ply_header(text, kMaxMeshVertices, h); !e.empty())
+      return name + " has no valid PLY header: " + e;
+    for (const PlyElement& e : h.elements)
+      if (e.name == "face" && e.count > kMaxMeshTriangles)
+        return too_many("faces", e.count, kMaxMeshTriangles);
     // A binary body holds at least every element's fixed-size properties (each list at least its
     // length): a header that claims more than the file holds is a lie.
-    if (binary && size - header_end < min_body)
-      return name + " declares " + std::to_string(v) + " vertices and " + std::to_string(f) +
-             " faces, more than its " + std::to_string(size) + " bytes can hold";
+    if (h.format != PlyHeader::Format::kAscii && size - h.body_offset < h.min_binary_body)
+      return name + " declares more elements than its " + std::to_string(size) + " bytes can hold";
     return {};
   }
   if (ext == ".dae") {
@@ -229,22 +149,35 @@ std::string check_mesh_file(const std::string& path, std::uint64_t size, std::st
          "'; use OBJ, STL (ASCII or binary), PLY or Collada (.dae)";
 }
 
+namespace {
+
+// Names, scales and bounds a mesh read unscaled. Refuses one without triangles or with a vertex
+// that is not finite once scaled.
+std::string finish_mesh(const std::string& path, double scale, MeshData& out) {
+  if (out.triangles.empty() || out.vertices.empty()) return "mesh '" + path + "' has no triangles";
+  out.path = path;
+  out.scale = scale;
+  for (Vec3& p : out.vertices) {
+    p = scale * p;
+    if (!p.allFinite()) return "mesh '" + path + "' has a non-finite vertex";
+  }
+  out.aabb_min = out.aabb_max = out.vertices.front();
+  for (const Vec3& p : out.vertices) {
+    out.aabb_min = out.aabb_min.cwiseMin(p);
+    out.aabb_max = out.aabb_max.cwiseMax(p);
+  }
+  return {};
+}
+
+}  // namespace
+
 std::string read_mesh(const std::string& path, double scale, MeshData& out) {
   // An embedded (shipped) mesh is read from the binary, through the same checks.
   // The plain OBJ files shipped are read without assimp (loader/plain_obj.hpp says why), to
   // the same result.
   if (const EmbeddedFile* builtin = find_builtin_file(path)) {
-    if (lower_extension(path) == ".obj" && read_plain_obj(builtin->text, out)) {
-      out.path = path;
-      out.scale = scale;
-      for (Vec3& p : out.vertices) p = scale * p;  // as read_mesh_text scales assimp's
-      out.aabb_min = out.aabb_max = out.vertices.front();
-      for (const Vec3& p : out.vertices) {
-        out.aabb_min = out.aabb_min.cwiseMin(p);
-        out.aabb_max = out.aabb_max.cwiseMax(p);
-      }
-      return {};
-    }
+    if (lower_extension(path) == ".obj" && read_plain_obj(builtin->text, out))
+      return finish_mesh(path, scale, out);
     return read_mesh_text(path, builtin->text, scale, out);
   }
   // Bounded before assimp allocates anything: the file's size, then its format's own counts.
@@ -269,6 +202,10 @@ std::string read_mesh(const std::string& path, double scale, MeshData& out) {
 std::string read_mesh_text(const std::string& path, std::string_view text, double scale,
                            MeshData& out) {
   if (std::string e = check_mesh_file(path, text.size(), text, text); !e.empty()) return e;
+  if (lower_extension(path) == ".ply") {
+    if (std::string e = read_ply(text, out); !e.empty()) return "mesh '" + path + "' " + e;
+    return finish_mesh(path, scale, out);
+  }
   Assimp::Importer importer;
   // Points and lines are dropped; quads and polygons become triangles. The scale is applied
   // below rather than through aiProcess_GlobalScale, so it is exact for every format.
@@ -279,9 +216,10 @@ std::string read_mesh_text(const std::string& path, std::string_view text, doubl
   // From memory, so the file is read once and is the one checked; the extension names the format.
   // In two steps: the import, checked by ValidateDataStructure (a face with no index, an index
   // past the vertices), then the processing. In between, every mesh's primitive types are set
-  // from its faces, and a face without vertices is refused: either (a PLY face list with a count
-  // of 0 gives both) makes Debian's assimp assert, and abort, in Triangulate (seed
-  // tests/fuzz/mesh_seeds/ply_zero_index_face.ply).
+  // from its faces, and a face without vertices is refused: either makes Debian's assimp assert,
+  // and abort, in Triangulate (found with a PLY face list of length 0, seed
+  // tests/fuzz/mesh_seeds/ply_zero_index_face.ply; PLY is now read by loader/ply_reader.hpp,
+  // and the guard stays for the formats assimp still reads).
   const aiScene* scene = importer.ReadFileFromMemory(
       text.data(), text.size(), aiProcess_ValidateDataStructure, lower_extension(path).c_str() + 1);
   if (scene != nullptr) {
@@ -312,13 +250,10 @@ std::string read_mesh_text(const std::string& path, std::string_view text, doubl
     for (unsigned f = 0; f < mesh->mNumFaces; ++f)
       if (mesh->mFaces[f].mNumIndices == 3) ++n_triangles;
   }
-  if (n_triangles == 0) return "mesh '" + path + "' has no triangles";
   if (n_triangles > kMaxMeshTriangles) {
     return "mesh '" + path + "' has " + std::to_string(n_triangles) + " triangles, more than the " +
            std::to_string(kMaxMeshTriangles) + " allowed";
   }
-  out.path = path;
-  out.scale = scale;
   out.vertices.clear();
   out.triangles.clear();
   out.vertices.reserve(n_vertices);
@@ -328,9 +263,7 @@ std::string read_mesh_text(const std::string& path, std::string_view text, doubl
     const auto offset = static_cast<std::uint32_t>(out.vertices.size());
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       const aiVector3D& a = mesh->mVertices[v];
-      const Vec3 p = scale * Vec3(a.x, a.y, a.z);
-      if (!p.allFinite()) return "mesh '" + path + "' has a non-finite vertex";
-      out.vertices.push_back(p);
+      out.vertices.emplace_back(a.x, a.y, a.z);
     }
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
@@ -339,13 +272,7 @@ std::string read_mesh_text(const std::string& path, std::string_view text, doubl
           {offset + face.mIndices[0], offset + face.mIndices[1], offset + face.mIndices[2]});
     }
   }
-  out.aabb_min = out.vertices.front();
-  out.aabb_max = out.vertices.front();
-  for (const Vec3& p : out.vertices) {
-    out.aabb_min = out.aabb_min.cwiseMin(p);
-    out.aabb_max = out.aabb_max.cwiseMax(p);
-  }
-  return {};
+  return finish_mesh(path, scale, out);
 }
 
 int MeshCache::add(const MeshData& mesh) {

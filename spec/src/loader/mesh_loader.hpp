@@ -1,5 +1,6 @@
 #pragma once
-// Triangle meshes through assimp, loaded once per distinct (resolved path, scale).
+// Triangle meshes, loaded once per distinct (resolved path, scale): PLY by cmasim's own reader
+// (loader/ply_reader.hpp), the shipped OBJ files by loader/plain_obj.hpp, the rest through assimp.
 #include <cstdint>
 #include <map>
 #include <string>

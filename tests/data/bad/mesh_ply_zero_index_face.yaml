@@ -1,4 +1,4 @@
-# expect: 5:25: face 0 has no vertices
+# expect: 5:25: has a face without vertices (face 0)
 duration: 1
 arena: {size: [4, 4, 4]}
 obstacles:
