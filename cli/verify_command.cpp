@@ -4,6 +4,7 @@
 // arguments, prints progress and writes the CSV, Markdown and PNG files atomically.
 #include <unistd.h>
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 #include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/planner/grid2d/movingai.hpp"
@@ -43,6 +45,7 @@ struct VerifyArgs {
   bool no_cma = false;
   double map_cell = -1;
   std::string cma_variant = "cma";
+  int jobs = 0;                     // --jobs: Moving AI scenarios run at once (0: every core)
   PerceptionFigureArgs perception;  // --figure11, --figure12 (verify_perception.cpp)
 };
 
@@ -431,6 +434,8 @@ int run_movingai_files(const VerifyArgs& a, const v::ProtocolOptions& o) {
   run.with_cma = !a.no_cma;
   run.cma_method = a.cma_variant == "cma-paper" ? v::Method::CmaPaper : v::Method::Cma;
   if (a.map_cell > 0) run.grid.cell_m = a.map_cell;
+  run.jobs =
+      a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::cerr << "verify: " << scen.size() << " scenarios on a " << map.width << "x" << map.height
             << " map\n";
   Progress progress("scenarios");
@@ -528,6 +533,9 @@ void register_verify_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--map-cell", args->map_cell,
                   "Moving AI: metres per map cell as CMA flies it (default 1)");
   cmd->add_option("--cma", args->cma_variant, "Moving AI: cma or cma-paper")->capture_default_str();
+  cmd->add_option("--jobs,-j", args->jobs,
+                  "Moving AI: scenarios run at once (default: every core; the same results)")
+      ->check(CLI::Range(1, 1024));
   cmd->callback([args, &exit_code] {
     v::ProtocolOptions o;
     std::string error;

@@ -119,6 +119,7 @@ bool GuidanceGrid::line_of_sight(const Vec3& a_W, const Vec3& b_W, bool hard_onl
   Vec3 a = (a_W - origin_W_) / cell_, b = (b_W - origin_W_) / cell_;
   if (planar_) a.z() = b.z() = 0.5;
   if (!a.allFinite() || !b.allFinite()) return false;
+  if (planar_) return line_of_sight_planar(a.x(), a.y(), b.x(), b.y(), hard_only);
   int c[3], end[3], step[3];
   double t_max[3], t_delta[3];
   const Vec3 d = b - a;
@@ -180,6 +181,62 @@ bool GuidanceGrid::line_of_sight(const Vec3& a_W, const Vec3& b_W, bool hard_onl
         t_max[j] += t_delta[j];
       }
     idx = index(c[0], c[1], c[2]);
+  }
+  return true;
+}
+
+}  // namespace cmasim::planner
+
+namespace cmasim::planner {
+
+bool GuidanceGrid::line_of_sight_planar(double ax, double ay, double bx, double by,
+                                        bool hard_only) const {
+  // The same traversal as line_of_sight's in the plane z = 0 (the planner's planar mode, and
+  // every Moving AI map): two axes, and at a corner the three cells around it. About half the
+  // time of the general one, which is most of what a large map's field costs.
+  int cx = static_cast<int>(std::floor(ax)), cy = static_cast<int>(std::floor(ay));
+  const int ex = static_cast<int>(std::floor(bx)), ey = static_cast<int>(std::floor(by));
+  const auto stop = [&](int x, int y) {
+    return x < 0 || y < 0 || x >= nx_ || y >= ny_ ||
+           stops(static_cast<std::int64_t>(y) * nx_ + x, hard_only);
+  };
+  if (stop(cx, cy)) return false;
+  const double dx = bx - ax, dy = by - ay;
+  constexpr double kInfT = std::numeric_limits<double>::infinity();
+  const int sx = dx > 0.0 ? 1 : dx < 0.0 ? -1 : 0;
+  const int sy = dy > 0.0 ? 1 : dy < 0.0 ? -1 : 0;
+  double tx = sx == 0 ? kInfT : ((dx > 0.0 ? std::floor(ax) + 1.0 : std::floor(ax)) - ax) / dx;
+  double ty = sy == 0 ? kInfT : ((dy > 0.0 ? std::floor(ay) + 1.0 : std::floor(ay)) - ay) / dy;
+  const double dtx = sx == 0 ? kInfT : std::abs(1.0 / dx);
+  const double dty = sy == 0 ? kInfT : std::abs(1.0 / dy);
+  const bool end_inside = ex >= 0 && ey >= 0 && ex < nx_ && ey < ny_;
+  constexpr double kTie = 1e-9;
+  const int budget = std::abs(ex - cx) + std::abs(ey - cy);
+  for (int n = 0; n <= budget + 3; ++n) {
+    if (end_inside && cx == ex && cy == ey) return true;
+    const bool along_x = tx < ty;
+    const double t = along_x ? tx : ty;
+    if (!(t <= 1.0)) return true;
+    const bool tie = along_x ? ty <= t + kTie : tx <= t + kTie;
+    if (!tie) {  // through an edge: the one cell beyond it
+      if (along_x) {
+        cx += sx;
+        if (cx < 0 || cx >= nx_) return false;
+        tx += dtx;
+      } else {
+        cy += sy;
+        if (cy < 0 || cy >= ny_) return false;
+        ty += dty;
+      }
+      if (stops(static_cast<std::int64_t>(cy) * nx_ + cx, hard_only)) return false;
+      continue;
+    }
+    // Through a corner: the three cells around it beyond this one.
+    if (stop(cx + sx, cy) || stop(cx, cy + sy) || stop(cx + sx, cy + sy)) return false;
+    cx += sx;
+    cy += sy;
+    tx += dtx;
+    ty += dty;
   }
   return true;
 }

@@ -1,7 +1,10 @@
 #include "cmasim/planner/verify/movingai_run.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <mutex>
+#include <thread>
 
 #include "cmasim/planner/grid2d/grid_search.hpp"
 #include "cmasim/planner/verify/statistics.hpp"
@@ -12,34 +15,51 @@ std::vector<MovingAiOutcome> run_movingai(const grid2d::MovingAiMap& map,
                                           const std::vector<grid2d::MovingAiScenario>& scenarios,
                                           const ProtocolOptions& options,
                                           const MovingAiRunOptions& run) {
-  grid2d::GridSearcher searcher(map.to_grid());
-  searcher.build_landmarks(kMovingAiLandmarks);
-  PlannerConfig config = cma_config(run.cma_method, options);
-  std::unique_ptr<GridCmaRunner> cma;
-  if (run.with_cma) cma = std::make_unique<GridCmaRunner>(map, config, run.grid);
-  std::vector<MovingAiOutcome> out;
-  out.reserve(scenarios.size());
+  grid2d::GridSearcher prototype(map.to_grid());
+  prototype.build_landmarks(kMovingAiLandmarks);
+  const PlannerConfig config = cma_config(run.cma_method, options);
   const int total = static_cast<int>(scenarios.size());
-  for (const grid2d::MovingAiScenario& s : scenarios) {
-    MovingAiOutcome o;
-    o.line = s.line;
-    o.optimal = s.optimal;
-    o.tolerance = grid2d::published_tolerance(s);
-    o.astar.method = Method::AStar;
-    o.astar.reached = searcher.astar(s.start, s.goal);
-    o.astar.length = searcher.length();
-    o.astar_matches = o.astar.reached && std::abs(o.astar.length - s.optimal) <= o.tolerance;
-    o.theta.method = Method::ThetaStar;
-    o.theta.reached = searcher.theta_star(s.start, s.goal);
-    o.theta.length = searcher.length();
-    if (cma) {
-      o.with_cma = true;
-      o.cma_method = run.cma_method;
-      o.cma = cma->run(s.start, s.goal);
+  std::vector<MovingAiOutcome> out(scenarios.size());
+  // Scenarios are independent: each worker has its own searcher and CMA runner (a field of
+  // 13 bytes a cell), takes the next scenario, and writes its outcome in the scenario's place.
+  // Every outcome is what one worker alone would compute, whatever the count.
+  std::atomic<int> next{0};
+  std::mutex progress_mutex;
+  int done = 0;
+  const auto work = [&] {
+    grid2d::GridSearcher searcher = prototype;
+    std::unique_ptr<GridCmaRunner> cma;
+    if (run.with_cma) cma = std::make_unique<GridCmaRunner>(map, config, run.grid);
+    for (int i = next++; i < total; i = next++) {
+      const grid2d::MovingAiScenario& s = scenarios[static_cast<std::size_t>(i)];
+      MovingAiOutcome& o = out[static_cast<std::size_t>(i)];
+      o.line = s.line;
+      o.optimal = s.optimal;
+      o.tolerance = grid2d::published_tolerance(s);
+      o.astar.method = Method::AStar;
+      o.astar.reached = searcher.astar(s.start, s.goal);
+      o.astar.length = searcher.length();
+      o.astar_matches = o.astar.reached && std::abs(o.astar.length - s.optimal) <= o.tolerance;
+      o.theta.method = Method::ThetaStar;
+      o.theta.reached = searcher.theta_star(s.start, s.goal);
+      o.theta.length = searcher.length();
+      if (cma) {
+        o.with_cma = true;
+        o.cma_method = run.cma_method;
+        o.cma = cma->run(s.start, s.goal);
+      }
+      if (run.progress) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        run.progress(++done, total);
+      }
     }
-    out.push_back(std::move(o));
-    if (run.progress) run.progress(static_cast<int>(out.size()), total);
-  }
+  };
+  const int jobs = std::clamp(run.jobs, 1, std::max(1, total));
+  std::vector<std::thread> workers;
+  workers.reserve(static_cast<std::size_t>(jobs - 1));
+  for (int j = 1; j < jobs; ++j) workers.emplace_back(work);
+  work();
+  for (std::thread& t : workers) t.join();
   return out;
 }
 

@@ -101,6 +101,8 @@ class GuidanceGrid {
 
  private:
   static constexpr std::uint8_t kFree = 0, kSoft = 1, kHard = 2;
+  // line_of_sight in the plane z = 0, from and to points in cell units.
+  bool line_of_sight_planar(double ax, double ay, double bx, double by, bool hard_only) const;
   bool stops(std::int64_t i, bool hard_only) const {
     const std::uint8_t v = blocked_[static_cast<std::size_t>(i)];
     return hard_only ? v == kHard : v != kFree;

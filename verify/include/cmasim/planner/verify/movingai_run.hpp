@@ -45,7 +45,10 @@ struct MovingAiRunOptions {
   bool with_cma = true;
   Method cma_method = Method::Cma;  // Cma or CmaPaper
   GridCmaOptions grid;
-  // Called after each scenario with (done, total); may be empty.
+  // Scenarios run at once, each on its own thread (at least 1); the outcomes are the same for
+  // any count.
+  int jobs = 1;
+  // Called after each scenario with (done, total), one call at a time; may be empty.
   std::function<void(int, int)> progress;
 };
 
