@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "cmasim/planner/grid2d/grid_search.hpp"
+#include "cmasim/planner/grid2d/map_generators.hpp"
 #include "cmasim/planner/grid2d/movingai.hpp"
 #include "cmasim/planner/verify/movingai_run.hpp"
 #include "dijkstra.hpp"
@@ -232,6 +233,44 @@ TEST(MovingAiFormat, WrittenFilesReadBack) {
   scen[0].optimal = 2 + std::sqrt(2.0) * 1e-3;
   ASSERT_TRUE(parse_movingai_scen(format_movingai_scen(scen), "w.scen", &back, scen_back, e));
   EXPECT_EQ(scen_back[0].optimal, scen[0].optimal);  // 17 digits round-trip exactly
+}
+
+}  // namespace
+}  // namespace cmasim::planner::grid2d
+
+namespace cmasim::planner::grid2d {
+namespace {
+
+// Scenarios side by side give every outcome bit for bit as one worker does, on a generated map
+// (fresh seed) with more scenarios than workers, and a progress call per scenario.
+TEST(MovingAiRun, TheOutcomesAreTheSameForAnyWorkerCount) {
+  const MovingAiMap map = generate_rooms(48, 40, 7, 2, 0.4, 20261225);
+  const std::vector<MovingAiScenario> scenarios = generate_scenarios(map, 9, "rooms.map", 11);
+  std::vector<std::vector<verify::MovingAiOutcome>> results;
+  for (const int jobs : {1, 2, 3, 16}) {
+    verify::MovingAiRunOptions run;
+    run.jobs = jobs;
+    int calls = 0, last = 0;
+    run.progress = [&](int done, int total) {
+      ++calls;
+      EXPECT_EQ(done, last + 1);
+      EXPECT_EQ(total, 9);
+      last = done;
+    };
+    results.push_back(verify::run_movingai(map, scenarios, verify::ProtocolOptions{}, run));
+    EXPECT_EQ(calls, 9) << jobs;
+  }
+  for (std::size_t r = 1; r < results.size(); ++r)
+    for (std::size_t i = 0; i < scenarios.size(); ++i) {
+      const verify::MovingAiOutcome &a = results[0][i], &b = results[r][i];
+      EXPECT_EQ(a.line, b.line);
+      EXPECT_EQ(a.astar.length, b.astar.length) << r << " " << i;
+      EXPECT_EQ(a.theta.length, b.theta.length) << r << " " << i;
+      EXPECT_EQ(a.cma.end, b.cma.end) << r << " " << i;
+      EXPECT_EQ(a.cma.length, b.cma.length) << r << " " << i;
+      EXPECT_EQ(a.cma.ticks, b.cma.ticks) << r << " " << i;
+      EXPECT_EQ(a.cma.end_F, b.cma.end_F) << r << " " << i;
+    }
 }
 
 }  // namespace
