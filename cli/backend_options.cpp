@@ -5,10 +5,27 @@
 #include <iostream>
 #include <iterator>
 
+#include "cmasim/batch/process.hpp"
 #include "cmasim/batch/shards.hpp"
 #include "interrupt.hpp"
 
 namespace cmasim::cli {
+
+namespace {
+
+// What goes into the job scripts cmasim writes (an #SBATCH line, a comment) must stay on its
+// line: a newline in --sbatch-arg would start a command that every array task runs.
+CLI::Validator one_line() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (!batch::has_control_byte(text)) return {};
+        return "must not contain control characters (newline, tab, ESC, ...), got '" +
+               batch::printable(text) + "'";
+      },
+      "TEXT");
+}
+
+}  // namespace
 
 void add_backend_options(CLI::App& cmd, BackendArgs& a) {
   cmd.add_option("--backend", a.backend,
@@ -17,10 +34,12 @@ void add_backend_options(CLI::App& cmd, BackendArgs& a) {
       ->check(CLI::IsMember({"local", "slurm", "parallel"}));
   cmd.add_option("--shards", a.shards,
                  "Number of shards (array tasks, parallel jobs); inside a Slurm array task: the "
-                 "array's size, the shard index being SLURM_ARRAY_TASK_ID + 1")
-      ->check(CLI::Range(1, 1000000));
-  cmd.add_option("--partition", a.partition, "slurm: sbatch --partition");
-  cmd.add_option("--time", a.time, "slurm: sbatch --time of each array task (e.g. 02:00:00)");
+                 "array's size, the shard index being SLURM_ARRAY_TASK_ID + 1 (at most " +
+                     std::to_string(batch::kMaxShards) + ")")
+      ->check(CLI::Range(1, batch::kMaxShards));
+  cmd.add_option("--partition", a.partition, "slurm: sbatch --partition")->check(one_line());
+  cmd.add_option("--time", a.time, "slurm: sbatch --time of each array task (e.g. 02:00:00)")
+      ->check(one_line());
   cmd.add_option("--cpus-per-task", a.cpus_per_task,
                  "slurm: sbatch --cpus-per-task; each task runs that many at once")
       ->check(CLI::Range(1, 4096));
@@ -29,7 +48,8 @@ void add_backend_options(CLI::App& cmd, BackendArgs& a) {
       ->check(CLI::Range(1, 1000000));
   cmd.add_option("--sbatch-arg", a.sbatch_args,
                  "slurm: an extra sbatch argument, passed through as is (repeatable)")
-      ->allow_extra_args(false);
+      ->allow_extra_args(false)
+      ->check(one_line());
   cmd.add_option("--array", a.array,
                  "slurm: submit only these array task ids (Slurm syntax, e.g. 3,17 or 0-4); by "
                  "default every task whose shard is not complete");

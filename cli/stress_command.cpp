@@ -163,7 +163,7 @@ int run_elsewhere(const StressArgs& a, const std::string& out) {
       job.slurm_task_argv.end(),
       {"--shards", std::to_string(job.shards), "--jobs", std::to_string(a.backend.cpus_per_task)});
   job.parallel_task_argv = campaign;
-  job.parallel_task_argv.insert(job.parallel_task_argv.end(), {"--shard", "{}", "--jobs", "1"});
+  job.parallel_task_argv.insert(job.parallel_task_argv.end(), {"--jobs", "1"});
   const int n = job.shards;
   job.merge_argv = {exe, "stress", "--force", "--out", dir};
   for (const std::string& t : a.tolerate)

@@ -96,7 +96,7 @@ int run_elsewhere(const SweepArgs& a, const sweep::Sweep& sw, const std::string&
                          "--jobs",
                          std::to_string(a.backend.cpus_per_task)};
   job.slurm_task_argv.insert(job.slurm_task_argv.end(), common.begin(), common.end());
-  job.parallel_task_argv = {exe, "sweep", spec, "--out", dir, "--shard", "{}", "--jobs", "1"};
+  job.parallel_task_argv = {exe, "sweep", spec, "--out", dir, "--jobs", "1"};
   job.parallel_task_argv.insert(job.parallel_task_argv.end(), common.begin(), common.end());
   job.merge_argv = {exe, "sweep", "--merge", dir, "--out", dir};
   const std::string fp = sw.fingerprint();
@@ -215,8 +215,8 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
                 << r.finished << " of " << r.runs << " runs finished (" << r.reused
                 << " found finished), " << r.failed << " failed; ";
       if (shard->count > 1)
-        std::cout << "merge the shards with: cmasim sweep --merge " << out << " --out " << out
-                  << "\n";
+        std::cout << "merge the shards with: "
+                  << batch::shell_line({"cmasim", "sweep", "--merge", out, "--out", out}) << "\n";
       else
         std::cout << (r.complete ? "results in " + out + "/sweep.md"
                                  : "partial results in " + out + "/sweep.partial.md")

@@ -22,10 +22,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// sbatch reads #SBATCH lines itself, splitting at white space: values there must be one word.
+// sbatch reads #SBATCH lines itself, splitting at white space: values there must be one word,
+// and a control byte (a newline above all) would end the line.
 void check_word(const std::string& what, const std::string& v) {
-  if (v.find_first_of(" \t\r\n'\"\\") != std::string::npos)
-    throw std::invalid_argument(what + " must be a single word, not '" + v + "'");
+  if (v.find_first_of(" '\"\\") != std::string::npos || has_control_byte(v))
+    throw std::invalid_argument(what + " must be a single word, not '" + printable(v) + "'");
+}
+
+// Refused up front by the command line; checked again here, where they meet the script.
+void check_sbatch_args(const std::vector<std::string>& args) {
+  for (const std::string& a : args)
+    if (has_control_byte(a))
+      throw std::invalid_argument("--sbatch-arg '" + printable(a) +
+                                  "' contains a control character (a newline, tab, ESC, ...)");
 }
 
 std::string job_name(const ShardedJob& job) {
@@ -101,8 +110,11 @@ std::string slurm_array_script(const ShardedJob& job, const SlurmOptions& o) {
        std::to_string(job.shards) +
        " shards). The task's shard is SLURM_ARRAY_TASK_ID + 1;\n"
        "# a task writes only its shard file and the runs it owns, so tasks never share a file.\n";
+  check_sbatch_args(o.sbatch_args);
+  // A comment ends at a newline: whatever its bytes, the line stays one comment.
   if (!o.sbatch_args.empty())
-    s += "# Submitted with these sbatch arguments too: " + shell_line(o.sbatch_args) + "\n";
+    s += "# Submitted with these sbatch arguments too: " + printable(shell_line(o.sbatch_args)) +
+         "\n";
   s += "exec " + shell_line(job.slurm_task_argv) + "\n";
   return s;
 }
@@ -235,6 +247,20 @@ int run_slurm(const ShardedJob& job, const SlurmOptions& o, std::ostream& out, s
   return job.merge_here();
 }
 
+std::string parallel_job_file(const ShardedJob& job) {
+  std::string s;
+  for (int k = 1; k <= job.shards; ++k) {
+    std::vector<std::string> argv = job.parallel_task_argv;
+    argv.insert(argv.end(), {"--shard", std::to_string(k) + "/" + std::to_string(job.shards)});
+    for (const std::string& a : argv)
+      if (a.find('\0') != std::string::npos)
+        throw std::invalid_argument("an argument of the shards' command contains a NUL byte");
+    s += "exec " + shell_line(argv);
+    s += '\0';
+  }
+  return s;
+}
+
 int run_parallel(const ShardedJob& job, const ParallelOptions& o, std::ostream& out,
                  std::ostream& err) {
   if (find_program("parallel").empty()) {
@@ -246,13 +272,32 @@ int run_parallel(const ShardedJob& job, const ParallelOptions& o, std::ostream& 
     return job.merge_here();
   }
   const fs::path dir = fs::path(job.dir) / "parallel";
+  OutputDir parallel_dir;
+  std::string jobs;
+  try {
+    parallel_dir = OutputDir::open(job.dir).subdir("parallel");  // a planted link: refused
+    jobs = parallel_job_file(job);
+  } catch (const OutputDirError& e) {
+    err << "cmasim: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    err << "cmasim: error: " << e.what() << '\n';
+    return 2;
+  }
   // GNU parallel writes its joblog itself: a link planted in its place goes first, so it is
   // never written through.
-  const OutputDir parallel_dir = OutputDir::open(dir.string());
   struct stat st {};
   if (::fstatat(parallel_dir.fd(), "joblog", &st, AT_SYMLINK_NOFOLLOW) == 0 && S_ISLNK(st.st_mode))
     parallel_dir.remove("joblog");
   const fs::path joblog = dir / "joblog";
+  // The job file is kept beside the joblog (what ran, for the user to read) and handed to
+  // parallel as its stdin, opened through the folder's fd: its path is never looked up again.
+  parallel_dir.write_atomically("jobs", jobs);
+  const int jobs_fd = ::openat(parallel_dir.fd(), "jobs", O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (jobs_fd < 0) {
+    err << "cmasim: error: cannot open " << parallel_dir.display("jobs") << " again\n";
+    return 1;
+  }
   std::vector<std::string> argv = {"parallel", "--will-cite", "--halt",
                                    "never",    "--joblog",    joblog.string()};
   // A joblog from an earlier attempt: re-run only the shards that failed there (and, through
@@ -260,17 +305,25 @@ int run_parallel(const ShardedJob& job, const ParallelOptions& o, std::ostream& 
   if (fs::exists(joblog)) argv.push_back("--resume-failed");
   if (o.jobs > 0) argv.insert(argv.end(), {"-j", std::to_string(o.jobs)});
   for (const std::string& h : o.hosts) argv.insert(argv.end(), {"-S", h});
+  // No command: each NUL-terminated record read from stdin is one shard's command line.
+  argv.insert(argv.end(), {"--null", "--arg-file", "-"});
   argv.insert(argv.end(), o.parallel_args.begin(), o.parallel_args.end());
-  // -q: parallel quotes the command for the shell it starts, so each word arrives as given.
-  argv.push_back("-q");
-  argv.insert(argv.end(), job.parallel_task_argv.begin(), job.parallel_task_argv.end());
-  argv.push_back(":::");
-  for (int k = 1; k <= job.shards; ++k)
-    argv.push_back(std::to_string(k) + "/" + std::to_string(job.shards));
   out << job.kind << ": running " << job.shards << " shards through GNU parallel (joblog "
       << joblog.string() << ")\n";
   out.flush();
-  pid_t pid = spawn_process(argv);
+  SpawnOptions spawn;
+  spawn.stdin_fd = jobs_fd;
+  // The records are quoted for a POSIX shell, whatever the user's login shell is.
+  spawn.env = {{"PARALLEL_SHELL", "/bin/sh"}};
+  pid_t pid = -1;
+  try {
+    pid = spawn_process(argv, spawn);
+  } catch (const std::exception& e) {
+    ::close(jobs_fd);
+    err << "cmasim: error: " << e.what() << '\n';
+    return 1;
+  }
+  ::close(jobs_fd);
   const int status = wait_process(pid);
   (void)status;  // its exit status is the number of failed jobs; the shard files say which
 

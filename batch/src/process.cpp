@@ -89,6 +89,8 @@ pid_t spawn_process(const std::vector<std::string>& argv, const SpawnOptions& op
   if (!options.stderr_path.empty())
     posix_spawn_file_actions_addopen(&fa.fa, STDERR_FILENO, options.stderr_path.c_str(), kFlags,
                                      0644);
+  if (options.stdin_fd >= 0)
+    posix_spawn_file_actions_adddup2(&fa.fa, options.stdin_fd, STDIN_FILENO);
   return spawn_with(argv, options.env, fa);
 }
 
@@ -198,6 +200,30 @@ std::string shell_line(const std::vector<std::string>& argv) {
   std::string line;
   for (const std::string& a : argv) line += (line.empty() ? "" : " ") + shell_quote(a);
   return line;
+}
+
+bool has_control_byte(std::string_view s) {
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f) return true;
+  }
+  return false;
+}
+
+std::string printable(std::string_view s) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      out += ch;
+    } else {
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  return out;
 }
 
 }  // namespace cmasim::batch

@@ -32,6 +32,15 @@ if(TARGET cmasim)
     set_tests_properties(loader.cli_hostile.${section} PROPERTIES TIMEOUT 600
                          ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
   endforeach()
+  # The scale-out backends (issue 26): GNU parallel's replacement strings, --shards, sbatch
+  # arguments, the merge hint.
+  foreach(section parallel shards slurm hint links)
+    add_test(NAME loader.cli_hostile.backends.${section}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_backends_test.sh $<TARGET_FILE:cmasim>
+                     ${section})
+    set_tests_properties(loader.cli_hostile.backends.${section} PROPERTIES TIMEOUT 600
+                         ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
+  endforeach()
 endif()
 # strace and `ulimit -v` do not work under the sanitizers (LeakSanitizer needs ptrace, ASan
 # reserves terabytes of address space): these two run in the normal build only.

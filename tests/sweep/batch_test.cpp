@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <sstream>
 
 #include "cmasim/batch/backends.hpp"
 #include "cmasim/batch/process.hpp"
@@ -102,6 +103,79 @@ TEST(Slurm, ArrayScriptCarriesTheOptionsAndQuotesEveryArgument) {
       << s;
   o.partition = "a b";
   EXPECT_THROW(slurm_array_script(job, o), std::invalid_argument);
+}
+
+TEST(Slurm, ControlCharactersNeverReachTheScript) {
+  ShardedJob job;
+  job.kind = "sweep";
+  job.dir = "/scratch/out";
+  job.shards = 2;
+  job.slurm_task_argv = {"/opt/cmasim", "sweep", "/s.yaml"};
+  SlurmOptions o;
+  // A newline would end the comment line that lists them: the rest would run in every task.
+  o.sbatch_args = {"--comment=x\ntouch /tmp/PWNED"};
+  EXPECT_THROW(slurm_array_script(job, o), std::invalid_argument);
+  o.sbatch_args = {"--comment=a\x1b[2J"};
+  EXPECT_THROW(slurm_array_script(job, o), std::invalid_argument);
+  o.sbatch_args = {};
+  o.time = "01:00:00\x0b";
+  EXPECT_THROW(slurm_array_script(job, o), std::invalid_argument);
+  o.time = "";
+  job.dir = "/scratch/o\x01ut";
+  EXPECT_THROW(slurm_array_script(job, o), std::invalid_argument);
+  // Quotes and $( ) are ordinary bytes: the script is still its comments and one exec line.
+  job.dir = "/scratch/out";
+  o.sbatch_args = {"--comment=it's $(touch /tmp/PWNED); `x`"};
+  std::istringstream lines(slurm_array_script(job, o));
+  int execs = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("exec ", 0) == 0)
+      ++execs;
+    else
+      EXPECT_EQ(line[0], '#') << line;
+  }
+  EXPECT_EQ(execs, 1);
+}
+
+TEST(Process, PrintableEscapesEveryByteThatIsNotPrintableAscii) {
+  std::string all;
+  for (int c = 0; c < 256; ++c) all += static_cast<char>(c);
+  const std::string p = printable(all);
+  EXPECT_FALSE(has_control_byte(p));
+  for (const char c : p) EXPECT_LT(static_cast<unsigned char>(c), 0x80);
+  EXPECT_EQ(printable("a\nb\\c\x7f"), "a\\x0ab\\x5cc\\x7f");
+  EXPECT_TRUE(has_control_byte("x\ty"));
+  EXPECT_FALSE(has_control_byte("plain $(x) 'y' \xc3\xa9"));
+}
+
+TEST(Parallel, EveryPathReachesTheShardLiterallyThroughTheJobFile) {
+  ShardedJob job;
+  job.kind = "sweep";
+  job.shards = 3;
+  // GNU parallel would expand any of these in a command template, and run the Perl.
+  const std::string out = "/o{}{.}{/}{#}{%}{1}{=system(\"touch PWNED\")=}'\n$(x)";
+  job.parallel_task_argv = {"/opt/cmasim", "sweep", "/s{}.yaml", "--out", out};
+  const std::string file = parallel_job_file(job);
+  std::vector<std::string> records;
+  for (std::size_t at = 0; at < file.size();) {
+    const std::size_t end = file.find('\0', at);
+    ASSERT_NE(end, std::string::npos) << "every record ends with a NUL";
+    records.push_back(file.substr(at, end - at));
+    at = end + 1;
+  }
+  ASSERT_EQ(records.size(), 3u);
+  for (int k = 1; k <= 3; ++k) {
+    // What /bin/sh makes of the record is the argv, byte for byte.
+    const std::string rec = records[k - 1];
+    EXPECT_EQ(rec.rfind("exec ", 0), 0u) << rec;
+    const ProcessResult r =
+        run_process({"/bin/sh", "-c", "set -- " + rec.substr(5) + "; printf '%s|' \"$@\""});
+    EXPECT_TRUE(r.ok()) << r.describe() << r.err;
+    EXPECT_EQ(r.out,
+              "/opt/cmasim|sweep|/s{}.yaml|--out|" + out + "|--shard|" + std::to_string(k) + "/3|");
+  }
+  job.parallel_task_argv.push_back(std::string("a\0b", 3));
+  EXPECT_THROW(parallel_job_file(job), std::invalid_argument);
 }
 
 }  // namespace

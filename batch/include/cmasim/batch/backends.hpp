@@ -18,7 +18,7 @@ struct ShardedJob {
   std::string dir;   // the campaign's output directory (absolute); scripts go below it
   int shards = 1;    // N
   // The cmasim argv of one shard. Slurm: the index comes from SLURM_ARRAY_TASK_ID (the argv
-  // carries --shards N); GNU parallel: "{}" in the argv is replaced by "K/N".
+  // carries --shards N); GNU parallel: `--shard K/N` is appended (parallel_job_file).
   std::vector<std::string> slurm_task_argv;
   std::vector<std::string> parallel_task_argv;
   std::vector<std::string> merge_argv;        // the dependent merge job's argv (Slurm)
@@ -48,6 +48,13 @@ struct ParallelOptions {
 // The job-array and merge scripts (written under DIR/slurm/).
 std::string slurm_array_script(const ShardedJob& job, const SlurmOptions& options);
 std::string slurm_merge_script(const ShardedJob& job, const SlurmOptions& options);
+
+// GNU parallel's input: one NUL-terminated record per shard, each the whole command line of
+// that shard for a POSIX shell (`exec ARGV... --shard K/N`, every word quoted). Parallel runs
+// such a record as it is, where it would expand replacement strings ({}, {/}, {#}, {=perl=}...)
+// in a command template, -q or not: no path of the user's is ever part of a template. Throws
+// std::invalid_argument for an argument with a NUL byte (it would end the record).
+std::string parallel_job_file(const ShardedJob& job);
 
 // The shard ids 0..N-1 whose shard file is missing or incomplete.
 std::vector<int> incomplete_tasks(const ShardedJob& job);

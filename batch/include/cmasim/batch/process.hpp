@@ -3,14 +3,17 @@
 #include <sys/types.h>
 
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 namespace cmasim::batch {
 
 struct SpawnOptions {
-  std::string stdout_path;                               // empty: inherited
-  std::string stderr_path;                               // empty: inherited
+  std::string stdout_path;  // empty: inherited
+  std::string stderr_path;  // empty: inherited
+  int stdin_fd =
+      -1;  // the child's stdin (duplicated; the caller keeps and closes it); -1: inherited
   std::vector<std::pair<std::string, std::string>> env;  // set (or replaced) in the child
 };
 
@@ -44,5 +47,12 @@ std::string find_program(const std::string& name);
 // the user what to type; cmasim itself never hands such a line to a shell).
 std::string shell_quote(const std::string& arg);
 std::string shell_line(const std::vector<std::string>& argv);
+
+// Whether `s` has a control byte (0x00-0x1f, 0x7f): a newline would end a script's comment or
+// directive line, an ESC would drive the terminal of whoever reads a message.
+bool has_control_byte(std::string_view s);
+// `s` with every byte that is not printable ASCII, and the backslash, written as \xNN: safe on
+// one line of a script comment or a message, whatever the bytes.
+std::string printable(std::string_view s);
 
 }  // namespace cmasim::batch

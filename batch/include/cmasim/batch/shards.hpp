@@ -7,6 +7,12 @@
 
 namespace cmasim::batch {
 
+// The most shards a campaign is split into (--shards). It keeps every per-shard list cmasim
+// hands to another program small: Slurm's --array list of the tasks to resubmit (at worst
+// every other id, 24 KB, under Linux's 128 KiB limit on one argument) and GNU parallel's job
+// file. Slurm's own default MaxArraySize is 1001.
+inline constexpr int kMaxShards = 10000;
+
 struct ShardChoice {
   int index = 1;       // K, 1-based
   int count = 1;       // N
