@@ -28,6 +28,8 @@ were cut); FlockEnv terminates when every member is inside or any crashed. Trunc
 world's duration (or max_steps environment steps) is reached.
 """
 
+import operator
+
 import numpy as np
 
 from . import _core
@@ -183,6 +185,14 @@ class _Flock:
         if not np.all(np.isfinite(a)):
             raise ValueError("actions must be finite")
         norm = np.sqrt(np.einsum("nk,nk->n", a, a))[:, None]
+        # |a| overflows for components beyond about 1e154: such a row is scaled back to length
+        # 1 as documented, through a / max|a_k| first, never divided by inf into a zero action.
+        huge = ~np.isfinite(norm[:, 0])
+        if np.any(huge):
+            u = a[huge] / np.max(np.abs(a[huge]), axis=1, keepdims=True)
+            a = a.copy()
+            a[huge] = u / np.sqrt(np.einsum("nk,nk->n", u, u))[:, None]
+            norm[huge] = 1.0
         v = self.vmax * a / np.maximum(1.0, norm)
         v[~active] = 0.0
         start = 0
@@ -228,13 +238,26 @@ class _Flock:
         """The world of the next episode: `seed` if given, else the world's own seed the
         first time and then seeds drawn from env.np_random."""
         if seed is not None:
-            world_seed = int(seed)
+            world_seed = checked_seed(seed)
         elif not getattr(env, "_seeded_once", False):
             world_seed = self.base.seed
         else:
             world_seed = int(env.np_random.integers(0, 2**63 - 1))
         env._seeded_once = True
         return self.base if world_seed == self.base.seed else self.base.reload(seed=world_seed)
+
+
+def checked_seed(seed):
+    """`seed` as an int in [0, 2^64 - 1], what a world's seed can be: ValueError (TypeError for
+    a non-integer) naming the range otherwise, raised before anything is reset."""
+    try:
+        value = operator.index(seed)
+    except TypeError:
+        raise TypeError(f"seed must be an integer in [0, 2^64 - 1] or None, got {seed!r}") \
+            from None
+    if not 0 <= value <= 2**64 - 1:
+        raise ValueError(f"seed must be in [0, 2^64 - 1], got {value}")
+    return value
 
 
 class _Viewed:
@@ -296,6 +319,8 @@ class FlockEnv(_Viewed, _EnvBase):
         return self._flock.sim
 
     def reset(self, *, seed=None, options=None):
+        if seed is not None:
+            seed = checked_seed(seed)
         super().reset(seed=seed)
         self._flock.start(self._flock.next_world(self, seed))
         return self._flock.observe(), self._info(np.zeros(len(self._flock.drones)))
@@ -379,6 +404,7 @@ class FlockParallelEnv(_Viewed, _ParallelBase):
     def reset_stacked(self, seed=None, options=None):
         """reset() as arrays: observations (N, 15) over possible_agents, and infos."""
         if seed is not None:
+            seed = checked_seed(seed)
             self._np_random = np.random.default_rng(seed)
         self._flock.start(self._flock.next_world(self, seed))
         self._active[:] = True

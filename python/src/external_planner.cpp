@@ -45,11 +45,20 @@ int community_index(const WorldSpec& spec, const py::object& community) {
       if (spec.communities[c].name == name) return c;
     throw py::key_error("no community named '" + name + "'");
   }
-  const int c = community.cast<int>();
-  if (c < 0 || c >= n)
-    throw py::index_error("community " + std::to_string(c) + " out of range: the world has " +
-                          std::to_string(n));
-  return c;
+  // An int, or anything that is one (numpy integers): never pybind11's "Unable to cast".
+  if (!PyIndex_Check(community.ptr()))
+    throw py::type_error("community must be a community's name (str) or index (int), got " +
+                         py::repr(community).cast<std::string>() + " (" +
+                         py::type::of(community).attr("__name__").cast<std::string>() + ")");
+  const auto index = py::reinterpret_steal<py::object>(PyNumber_Index(community.ptr()));
+  if (!index) throw py::error_already_set();
+  int overflow = 0;
+  const long long c = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+  if (overflow != 0 || c < 0 || c >= n)
+    throw py::index_error("community " + py::str(index).cast<std::string>() +
+                          " out of range: the world has " + std::to_string(n) + " (valid: 0 to " +
+                          std::to_string(n - 1) + ")");
+  return static_cast<int>(c);
 }
 
 PyPlanner::PyPlanner(std::shared_ptr<const WorldSpec> spec)

@@ -55,7 +55,8 @@ class PyPlanner final : public ExternalPlanner {
   std::shared_ptr<SnapshotBuffers> buffers_;
 };
 
-// Community by index or name; raises IndexError/KeyError.
+// Community by index or name; raises IndexError/KeyError, and TypeError for anything that is
+// neither (a float, None).
 int community_index(const WorldSpec& spec, const py::object& community);
 
 void bind_snapshot(py::module_& m);

@@ -2,6 +2,7 @@
 // the simulator's own memory, contacts, external planners and rendering.
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -18,6 +19,9 @@ namespace {
 
 // Ticks between two checks for Ctrl-C (PyErr_CheckSignals) while step(n) runs.
 constexpr int kSignalCheckTicks = 1024;
+// The largest |coordinate| [m] of a camera dict's position, look_at and up: far beyond any
+// arena, and small enough that no distance the renderer computes from it overflows.
+constexpr double kMaxCameraCoordinate = 1e9;
 
 // What the views point into: owned together, kept alive by every view (a capsule holds a
 // shared_ptr to it), so a view outlives its Simulation safely.
@@ -101,6 +105,7 @@ class PySimulation {
     planner_.before_call = [core] { core->refresh_quaternions(); };
     const std::size_t bodies = world.spec->drones.size() + world.spec->obstacles.size() + 1;
     contacts_.reserve(8 * bodies);
+    filling_.reserve(8 * bodies);
     make_views();
   }
 
@@ -111,7 +116,9 @@ class PySimulation {
                                " at t = " + std::to_string(core_->sim.state().t) +
                                " s); make a new Simulation to run again");
     BusyGuard busy(busy_);
-    contacts_.clear();
+    // Filled without the GIL into a buffer no other thread reads; swapped into contacts_ (which
+    // contacts() reads, holding the GIL) only while this thread holds the GIL again.
+    filling_.clear();
     int done = 0;
     {
       py::gil_scoped_release release;
@@ -120,7 +127,7 @@ class PySimulation {
           status_ = core_->sim.step();
           ++done;
           const auto& c = core_->sim.state().new_contacts;
-          contacts_.insert(contacts_.end(), c.begin(), c.end());
+          filling_.insert(filling_.end(), c.begin(), c.end());
           if (status_ != StepStatus::Running) break;
           if (done % kSignalCheckTicks == 0) {
             py::gil_scoped_acquire gil;
@@ -129,10 +136,13 @@ class PySimulation {
         }
       } catch (...) {
         core_->refresh_quaternions();
+        py::gil_scoped_acquire gil;
+        contacts_.swap(filling_);
         throw;
       }
     }
     core_->refresh_quaternions();
+    contacts_.swap(filling_);
     return done;
   }
 
@@ -143,9 +153,16 @@ class PySimulation {
     const CommunitySpec& cs = core_->spec->communities[c];
     if (!arr || arr.ndim() != 2 || arr.shape(1) != 3 ||
         arr.shape(0) != static_cast<py::ssize_t>(cs.count)) {
-      if (!arr) PyErr_Clear();
-      throw py::value_error("set_setpoints: community '" + cs.name + "' needs an array of shape (" +
-                            std::to_string(cs.count) + ", 3), one velocity [m/s] per member");
+      std::string got;
+      if (!arr) {
+        PyErr_Clear();
+        got = "a " + py::type::of(setpoints).attr("__name__").cast<std::string>();
+      } else {
+        got = "shape " + py::str(arr.attr("shape")).cast<std::string>();
+      }
+      throw py::value_error("set_setpoints: setpoints for community '" + cs.name +
+                            "' must be an array of shape (" + std::to_string(cs.count) +
+                            ", 3), one velocity [m/s] per member; got " + got);
     }
     std::vector<Vec3> v(cs.count);
     for (int k = 0; k < cs.count; ++k) v[k] = Vec3(arr.at(k, 0), arr.at(k, 1), arr.at(k, 2));
@@ -246,22 +263,48 @@ class PySimulation {
       }
       return render::make_camera(spec, core_->sim.state(), *ref, aspect);
     }
+    if (!py::isinstance<py::dict>(camera))
+      throw py::type_error(
+          "camera must be a camera's name (str) or a dict {position, look_at, "
+          "fov, up}, got " +
+          py::type::of(camera).attr("__name__").cast<std::string>());
     const py::dict d = camera.cast<py::dict>();
+    // A number of the camera: finite and within kMaxCameraCoordinate (a NaN or 1e308 would
+    // render a blank image, or overflow to one, and return it as if it were the scene).
+    const auto number = [](py::handle v, const std::string& what) {
+      const double x = PyFloat_AsDouble(v.ptr());
+      if (x == -1.0 && PyErr_Occurred()) {
+        PyErr_Clear();
+        throw py::type_error(what + " must be a number, got " +
+                             py::type::of(v).attr("__name__").cast<std::string>());
+      }
+      return x;
+    };
     const auto vec = [&](const char* key) {
       if (!d.contains(key)) throw py::value_error(std::string("a camera dict needs '") + key + "'");
-      const auto v = d[key].cast<std::vector<double>>();
-      if (v.size() != 3) throw py::value_error(std::string("camera '") + key + "' needs 3 numbers");
-      return Vec3(v[0], v[1], v[2]);
+      const std::string what = std::string("camera '") + key + "'";
+      const py::object v = d[key];
+      if (!py::isinstance<py::sequence>(v) || py::isinstance<py::str>(v) || py::len(v) != 3)
+        throw py::value_error(what + " needs 3 numbers [m]");
+      Vec3 out;
+      for (int k = 0; k < 3; ++k) {
+        out[k] = number(v[py::int_(k)], what);
+        if (!(std::abs(out[k]) <= kMaxCameraCoordinate))
+          throw py::value_error(what + " must be finite numbers within +-1e9 m, got " +
+                                py::repr(v).cast<std::string>());
+      }
+      return out;
     };
     render::Camera cam;
     cam.eye_W = vec("position");
     cam.target_W = vec("look_at");
     if (d.contains("up")) cam.up_W = vec("up");
-    if (d.contains("fov")) cam.fov_y_deg = d["fov"].cast<double>();
+    if (d.contains("fov")) cam.fov_y_deg = number(d["fov"], "camera 'fov'");
     if (!(cam.fov_y_deg > 0.0 && cam.fov_y_deg < 180.0))
       throw py::value_error("camera fov must be in (0, 180) degrees");
     if ((cam.target_W - cam.eye_W).norm() == 0.0)
       throw py::value_error("camera position and look_at must differ");
+    if (cam.up_W.norm() == 0.0) throw py::value_error("camera 'up' must not be zero");
     return cam;
   }
 
@@ -337,7 +380,8 @@ class PySimulation {
   PyPlanner planner_;
   StepStatus status_ = StepStatus::Running;
   bool busy_ = false;
-  std::vector<ContactEvent> contacts_;  // started during the last step() call
+  std::vector<ContactEvent> contacts_;  // started during the last step() call; GIL held
+  std::vector<ContactEvent> filling_;   // those of the step() running, filled without the GIL
   py::object drones_, obstacles_;
 };
 

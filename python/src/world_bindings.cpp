@@ -41,6 +41,25 @@ std::shared_ptr<const WorldSpec> load(const World& source, const LoadOptions& op
   return spec;
 }
 
+// A seed argument: None, or an integer (a numpy one too) in [0, 2^64 - 1], as on the command
+// line and in a world file. A ValueError naming the range, never pybind11's "incompatible
+// function arguments" for 2**70 or -1.
+std::optional<std::uint64_t> seed_arg(const py::object& seed) {
+  if (seed.is_none()) return std::nullopt;
+  if (!PyIndex_Check(seed.ptr()))
+    throw py::type_error("seed must be an integer in [0, 2^64 - 1] (or None), got " +
+                         py::repr(seed).cast<std::string>());
+  const auto index = py::reinterpret_steal<py::object>(PyNumber_Index(seed.ptr()));
+  if (!index) throw py::error_already_set();
+  const unsigned long long v = PyLong_AsUnsignedLongLong(index.ptr());
+  if (v == static_cast<unsigned long long>(-1) && PyErr_Occurred()) {
+    PyErr_Clear();  // OverflowError: negative, or above 2^64 - 1
+    throw py::value_error("seed must be in [0, 2^64 - 1], got " +
+                          py::str(index).cast<std::string>());
+  }
+  return static_cast<std::uint64_t>(v);
+}
+
 LoadOptions load_options(std::optional<std::uint64_t> seed, std::optional<double> duration) {
   LoadOptions o;
   o.seed = seed;
@@ -140,9 +159,9 @@ void bind_world(py::module_& m) {
           "external, rate [Hz], vmax [m/s], goal [m], tolerance [m], model")
       .def(
           "reload",
-          [](const World& w, std::optional<std::uint64_t> seed, std::optional<double> duration) {
-            return reload(
-                w, load_options(seed.value_or(w.spec->seed), duration.value_or(w.spec->duration)));
+          [](const World& w, const py::object& seed, std::optional<double> duration) {
+            return reload(w, load_options(seed_arg(seed).value_or(w.spec->seed),
+                                          duration.value_or(w.spec->duration)));
           },
           py::arg("seed") = py::none(), py::arg("duration") = py::none(),
           "The same source loaded again, with another seed and/or duration [s] (each defaults "
@@ -157,7 +176,8 @@ void bind_world(py::module_& m) {
 
   m.def(
       "load_world",
-      [](py::object source, std::optional<std::uint64_t> seed, std::optional<double> duration) {
+      [](py::object source, const py::object& seed_object, std::optional<double> duration) {
+        const std::optional<std::uint64_t> seed = seed_arg(seed_object);
         World w;
         if (source.is_none()) {
           w.text = std::string(default_world_text());
