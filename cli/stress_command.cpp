@@ -36,6 +36,7 @@ struct StressArgs {
   double trial_timeout = 600.0;
   std::vector<std::string> tolerate;  // invariant kinds that do not set exit code 1
   bool shard_subdir = false;          // write into OUT/shards/shard-K-of-N/ (what the backends run)
+  bool merge_shards = false;          // --merge OUT/shards/shard-K-of-N for K = 1..--shards
   BackendArgs backend;
 };
 
@@ -165,11 +166,12 @@ int run_elsewhere(const StressArgs& a, const std::string& out) {
   job.parallel_task_argv = campaign;
   job.parallel_task_argv.insert(job.parallel_task_argv.end(), {"--jobs", "1"});
   const int n = job.shards;
-  job.merge_argv = {exe, "stress", "--force", "--out", dir};
+  // The shard folders are named by N, not listed: N paths could pass Linux's limit on a
+  // command line (ARG_MAX), and the merge job's would fail.
+  job.merge_argv = {exe, "stress",   "--force",         "--out",
+                    dir, "--shards", std::to_string(n), "--merge-shards"};
   for (const std::string& t : a.tolerate)
     job.merge_argv.insert(job.merge_argv.end(), {"--tolerate", t});
-  job.merge_argv.push_back("--merge");
-  for (int k = 1; k <= n; ++k) job.merge_argv.push_back(shard_dir(dir, k, n));
   job.shard_complete = [a, dir, n](int k) { return stress_shard_complete(a, dir, k, n); };
   job.merge_here = [a, dir, n] {
     StressArgs m = a;
@@ -201,9 +203,14 @@ void register_stress_command(CLI::App& app, int& exit_code) {
   add_backend_options(*cmd, a->backend);
   cmd->add_flag("--force", a->force, "Overwrite a report already in the output directory");
   auto* merge = cmd->add_option("--merge", a->merge, "Merge the shard reports in these dirs");
+  auto* merge_shards = cmd->add_flag(
+      "--merge-shards", a->merge_shards,
+      "Merge OUT/shards/shard-K-of-N/ for K = 1..N of --shards N (the slurm merge job's way)");
+  merge_shards->excludes(merge);
   auto* replay =
       cmd->add_option("--replay", a->replay, "Check these world files instead of generating");
   merge->excludes(replay);
+  merge_shards->excludes(replay);
   cmd->add_option("--rerun-every", a->rerun_every,
                   "Run every n-th trial twice to check determinism (0: never)")
       ->check(CLI::Range(0, 1000000));
@@ -228,6 +235,15 @@ void register_stress_command(CLI::App& app, int& exit_code) {
     }
     std::string seed_error;
     a->seed = parse_seed(a->seed_text, seed_error).value_or(1);  // checked by its validator
+    if (a->merge_shards) {
+      if (a->backend.shards < 1) {
+        std::cerr << "cmasim: error: --merge-shards needs --shards N (how many to merge)\n";
+        exit_code = kExitBadInput;
+        return;
+      }
+      for (int k = 1; k <= a->backend.shards; ++k)
+        a->merge.push_back(shard_dir(out, k, a->backend.shards));
+    }
     const bool local = a->backend.backend == "local";
     if (!local && (!a->merge.empty() || !a->replay.empty() || !a->shard.empty())) {
       std::cerr << "cmasim: error: --backend " << a->backend.backend

@@ -86,4 +86,21 @@ failing_then_resubmit stress-parallel "shards did not complete: 4/4" \
   "$cmasim" stress --trials 20 --seed 1 --backend parallel --shards 4 --jobs 2 --out "$work/stress-parallel"
 equal stress "$work/stress-local/report.json" "$work/stress-parallel/report.json"
 
+echo "== scale-out: hostile names through the live backends (docs/security.md)"
+# GNU parallel's replacement strings and sbatch's filename patterns in --out, and shell code in
+# --sbatch-arg, are plain bytes: the results land in the folder named, equal, and nothing runs.
+# (#SBATCH lines take one word: no spaces or quotes in a Slurm --out.)
+out="$work/sweep-slurm-{}{#}%j%u"
+"$cmasim" sweep "$work/spec.yaml" --backend slurm --shards 3 --poll 1 --time 00:10:00 --out "$out" \
+  --sbatch-arg="--comment=x \$(touch $work/PWNED) \`touch $work/PWNED\` ; touch $work/PWNED"
+equal sweep "$work/sweep-local/sweep.csv" "$out/sweep.csv"
+ls "$out/slurm/logs/"*.out >/dev/null || { echo "FAIL: the Slurm logs are not in $out/slurm/logs"; exit 1; }
+out="$work/sweep-parallel-{}{/}{#}{=system(\"touch PWNED\")=} 'q' \$(touch PWNED)"
+(cd "$work" && "$cmasim" sweep "$work/spec.yaml" --backend parallel --shards 3 --jobs 2 --out "$out")
+equal sweep "$work/sweep-local/sweep.csv" "$out/sweep.csv"
+if [[ -n "$(find "$work" -name PWNED)" ]]; then
+  echo "FAIL: a hostile name ran as code (PWNED exists)"
+  exit 1
+fi
+
 echo "== scale-out: all backends agree"

@@ -37,6 +37,17 @@ void check_sbatch_args(const std::vector<std::string>& args) {
                                   "' contains a control character (a newline, tab, ESC, ...)");
 }
 
+// The log folder as sbatch's --output filename pattern: '%' starts a replacement symbol there
+// (%j, %A, %u, ...), so a folder named 'o%j' would put the logs in another folder; "%%" is a
+// plain '%'.
+std::string log_pattern_folder(const ShardedJob& job) {
+  const std::string logs = (fs::path(job.dir) / "slurm" / "logs").string();
+  check_word("the output directory (in #SBATCH --output)", logs);
+  std::string out;
+  for (const char c : logs) out += c == '%' ? std::string("%%") : std::string(1, c);
+  return out;
+}
+
 std::string job_name(const ShardedJob& job) {
   return "cmasim-" + job.kind;
 }
@@ -99,9 +110,7 @@ std::string again_with(const ShardedJob& job, const std::string& extra) {
 std::string slurm_array_script(const ShardedJob& job, const SlurmOptions& o) {
   check_word("--partition", o.partition);
   check_word("--time", o.time);
-  const std::string logs = (fs::path(job.dir) / "slurm" / "logs").string();
-  check_word("the output directory (in #SBATCH --output)", logs);
-  std::string s = header(job, o, job_name(job), logs + "/%A_%a.out");
+  std::string s = header(job, o, job_name(job), log_pattern_folder(job) + "/%A_%a.out");
   std::string array = "0-" + std::to_string(job.shards - 1);
   if (o.array_limit > 0) array += "%" + std::to_string(o.array_limit);
   s += "#SBATCH --array=" + array + "\n";
@@ -120,9 +129,8 @@ std::string slurm_array_script(const ShardedJob& job, const SlurmOptions& o) {
 }
 
 std::string slurm_merge_script(const ShardedJob& job, const SlurmOptions& o) {
-  const std::string logs = (fs::path(job.dir) / "slurm" / "logs").string();
-  check_word("the output directory (in #SBATCH --output)", logs);
-  std::string s = header(job, o, job_name(job) + "-merge", logs + "/merge_%j.out");
+  std::string s =
+      header(job, o, job_name(job) + "-merge", log_pattern_folder(job) + "/merge_%j.out");
   s += "#SBATCH --cpus-per-task=1\n";
   s += "# Written by cmasim " + job.kind +
        " --backend slurm: merges the shard files once the array has ended (afterany), and\n"

@@ -111,6 +111,25 @@ if want shards; then
   [[ "$records" -eq 10000 ]] || fail "parallel's input holds $records records, not 10000"
   grep -qz -- '--shard 10000/10000$' "$work/fake/parallel.stdin" ||
     fail "the job file does not end with shard 10000/10000"
+  # Slurm: the array is one range, and the stress merge job names its shards by N (10000
+  # folders listed on its exec line could pass ARG_MAX).
+  rm -f "$work/fake/sbatch.argv"
+  fake expect 0 "submitted array job" -- stress --trials 5 --backend slurm --shards 10000 \
+    --no-wait --out "$work/bigs"
+  grep -qx -- "--array=0-9999" "$work/fake/sbatch.argv" 2>/dev/null ||
+    fail "stress --shards 10000: sbatch did not get --array=0-9999"
+  merge="$work/bigs/slurm/merge.sbatch"
+  [[ -f "$merge" && "$(wc -c <"$merge")" -lt 2000 ]] ||
+    fail "stress --shards 10000: merge.sbatch lists the shards ($(wc -c <"$merge" 2>/dev/null) bytes)"
+  grep -q -- "--shards 10000 --merge-shards" "$merge" ||
+    fail "stress --shards 10000: the merge job does not merge by --shards"
+  expect 2 "--merge-shards needs --shards" -- stress --merge-shards --out "$work/bigs"
+  # What the merge job runs merges the shards it names.
+  for k in 1 2; do
+    "$cmasim" stress --trials 2 --shard $k/2 --shard-subdir --jobs 1 --out "$work/ms" \
+      >/dev/null 2>&1 || fail "stress --shard $k/2 --shard-subdir failed"
+  done
+  expect 0 "2 trials" -- stress --out "$work/ms" --shards 2 --merge-shards --force
 fi
 
 if want slurm; then

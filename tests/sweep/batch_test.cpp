@@ -105,6 +105,22 @@ TEST(Slurm, ArrayScriptCarriesTheOptionsAndQuotesEveryArgument) {
   EXPECT_THROW(slurm_array_script(job, o), std::invalid_argument);
 }
 
+TEST(Slurm, APercentInTheOutputFolderIsNotAFilenamePattern) {
+  ShardedJob job;
+  job.kind = "sweep";
+  job.dir = "/scratch/o%j%u";  // sbatch would make these the job id and the user name
+  job.shards = 2;
+  job.slurm_task_argv = {"/opt/cmasim", "sweep"};
+  job.merge_argv = {"/opt/cmasim", "sweep", "--merge"};
+  const SlurmOptions o;
+  EXPECT_NE(
+      slurm_array_script(job, o).find("#SBATCH --output=/scratch/o%%j%%u/slurm/logs/%A_%a.out\n"),
+      std::string::npos);
+  EXPECT_NE(slurm_merge_script(job, o).find(
+                "#SBATCH --output=/scratch/o%%j%%u/slurm/logs/merge_%j.out\n"),
+            std::string::npos);
+}
+
 TEST(Slurm, ControlCharactersNeverReachTheScript) {
   ShardedJob job;
   job.kind = "sweep";
