@@ -14,6 +14,7 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/parser.h>
 
+#include "cmasim/outdir/read_at.hpp"
 #include "loader/yaml_reader.hpp"
 
 namespace cmasim::loader {
@@ -220,28 +221,10 @@ bool read_whole_file(const std::string& path, std::uint64_t max_bytes, std::stri
     ::close(fd);
     return fail("is not a regular file");
   }
-  // At most one byte past the limit, whatever fstat said (a file may grow meanwhile).
-  const std::size_t limit = static_cast<std::size_t>(max_bytes);
-  text.assign(std::min<std::size_t>(static_cast<std::size_t>(st.st_size), limit) + 1, '\0');
-  std::size_t got = 0;
-  for (;;) {
-    if (got == text.size()) {
-      if (text.size() > limit) break;
-      text.resize(std::min<std::size_t>(2 * text.size() + 1, limit + 1));
-    }
-    const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int e = errno;
-      ::close(fd);
-      return fail(std::string("cannot be read: ") + std::strerror(e));
-    }
-    if (n == 0) break;
-    got += static_cast<std::size_t>(n);
-  }
+  const int r = read_bounded(fd, static_cast<std::uint64_t>(st.st_size), max_bytes, text);
   ::close(fd);
-  if (got > limit) return fail("is larger than the " + std::to_string(limit) + " bytes allowed");
-  text.resize(got);
+  if (r > 0) return fail(std::string("cannot be read: ") + std::strerror(r));
+  if (r < 0) return fail("is larger than the " + std::to_string(max_bytes) + " bytes allowed");
   return true;
 }
 
