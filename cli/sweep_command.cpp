@@ -34,19 +34,49 @@ struct SweepArgs {
   BackendArgs backend;
 };
 
-int report_merge(const sweep::MergeOutcome& m, const std::string& out) {
+int report_merge(const sweep::MergeOutcome& m, const std::string& out,
+                 const Diagnostics& warnings) {
+  warnings.print(std::cerr);
   std::cout << "sweep: " << m.finished << " of " << m.runs << " runs merged, " << m.failed
             << " failed; "
             << (m.complete ? "results in " + out + "/sweep.md"
                            : "partial results in " + out + "/sweep.partial.md")
             << "\n";
   if (!m.complete) {
-    std::cerr << "cmasim: error: the merged sweep is incomplete: shards missing or unfinished:";
-    for (const std::string& s : m.missing) std::cerr << ' ' << s;
-    std::cerr << '\n';
+    std::cerr << "cmasim: error: the merged sweep is incomplete: ";
+    if (m.missing_count == 0) {
+      std::cerr << "runs are missing from complete shards\n";
+    } else {
+      std::cerr << m.missing_count << " shard" << (m.missing_count > 1 ? "s" : "")
+                << " missing or unfinished:";
+      for (const std::string& s : m.missing) std::cerr << ' ' << s;
+      if (static_cast<std::size_t>(m.missing_count) > m.missing.size())
+        std::cerr << " and " << m.missing_count - static_cast<int>(m.missing.size()) << " more";
+      std::cerr << '\n';
+    }
     return kExitFailure;
   }
   return m.failed > 0 ? kExitFailure : kExitOk;
+}
+
+// Merges and reports; bad shard files (or a bad --out) are bad input, exit 2.
+// `shown`: --out as the user wrote it.
+int merge_and_report(const std::vector<std::string>& dirs, const std::string& out,
+                     const std::string& shown) {
+  try {
+    Diagnostics warnings;
+    const sweep::MergeOutcome m = sweep::merge_sweep(dirs, out, &warnings);
+    return report_merge(m, shown, warnings);
+  } catch (const sweep::MergeRefused& e) {
+    e.diag.print(std::cerr);
+    return kExitBadInput;
+  } catch (const OutputDirError& e) {
+    std::cerr << "cmasim: error: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "cmasim: error: cannot merge: " << e.what() << '\n';
+    return kExitFailure;
+  }
 }
 
 int run_merge(const SweepArgs& a) {
@@ -54,18 +84,7 @@ int run_merge(const SweepArgs& a) {
     std::cerr << "cmasim: error: --merge needs --out DIR (where the merged sweep goes)\n";
     return kExitBadInput;
   }
-  try {
-    return report_merge(sweep::merge_sweep(a.merge, a.out), a.out);
-  } catch (const OutputDirError& e) {
-    std::cerr << "cmasim: error: " << e.what() << '\n';
-    return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "cmasim: error: cannot merge: " << e.what() << '\n';
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "cmasim: error: " << e.what() << '\n';
-    return kExitFailure;
-  }
+  return merge_and_report(a.merge, a.out, a.out);
 }
 
 int run_elsewhere(const SweepArgs& a, const sweep::Sweep& sw, const std::string& out) {
@@ -101,15 +120,11 @@ int run_elsewhere(const SweepArgs& a, const sweep::Sweep& sw, const std::string&
   job.merge_argv = {exe, "sweep", "--merge", dir, "--out", dir};
   const std::string fp = sw.fingerprint();
   const int n = job.shards;
-  job.shard_complete = [dir, fp, n](int k) { return sweep::shard_complete(dir, fp, k, n); };
-  job.merge_here = [dir, out] {
-    try {
-      return report_merge(sweep::merge_sweep({dir}, dir), out);
-    } catch (const std::exception& e) {
-      std::cerr << "cmasim: error: cannot merge: " << e.what() << '\n';
-      return kExitFailure;
-    }
+  const int runs = sw.run_count();
+  job.shard_complete = [dir, fp, runs, n](int k) {
+    return sweep::shard_complete(dir, fp, runs, k, n);
   };
+  job.merge_here = [dir, out] { return merge_and_report({dir}, dir, out); };
   // Shard files of another split of the same sweep are not this job's.
   return run_on_backend(a.backend, job, a.jobs);
 }

@@ -1,5 +1,5 @@
-// Running a sweep's runs, J at a time, each in a child process of its own; resume, shard
-// files and merge.
+// Running a sweep's runs, J at a time, each in a child process of its own; resume and shard
+// files (merge.cpp merges them).
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -22,10 +22,13 @@
 #include "cmasim/export/scene_file.hpp"
 #include "cmasim/export/tum_exporter.hpp"
 #include "cmasim/outdir/output_dir.hpp"
+#include "cmasim/outdir/read_at.hpp"
 #include "cmasim/recording/run.hpp"
 #include "cmasim/render/paths_plot.hpp"
 #include "cmasim/render/png_io.hpp"
+#include "json_files.hpp"
 #include "records.hpp"
+#include "shard_file.hpp"
 #include "sweep_impl.hpp"
 
 namespace cmasim::sweep {
@@ -39,16 +42,6 @@ constexpr std::size_t kStderrTail = 2000;  // bytes of a failed run's stderr kep
 // Exit codes of a run's child process.
 constexpr int kChildCompleted = 0, kChildLoadError = 2, kChildException = 3, kChildDiverged = 4,
               kChildInterrupted = 5;
-
-std::optional<Json> read_json(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) return std::nullopt;
-  try {
-    return Json::parse(in);
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
 
 std::string input_of(const Sweep::Impl& s, int index) {
   const PlannedRun& r = s.runs[index];
@@ -185,10 +178,12 @@ std::string signal_name(int sig) {
 }
 
 Json finish_record(const Sweep& sw, const batch::ForkedChild& c, int status, bool timed_out,
-                   const fs::path& dir) {
+                   const OutputDir& dir) {
   Json r = base_record(sw, c.index);
   r["run_wall_time"] = std::chrono::duration<double>(Clock::now() - c.start).count();
-  std::optional<Json> summary = read_json(dir / "summary.json");
+  std::optional<Json> summary =
+      read_json_at(dir.fd(), "summary.json", kMaxRecordBytes, dir.display("summary.json"), nullptr);
+  if (summary && !summary->is_object()) summary.reset();
   std::string why;
   if (timed_out) {
     r["status"] = "timeout";
@@ -209,21 +204,18 @@ Json finish_record(const Sweep& sw, const batch::ForkedChild& c, int status, boo
     r["derived"] = derived_metrics(*summary);
   }
   if (record_status(r) != "ok") {
-    const std::string tail = tail_of(dir / "stderr.log");
+    const std::string tail = tail_of(fs::path(dir.display("stderr.log")));
     r["error"] = why.empty() ? tail : tail.empty() ? why : why + "; stderr: " + tail;
   }
   return r;
 }
 
+Manifest manifest_of(const Sweep& sw) {
+  return {sw.spec_path(), sw.fingerprint(), sw.run_count(), sw.parameters(), sw.metrics()};
+}
+
 void write_manifest(const OutputDir& out, const Sweep& sw) {
-  Json m;
-  m["format"] = kManifestFormat;
-  m["spec"] = sw.spec_path();
-  m["fingerprint"] = sw.fingerprint();
-  m["runs"] = sw.run_count();
-  m["parameters"] = sw.parameters();
-  m["metrics"] = sw.metrics();
-  out.write_atomically("sweep.json", m.dump(2) + "\n");
+  out.write_atomically("sweep.json", manifest_json(manifest_of(sw)).dump(2) + "\n");
 }
 
 std::string shard_name(int k, int n) {
@@ -260,19 +252,36 @@ void print_progress(int done, int total, int failed, double elapsed) {
 
 }  // namespace
 
-bool shard_complete(const std::string& out_dir, const std::string& fingerprint, int k, int n) {
-  const auto j = read_json(fs::path(out_dir) / "shards" / shard_name(k, n));
-  return j && j->value("format", "") == kShardFormat &&
-         j->value("fingerprint", "") == fingerprint && j->value("complete", false);
+bool shard_complete(const std::string& out_dir, const std::string& fingerprint, int runs, int k,
+                    int n) {
+  try {
+    const OutputDir out = OutputDir::open_existing(out_dir);
+    std::string error;
+    const ScopedFd shards(open_dir_at(out.fd(), "shards", error));
+    if (shards.get() < 0) return false;
+    const auto j = read_json_at(shards.get(), shard_name(k, n), shard_file_bound(runs, k, n),
+                                shard_name(k, n), nullptr);
+    return j && j->is_object() && j->value("format", Json()) == Json(kShardFormat) &&
+           j->value("fingerprint", Json()) == Json(fingerprint) &&
+           j->value("complete", Json()) == Json(true);
+  } catch (const OutputDirError&) {
+    return false;
+  }
 }
 
-void remove_stale_shards(const std::string& out_dir, const std::string& fingerprint) {
+void remove_stale_shards(const std::string& out_dir, const std::string& fingerprint, int runs) {
   const OutputDir out = OutputDir::open(out_dir);
   if (!out.exists("shards")) return;
   const OutputDir shards = out.subdir("shards");  // never through a link
   for (const std::string& name : shards.list()) {
-    const auto j = read_json(fs::path(shards.display(name)));
-    if (!j || j->value("fingerprint", "") != fingerprint) shards.remove_tree(name);
+    // Within this sweep's bound, or not one of its shard files.
+    int k = 0, n = 0;
+    const auto j =
+        parse_shard_file_name(name, k, n)
+            ? read_json_at(shards.fd(), name, shard_file_bound(runs, k, n), name, nullptr)
+            : std::nullopt;
+    if (!j || !j->is_object() || j->value("fingerprint", Json()) != Json(fingerprint))
+      shards.remove_tree(name);
   }
 }
 
@@ -281,18 +290,25 @@ void claim_output(const Sweep& sw, const std::string& out_dir, bool force, bool 
   const OutputDir out = OutputDir::open(out_dir);
   out.subdir("runs");
   // One output directory holds one sweep: a different one is mixed in only when asked.
-  if (const auto m = read_json(fs::path(out_dir) / "sweep.json")) {
-    if (m->value("fingerprint", "") == sw.fingerprint()) return;
-    if (!force)
-      throw SpecChanged(
-          "'" + out_dir + "' holds runs of another sweep (spec " +
-          m->value("spec", std::string("?")) + ", fingerprint " +
-          m->value("fingerprint", std::string("?")) + "; this one is " + sw.fingerprint() +
-          "): the spec, a world file, the seeds or the cmasim build changed. Pass --force to keep "
-          "the runs whose world and seed are unchanged and run the rest, or "
-          "choose another --out");
-    if (whole) remove_stale_shards(out_dir, sw.fingerprint());
+  Diagnostics diag;
+  bool missing = false;
+  const std::string shown = out.display("sweep.json");
+  const auto text = read_text_at(out.fd(), "sweep.json", kMaxManifestBytes, shown, &diag, &missing);
+  const auto m = text ? parse_manifest(*text, shown, diag) : std::nullopt;
+  if (m && m->fingerprint == sw.fingerprint()) return;
+  if (!missing && !force) {
+    if (!m)
+      throw SpecChanged(format_diagnostic(diag.all().front()) +
+                        " (not this sweep's sweep.json). Pass --force to take the folder over, "
+                        "or choose another --out");
+    throw SpecChanged(
+        "'" + out_dir + "' holds runs of another sweep (spec " + m->spec + ", fingerprint " +
+        m->fingerprint + "; this one is " + sw.fingerprint() +
+        "): the spec, a world file, the seeds or the cmasim build changed. Pass --force to keep "
+        "the runs whose world and seed are unchanged and run the rest, or "
+        "choose another --out");
   }
+  if (!missing && whole) remove_stale_shards(out_dir, sw.fingerprint(), sw.run_count());
   write_manifest(out, sw);
 }
 
@@ -301,7 +317,6 @@ SweepOutcome run_sweep(const Sweep& sw, const SweepOptions& o) {
   claim_output(sw, o.out_dir, o.force, n == 1);
   const OutputDir out_dir = OutputDir::open(o.out_dir);
   const OutputDir runs = out_dir.subdir("runs");
-  const fs::path out(o.out_dir);
 
   std::vector<int> todo;
   std::map<int, Json> done;
@@ -310,10 +325,16 @@ SweepOutcome run_sweep(const Sweep& sw, const SweepOptions& o) {
     if (i % n != k - 1) continue;
     ++outcome.runs;
     const RunInfo& info = sw.run(i);
-    if (auto rec = read_json(out / "runs" / info.hash / "result.json")) {
+    // A record is reused only if it is this run's, whole and well-formed (else it runs again).
+    std::string error;
+    const ScopedFd run_dir(open_dir_at(runs.fd(), info.hash, error));
+    std::optional<Json> rec;
+    if (run_dir.get() >= 0)
+      rec = read_json_at(run_dir.get(), "result.json", kMaxRecordBytes, "result.json", nullptr);
+    if (rec && record_problem(*rec, sw.parameters()).empty()) {
       const bool same =
-          rec->value("input", "") == input_of(sw.impl(), i) && rec->value("hash", "") == info.hash;
-      const bool ok = rec->value("status", "") == "ok";
+          (*rec)["input"] == Json(input_of(sw.impl(), i)) && (*rec)["hash"] == Json(info.hash);
+      const bool ok = record_status(*rec) == "ok";
       if (same && (ok || !o.retry_failed)) {
         // The record's position and columns follow this spec (a --force mix may renumber).
         Json r = base_record(sw, i);
@@ -369,7 +390,7 @@ SweepOutcome run_sweep(const Sweep& sw, const SweepOptions& o) {
   };
   const auto finished = [&](const batch::ForkedChild& c, int status, bool timed_out) {
     const OutputDir dir = runs.subdir(sw.run(c.index).hash);
-    Json r = finish_record(sw, c, status, timed_out, fs::path(dir.path()));
+    Json r = finish_record(sw, c, status, timed_out, dir);
     dir.write_atomically("result.json", r.dump(2) + "\n");
     failed += record_status(r) != "ok";
     done[c.index] = std::move(r);
@@ -385,106 +406,6 @@ SweepOutcome run_sweep(const Sweep& sw, const SweepOptions& o) {
   write_shard(out_dir, sw, k, n, outcome.complete, recs);
   if (n == 1) write_tables(o.out_dir, table_info(sw), recs, outcome.complete);
   return outcome;
-}
-
-MergeOutcome merge_sweep(const std::vector<std::string>& dirs, const std::string& out_dir) {
-  struct Found {
-    Json shard;
-    fs::path dir;
-  };
-  std::vector<Found> shards;
-  for (const std::string& d : dirs) {
-    const fs::path sd = fs::path(d) / "shards";
-    std::error_code ec;
-    if (!fs::is_directory(sd, ec))
-      throw std::invalid_argument("'" + d + "' holds no shard files (no " + sd.string() + "/)");
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(sd))
-      if (e.path().extension() == ".json" && e.is_regular_file()) files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    for (const fs::path& f : files) {
-      auto j = read_json(f);
-      if (!j || j->value("format", "") != kShardFormat)
-        throw std::invalid_argument(f.string() + ": not a cmasim sweep shard file");
-      shards.push_back({std::move(*j), fs::path(d)});
-    }
-  }
-  if (shards.empty()) throw std::invalid_argument("no shard files found to merge");
-  const Json& first = shards.front().shard;
-  const std::string fp = first.value("fingerprint", "");
-  const int n = first["shard"].value("count", 0);
-  std::map<int, const Found*> by_k;
-  for (const Found& f : shards) {
-    if (f.shard.value("fingerprint", "") != fp)
-      throw std::invalid_argument("the shard files belong to different sweeps (fingerprints " + fp +
-                                  " and " + f.shard.value("fingerprint", std::string()) + ")");
-    const int fk = f.shard["shard"].value("index", 0), fn = f.shard["shard"].value("count", 0);
-    if (fn != n)
-      throw std::invalid_argument("the shard files split the sweep differently (" +
-                                  std::to_string(n) + " and " + std::to_string(fn) + " shards)");
-    if (!by_k.emplace(fk, &f).second)
-      throw std::invalid_argument("shard " + std::to_string(fk) + "/" + std::to_string(n) +
-                                  " is given twice (in " + by_k[fk]->dir.string() + " and " +
-                                  f.dir.string() + ")");
-  }
-  MergeOutcome m;
-  std::map<int, Json> records;
-  const OutputDir out = OutputDir::open(out_dir);
-  const OutputDir out_runs = out.subdir("runs");  // never through a link
-  for (int k = 1; k <= n; ++k) {
-    auto it = by_k.find(k);
-    if (it == by_k.end() || !it->second->shard.value("complete", false))
-      m.missing.push_back(std::to_string(k) + "/" + std::to_string(n));
-    if (it == by_k.end()) continue;
-    for (const Json& r : it->second->shard["results"]) {
-      const int i = r["index"].get<int>();
-      if (i % n != k - 1)
-        throw std::invalid_argument("shard " + std::to_string(k) + "/" + std::to_string(n) +
-                                    " holds run " + std::to_string(i) + ", which is not its own");
-      records[i] = r;
-      // The run's own directory comes along when the shards wrote elsewhere.
-      const std::string hash = r["hash"].get<std::string>();
-      if (!is_safe_path_component(hash))
-        throw std::invalid_argument("shard " + std::to_string(k) + "/" + std::to_string(n) +
-                                    " names a run folder that is not one safe name: '" + hash +
-                                    "'");
-      const fs::path from = it->second->dir / "runs" / hash;
-      const fs::path to = fs::path(out_runs.display(hash));
-      std::error_code ec;
-      if (fs::exists(from, ec) && !out_runs.exists(hash) &&
-          fs::weakly_canonical(from, ec) != fs::weakly_canonical(to, ec)) {
-        // Into out/runs/, opened above without following a link; links inside the copied
-        // run are copied as links, never followed.
-        fs::copy(from, to, fs::copy_options::recursive | fs::copy_options::copy_symlinks);
-      }
-    }
-  }
-  TableInfo info;
-  info.spec = first.value("spec", "");
-  info.fingerprint = fp;
-  info.runs_total = first.value("runs_total", 0);
-  info.parameters = first["parameters"].get<std::vector<std::string>>();
-  info.metrics = first["metrics"].get<std::vector<std::string>>();
-  std::vector<Json> recs;
-  for (auto& [i, r] : records) {
-    recs.push_back(r);
-    m.failed += record_status(r) != "ok";
-  }
-  m.runs = info.runs_total;
-  m.finished = static_cast<int>(recs.size());
-  m.complete = m.missing.empty() && m.finished == m.runs;
-  // The merged directory is a sweep directory like any other (resume works on it).
-  Json manifest;
-  manifest["format"] = kManifestFormat;
-  manifest["spec"] = info.spec;
-  manifest["fingerprint"] = fp;
-  manifest["runs"] = info.runs_total;
-  manifest["parameters"] = info.parameters;
-  manifest["metrics"] = info.metrics;
-  if (!read_json(fs::path(out_dir) / "sweep.json"))
-    out.write_atomically("sweep.json", manifest.dump(2) + "\n");
-  write_tables(out_dir, info, recs, m.complete);
-  return m;
 }
 
 }  // namespace cmasim::sweep

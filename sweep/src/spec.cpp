@@ -1,6 +1,5 @@
 // Parsing and checking a sweep spec, building its plan, and putting a cell's values into a
 // world's YAML tree for the world loader.
-#include <openssl/evp.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -217,16 +216,6 @@ std::string emit(const YAML::Node& root) {
 }
 
 }  // namespace
-
-std::string sha256_hex(const std::string& bytes) {
-  unsigned char md[EVP_MAX_MD_SIZE];
-  unsigned int len = 0;
-  EVP_Digest(bytes.data(), bytes.size(), md, &len, EVP_sha256(), nullptr);
-  static const char* hex = "0123456789abcdef";
-  std::string s;
-  for (unsigned i = 0; i < len; ++i) s += hex[md[i] >> 4], s += hex[md[i] & 15];
-  return s;
-}
 
 YamlNodeLocator CellTree::locator() const {
   return [this](const YAML::Node& n) -> std::optional<SourceLoc> {
@@ -659,15 +648,7 @@ std::unique_ptr<Sweep> Sweep::load(const std::string& spec_path, Diagnostics& di
         run.info.seed = seed;
         for (std::size_t p = 0; p < np; ++p)
           run.info.values.push_back(s.cells[c].values[p] ? s.cells[c].values[p]->canonical : "");
-        // The cell's identity: world as written, sorted key=value pairs, seed. Length-prefixed
-        // so no two different cells can spell the same bytes.
-        std::string id = "cmasim-sweep-cell-1\n" + std::to_string(run.info.world.size()) + ":" +
-                         run.info.world + "\n";
-        for (const auto& [k, v] : params)
-          id +=
-              std::to_string(k.size()) + ":" + k + "=" + std::to_string(v.size()) + ":" + v + "\n";
-        id += "seed=" + std::to_string(seed) + "\n";
-        run.info.hash = sha256_hex(id).substr(0, 16);
+        run.info.hash = cell_hash(run.info.world, params, seed);
         if (!hashes.insert(run.info.hash).second) {
           diag.error(s.cells[c].loc,
                      "this cell repeats another cell of the sweep (same world, "

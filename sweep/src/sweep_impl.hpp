@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "cell_id.hpp"
 #include "cmasim/spec/diagnostics.hpp"
 #include "cmasim/spec/world_spec.hpp"
 #include "cmasim/spec/world_tree.hpp"
@@ -68,8 +69,6 @@ struct Sweep::Impl {
   // Loads a run's world as `cmasim run` would (null with diagnostics if it does not load).
   std::unique_ptr<const WorldSpec> load_run(int index, Diagnostics& diag) const;
 };
-
-std::string sha256_hex(const std::string& bytes);
 
 // Metrics that sweep.csv derives per run from summary.json (see docs/sweep.md).
 inline constexpr const char* kDerivedMetrics[] = {"success",

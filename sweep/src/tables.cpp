@@ -256,11 +256,12 @@ std::string sweep_csv(const TableInfo& info, const std::vector<Json>& records) {
   for (const char* t : kTimingColumns) out += std::string(",") + t;
   out += "\n";
   for (const Json& r : records) {
-    out += std::to_string(r["index"].get<int>()) + "," + r["hash"].get<std::string>() + "," +
-           csv_field(r["world"].get<std::string>());
+    // Every text field quoted as CSV needs, even those the records' checks keep plain.
+    out += std::to_string(r["index"].get<int>()) + "," + csv_field(r["hash"].get<std::string>()) +
+           "," + csv_field(r["world"].get<std::string>());
     for (const Json& v : r["values"]) out += "," + csv_field(v.get<std::string>());
     out += "," + std::to_string(r["seed"].get<std::uint64_t>()) + "," +
-           r["status"].get<std::string>() + "," + csv_field(r.value("error", ""));
+           csv_field(r["status"].get<std::string>()) + "," + csv_field(r.value("error", ""));
     const Json& d = r["derived"];
     for (const std::string& k : derived)
       out += "," + cell_text(d.is_object() && d.contains(k) ? d[k] : Json(nullptr));

@@ -32,6 +32,11 @@ if(TARGET cmasim)
     set_tests_properties(loader.cli_hostile.${section} PROPERTIES TIMEOUT 600
                          ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
   endforeach()
+  # One script per surface (hostile_SURFACE_test.sh, sharing hostile_common.sh).
+  add_test(NAME loader.cli_hostile.merge
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_merge_test.sh $<TARGET_FILE:cmasim>)
+  set_tests_properties(loader.cli_hostile.merge PROPERTIES TIMEOUT 600
+                       ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
 endif()
 # strace and `ulimit -v` do not work under the sanitizers (LeakSanitizer needs ptrace, ASan
 # reserves terabytes of address space): these two run in the normal build only.

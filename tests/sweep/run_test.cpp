@@ -2,6 +2,7 @@
 // merged into the same sweep.csv as one whole run.
 #include <gtest/gtest.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 
 #include <atomic>
 #include <fstream>
@@ -95,6 +96,31 @@ TEST(SweepRun, WritesOneRowPerRunAndResumesWithoutRunningAgain) {
   const SweepOutcome again = run(*s, dir / "out");
   EXPECT_EQ(again.reused, 6);
   EXPECT_EQ(read(dir / "out/sweep.csv"), csv);
+}
+
+// A FIFO in place of a result.json or of sweep.json never blocks a resume (issue 26): the run
+// whose record is not a file runs again; a sweep.json that is not one refuses the folder.
+TEST(SweepRun, AResumeNeverOpensAFifo) {
+  const auto dir = scratch("fifo");
+  auto s = load_ok(write_spec(dir, "s.yaml", kSpec));
+  ASSERT_TRUE(s);
+  run(*s, dir / "out");
+  const fs::path result = dir / "out/runs" / s->run(2).hash / "result.json";
+  fs::remove(result);
+  ASSERT_EQ(::mkfifo(result.c_str(), 0644), 0);
+  const SweepOutcome again = run(*s, dir / "out");
+  EXPECT_TRUE(again.complete);
+  EXPECT_EQ(again.reused, 5);
+  EXPECT_TRUE(fs::is_regular_file(result));
+  fs::remove(dir / "out/sweep.json");
+  ASSERT_EQ(::mkfifo((dir / "out/sweep.json").c_str(), 0644), 0);
+  try {
+    run(*s, dir / "out");
+    ADD_FAILURE() << "ran over a FIFO sweep.json";
+  } catch (const SpecChanged& e) {
+    EXPECT_NE(std::string(e.what()).find("is a FIFO (named pipe), not a file"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(SweepRun, AChangedSpecRefusesToMixUnlessForced) {

@@ -88,23 +88,37 @@ SweepOutcome run_sweep(const Sweep& sweep, const SweepOptions& options);
 struct MergeOutcome {
   bool complete = false;
   int runs = 0, finished = 0, failed = 0;
-  std::vector<std::string> missing;  // "3/8": shards whose file is missing or incomplete
+  std::vector<std::string>
+      missing;            // "3/8": the first 20 shards whose file is missing or unfinished
+  int missing_count = 0;  // all of them
 };
 
-// Merges the shard files found in `dirs` (DIR/shards/*.json) into out_dir: sweep.csv, sweep.md,
-// sweep.png, and the runs' directories when they are elsewhere. Throws std::invalid_argument
-// for shard files of different sweeps, duplicate shards or unreadable files.
-MergeOutcome merge_sweep(const std::vector<std::string>& dirs, const std::string& out_dir);
+// Shard files that cannot be merged: every problem found, as `file:line:col: error: ...`
+// (what() is the first). Bad input: exit 2.
+struct MergeRefused : std::invalid_argument {
+  explicit MergeRefused(Diagnostics d);
+  Diagnostics diag;
+};
+
+// Merges the shard files found in `dirs` (DIR/shards/shard-K-of-N.json, each checked against
+// DIR/sweep.json: docs/sweep.md) into out_dir: sweep.csv, sweep.md, sweep.png, and the runs'
+// directories when they are elsewhere (only the files a run writes; what is left is reported in
+// `warnings`). Throws MergeRefused, before anything is written if a shard file is bad, or
+// OutputDirError for an out_dir that cannot be used.
+MergeOutcome merge_sweep(const std::vector<std::string>& dirs, const std::string& out_dir,
+                         Diagnostics* warnings = nullptr);
 
 // Makes out_dir the home of this sweep (sweep.json). If it holds another sweep: throws
 // SpecChanged, or with `force` takes it over, and `whole` (not one shard among several running)
 // also removes the other sweep's shard files.
 void claim_output(const Sweep& sweep, const std::string& out_dir, bool force, bool whole);
 
-// Whether out_dir holds a complete shard file K/N of the sweep with this fingerprint.
-bool shard_complete(const std::string& out_dir, const std::string& fingerprint, int k, int n);
+// Whether out_dir holds a complete shard file K/N of the sweep with this fingerprint and
+// `runs` runs (the file bounded by that size, never read through a link or from a FIFO).
+bool shard_complete(const std::string& out_dir, const std::string& fingerprint, int runs, int k,
+                    int n);
 
 // Removes shard files of other sweeps (other fingerprints) from out_dir/shards/.
-void remove_stale_shards(const std::string& out_dir, const std::string& fingerprint);
+void remove_stale_shards(const std::string& out_dir, const std::string& fingerprint, int runs);
 
 }  // namespace cmasim::sweep
