@@ -117,6 +117,10 @@ class Report {
   }
   // At key `k` of record `n` of the top-level "results" list (or that record).
   void record(std::size_t n, std::string_view k, const std::string& message) {
+    if (errors_ >= kMaxErrorsPerFile) {  // counted, not located (each place is a scan)
+      ++errors_;
+      return;
+    }
     const std::size_t list = member_value_at(text_, top_, "results");
     const std::size_t rec = list == std::string_view::npos ? top_ : element_at(text_, list, n);
     at(k.empty() ? rec : member_at(text_, rec, k), message);
@@ -218,6 +222,12 @@ std::vector<std::pair<std::string, std::string>> record_problems(
       r, "run_wall_time", "a number or null",
       [](const Json& v) { return v.is_number() || v.is_null(); }, out);
   // Checked as far as their kinds allow, so that one pass names every problem.
+  if (const auto it = r.find("error");
+      it != r.end() && it->is_string() && it->get_ref<const std::string&>().size() > kMaxErrorBytes)
+    out.emplace_back("error", "\"error\" is " +
+                                  std::to_string(it->get_ref<const std::string&>().size()) +
+                                  " bytes, more than the " + std::to_string(kMaxErrorBytes) +
+                                  " a run's error takes");
   if (const auto it = r.find("status"); it != r.end() && it->is_string() &&
                                         std::find(std::begin(kStatuses), std::end(kStatuses),
                                                   it->get<std::string>()) == std::end(kStatuses))
@@ -312,6 +322,18 @@ std::optional<Json> parse_bounded_json(std::string_view text, const std::string&
     if (const std::size_t colon = what.find(": "); colon != std::string::npos)
       what = what.substr(colon + 2);
     diag.error(loc_at(text, file, e.byte > 0 ? e.byte - 1 : 0), "not valid JSON: " + what);
+  } catch (const Json::exception& e) {
+    // A number beyond a double (1e5099: out_of_range.406, "number overflow parsing 'X'"),
+    // located at its first occurrence.
+    std::string what = e.what();
+    if (const std::size_t close = what.find("] "); close != std::string::npos)
+      what = what.substr(close + 2);
+    std::size_t at = 0;
+    if (const std::size_t q = what.find('\''); q != std::string::npos) {
+      const std::string token = what.substr(q + 1, what.rfind('\'') - q - 1);
+      at = token.empty() ? 0 : std::min(text.find(token), text.size());
+    }
+    diag.error(loc_at(text, file, at), "not valid JSON: " + what);
   }
   return std::nullopt;
 }
@@ -408,6 +430,23 @@ std::optional<ShardFile> parse_shard(std::string_view text, const std::string& f
                               " has " + std::to_string(mine) + " runs, and " +
                               (s.complete ? "says it is complete with " : "holds ") +
                               std::to_string(results.size()) + " records");
+  if (report.errors() > 0) return std::nullopt;
+
+  // Each record within a run's bound, as written (one pass over the list's text).
+  if (std::size_t at = member_value_at(text, skip_ws(text, 0), "results");
+      at != std::string_view::npos) {
+    at = skip_ws(text, at + 1);
+    for (std::size_t n_rec = 0; n_rec < results.size() && at < text.size(); ++n_rec) {
+      const std::size_t end = value_end(text, at);
+      if (end - at > kMaxRecordBytes)
+        report.record(n_rec, "",
+                      "record " + std::to_string(n_rec) + " is " + std::to_string(end - at) +
+                          " bytes, more than the " + std::to_string(kMaxRecordBytes) +
+                          " a run's record may take");
+      at = skip_ws(text, end);
+      if (at < text.size() && text[at] == ',') at = skip_ws(text, at + 1);
+    }
+  }
   if (report.errors() > 0) return std::nullopt;
 
   std::set<std::uint64_t> indices;

@@ -21,6 +21,8 @@ inline constexpr std::uint64_t kMaxManifestBytes = 16u << 20;
 // summary.json takes about 1.6 KB per drone in one-drone communities, so this holds worlds of
 // some 40 000 drones.
 inline constexpr std::uint64_t kMaxRecordBytes = 64u << 20;
+// A record's "error": why the run failed and the last 2 000 bytes of its stderr.
+inline constexpr std::size_t kMaxErrorBytes = 8192;
 // Lists and maps nested deeper than this are refused (a summary nests 4 deep; sweep.csv's
 // columns are flattened recursively).
 inline constexpr int kMaxJsonDepth = 64;

@@ -161,6 +161,10 @@ fresh c
 truncate -s 300M "c/$s1"
 merge 2 "more than the 83886080 allowed" c
 fresh c
+jedit "c/$s1" 'j["results"][0]["summary"]={"x": "y" * 70000000}'
+merge 2 "record 0 is 70000" c
+[[ "$out" == *"more than the 67108864 a run's record may take"* ]] || fail "a 70 MB record: $out"
+fresh c
 truncate -s 300M c/sweep.json
 merge 2 "more than the 16777216 allowed" c
 finish

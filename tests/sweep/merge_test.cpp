@@ -133,6 +133,8 @@ TEST(ShardFile, EveryRecordIsCheckedAgainstTheSweep) {
   EXPECT_NE(with("status", "ok\nforged").find("\"status\" must be one of"), std::string::npos);
   EXPECT_NE(with("summary", Json::array()).find("\"summary\" must be a map or null"),
             std::string::npos);
+  EXPECT_NE(with("error", std::string(9000, 'x')).find("\"error\" is 9000 bytes, more than"),
+            std::string::npos);
   Json j = shard(2, 2);
   j["results"][0]["index"] = 0;  // run 0 is shard 1's
   EXPECT_NE(errors_of(j).find("run 0 is not a run of shard 2/2"), std::string::npos);
@@ -162,6 +164,13 @@ TEST(ShardFile, ErrorsAreCappedPerFileAndJsonErrorsLocated) {
   EXPECT_NE(all_messages(d).find("f.json:2:14: error: not valid JSON"), std::string::npos)
       << all_messages(d);
   EXPECT_EQ(all_messages(d).find("json.exception"), std::string::npos) << all_messages(d);
+  // Found by shard_merge_fuzz: a number beyond a double is nlohmann's out_of_range, not a
+  // parse error.
+  Diagnostics huge;
+  EXPECT_FALSE(parse_shard("{\"format\":\n 770437e5099}", "f.json", nullptr, huge));
+  EXPECT_NE(all_messages(huge).find("f.json:2:2: error: not valid JSON: number overflow"),
+            std::string::npos)
+      << all_messages(huge);
   Diagnostics deep;
   EXPECT_FALSE(parse_shard(std::string(100000, '['), "f.json", nullptr, deep));
   EXPECT_NE(all_messages(deep).find("f.json:1:65: error: lists and maps nested more than 64"),
