@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds the fuzz targets (clang, libFuzzer + ASan + UBSan) in build-fuzz and runs each for a
 # bounded time: the world loader, seeded with every shipped world and the bad corpus, then the
-# mesh loader, seeded with OBJ, STL (ASCII and binary), PLY (ASCII and binary) and DAE files.
-# Usage: tools/fuzz.sh [SECONDS]   (default 60: half for each target)
+# mesh loader, seeded with OBJ, STL (ASCII and binary), PLY (ASCII and binary) and DAE files,
+# then the sweep merge's shard files, seeded with real shard files of small sweeps.
+# Usage: tools/fuzz.sh [SECONDS]   (default 60 in all: 2/5 each for the loaders, 1/5 for shards)
 # Exit code: 0 if nothing was found; non-zero on a crash, leak, hang (> 5 s on one input) or
 # memory blow-up (> 2 GB). The offending input is written to $FUZZ_OUT/artifacts/ (kept);
 # a clean run without FUZZ_OUT removes its scratch directory.
@@ -23,8 +24,10 @@ if [[ ! -f "$build/build.ninja" ]]; then
     -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMASIM_FUZZ=ON \
     -DCMASIM_BUILD_TESTS=OFF -DCMASIM_BUILD_BENCH=OFF -DCMASIM_BUILD_RENDER=OFF >/dev/null
 fi
-cmake --build "$build" --target world_loader_fuzz mesh_loader_fuzz -j "$jobs"
-half=$(((seconds + 1) / 2))
+cmake --build "$build" --target world_loader_fuzz mesh_loader_fuzz shard_merge_fuzz -j "$jobs"
+# SECONDS is the total: each target has its share.
+shard_share=$(((seconds + 4) / 5))
+half=$(((seconds - shard_share + 1) / 2))
 
 # Seeds: read-only inputs. New entries go to $out/corpus, never into the repository.
 seeds="$out/seeds"
@@ -57,6 +60,14 @@ if [[ $status -eq 0 ]]; then
     -max_total_time="$half" -timeout=5 -rss_limit_mb=1024 -max_len=65536 \
     -artifact_prefix="$out/artifacts/mesh-" -print_final_stats=1 \
     "$out/mesh_corpus" "$root/tests/fuzz/mesh_seeds" || status=$?
+fi
+# The merge's shard files: bytes as a shard's JSON, parsed, checked and tabulated.
+mkdir -p "$out/shard_corpus"
+if [[ $status -eq 0 ]]; then
+  "$build/tests/fuzz/shard_merge_fuzz" \
+    -max_total_time="$shard_share" -timeout=5 -rss_limit_mb=2048 -max_len=65536 \
+    -artifact_prefix="$out/artifacts/shard-" -print_final_stats=1 \
+    "$out/shard_corpus" "$root/tests/fuzz/shard_seeds" || status=$?
 fi
 if [[ $status -ne 0 ]]; then
   echo "fuzz: FAILED (exit $status); the input is in $out/artifacts/" >&2

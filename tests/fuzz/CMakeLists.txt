@@ -15,3 +15,16 @@ target_link_libraries(mesh_loader_fuzz PRIVATE cmasim_spec)
 target_include_directories(mesh_loader_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/spec/src)
 target_link_options(mesh_loader_fuzz PRIVATE -fsanitize=fuzzer)
 cmasim_defaults(mesh_loader_fuzz)
+
+# The merge's shard files (sweep/src/shard_file.cpp) and the tables of their records, seeded by
+# tools/fuzz.sh with tests/fuzz/shard_seeds/ (real shard files of small sweeps). The sweep
+# library needs the renderer, which this build leaves out: the target compiles the three
+# sources it fuzzes itself (sweep.png's drawing is a stub in the target).
+add_executable(shard_merge_fuzz shard_merge_fuzz.cpp ${PROJECT_SOURCE_DIR}/sweep/src/shard_file.cpp
+                                ${PROJECT_SOURCE_DIR}/sweep/src/cell_id.cpp
+                                ${PROJECT_SOURCE_DIR}/sweep/src/tables.cpp)
+target_link_libraries(shard_merge_fuzz PRIVATE cmasim_spec cmasim_outdir
+                                               nlohmann_json::nlohmann_json OpenSSL::Crypto)
+target_include_directories(shard_merge_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/sweep/src)
+target_link_options(shard_merge_fuzz PRIVATE -fsanitize=fuzzer)
+cmasim_defaults(shard_merge_fuzz)
