@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "arg_checks.hpp"
+#include "cmasim/outdir/output_dir.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
@@ -46,6 +47,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : cmasim::cli::kExitBadInput;
+  } catch (const cmasim::OutputDirError& e) {
+    // An output folder (or a folder inside it) that cannot be used is bad input, whichever
+    // command found it (docs/cli.md).
+    std::cerr << "cmasim: error: " << e.what() << '\n';
+    return cmasim::cli::kExitBadInput;
   } catch (const std::exception& e) {
     // Last line of defence: every command catches its own errors; never an abort.
     std::cerr << "cmasim: error: " << e.what() << '\n';

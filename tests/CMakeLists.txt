@@ -18,7 +18,8 @@ endfunction()
 # Every area by default; CMASIM_TEST_ONLY limits the build to some (e.g. -DCMASIM_TEST_ONLY=engine).
 # (A cached list of all areas would keep a build folder from picking up an area added later.)
 set(CMASIM_TEST_ONLY "" CACHE STRING "Test areas to build (a ;-list; empty: every area)")
-set(areas planner engine loader render perception verify cli stress export sweep perception_caster)
+set(areas planner engine loader render perception verify cli stress export sweep perception_caster
+          outdir)
 if(CMASIM_TEST_ONLY)
   set(areas ${CMASIM_TEST_ONLY})
 endif()

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <climits>
 #include <cstring>
@@ -79,7 +80,35 @@ bool is_safe_path_component(std::string_view name, std::string* why) {
   return true;
 }
 
-OutputDir OutputDir::open(const std::string& path) {
+namespace {
+
+// One folder of the walk below.
+struct Step {
+  int fd = -1;
+  std::string shown;  // the path up to here, as given, for messages
+};
+
+void close_all(std::vector<Step>& steps, int base) {
+  for (const Step& s : steps) ::close(s.fd);
+  steps.clear();
+  if (base >= 0) ::close(base);
+}
+
+}  // namespace
+
+// The one rule for every output folder, whatever command or caller names it (docs/security.md):
+// the path is walked component by component, each opened relative to the one before.
+//  - Empty and "." components name nothing: "out", "out/", "out/." and "out//" are the same
+//    folder, so a trailing slash (which tab completion adds) cannot turn a refused link into a
+//    followed one, as it does for the kernel's O_NOFOLLOW.
+//  - The output folder is the last named component that no later ".." climbs out of. It must
+//    be a real directory, never a link.
+//  - The components before it are the user's choice of place and may be links (/tmp is one on
+//    some systems), except one that a later ".." climbs out of: ".." out of a link leads to
+//    the parent of the link's target, so the path would not name the folder it seems to.
+//  - Missing folders are created with mkdirat in their parent's fd and opened without following
+//    a link, so nothing is ever created through one.
+OutputDir OutputDir::open_walk(const std::string& path, bool create) {
   if (path.empty()) throw OutputDirError("the output directory name is empty");
   if (path.find('\0') != std::string::npos)
     throw OutputDirError("the output directory name contains a NUL byte");
@@ -87,52 +116,119 @@ OutputDir OutputDir::open(const std::string& path) {
     throw OutputDirError("the output directory name is " + std::to_string(path.size()) +
                          " bytes long, more than the system's limit of " +
                          std::to_string(PATH_MAX - 1));
-  std::filesystem::path p(path);
-  std::string leaf = p.filename().string();
-  std::filesystem::path parent = p.parent_path();
-  if (leaf.empty() || leaf == "." || leaf == "..") {
-    // "out/", "." or "a/..": open it as given; it must already be a real directory.
-    leaf = ".";
-    parent = p;
+  std::vector<std::string> parts;
+  for (std::size_t at = 0; at <= path.size();) {
+    const std::size_t slash = std::min(path.find('/', at), path.size());
+    std::string part = path.substr(at, slash - at);
+    if (!part.empty() && part != ".") parts.push_back(std::move(part));
+    at = slash + 1;
   }
-  if (parent.empty()) parent = ".";
-  // The parents are the user's own choice of place (they may be links, e.g. /tmp on some
-  // systems); only the output folder itself must be a real directory.
-  std::error_code ec;
-  std::filesystem::create_directories(parent, ec);
-  if (ec)
-    throw OutputDirError("cannot create the output directory '" + path + "': " + ec.message() +
-                         " (at '" + parent.string() + "')");
-  const int parent_fd = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (parent_fd < 0)
-    throw OutputDirError("cannot open the output directory's parent '" + parent.string() +
-                         "': " + errno_text(errno));
-  if (::mkdirat(parent_fd, leaf.c_str(), 0755) != 0 && errno != EEXIST) {
-    const int e = errno;
-    ::close(parent_fd);
-    throw OutputDirError("cannot create the output directory '" + path + "': " + errno_text(e));
+  // Which named components must be real directories: the output folder itself (the top of a
+  // lexical walk) and every one a later ".." climbs out of.
+  enum class Must { kAny, kBeTheFolder, kBeClimbedOutOf };
+  std::vector<Must> must(parts.size(), Must::kAny);
+  {
+    std::vector<std::size_t> stack;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      if (parts[i] != "..") {
+        stack.push_back(i);
+      } else if (!stack.empty()) {
+        must[stack.back()] = Must::kBeClimbedOutOf;
+        stack.pop_back();
+      }
+    }
+    if (!stack.empty()) must[stack.back()] = Must::kBeTheFolder;
   }
-  const int fd = open_dir_nofollow(parent_fd, leaf.c_str());
-  const int e = errno;
-  struct stat st {};
-  const bool have_stat =
-      fd < 0 && ::fstatat(parent_fd, leaf.c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0;
-  ::close(parent_fd);
-  if (fd < 0) {
-    if (have_stat && !S_ISDIR(st.st_mode))
-      throw OutputDirError("the output directory '" + path + "' is " + kind_of(st) +
-                           (S_ISLNK(st.st_mode) ? " (links are never followed in output; pass "
-                                                  "the directory it points to)"
-                                                : ""));
-    throw OutputDirError("cannot open the output directory '" + path + "': " + errno_text(e));
+  const bool absolute = path.front() == '/';
+  int base = ::open(absolute ? "/" : ".", O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (base < 0)
+    throw OutputDirError("cannot open the output directory '" + path + "': " + errno_text(errno));
+  std::string base_shown = absolute ? "/" : ".";
+  std::vector<Step> steps;  // the named folders below `base` not yet climbed out of
+  const auto here = [&] { return steps.empty() ? base : steps.back().fd; };
+  const auto shown = [&](const std::string& name) {
+    const std::string& at = steps.empty() ? base_shown : steps.back().shown;
+    if (at == ".") return name;
+    return at.back() == '/' ? at + name : at + "/" + name;
+  };
+  const auto refuse = [&](const std::string& why) {
+    close_all(steps, base);
+    throw OutputDirError(why);
+  };
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::string& name = parts[i];
+    if (name == "..") {
+      if (!steps.empty()) {  // never a link (refused when it was opened): ".." is its parent
+        ::close(steps.back().fd);
+        steps.pop_back();
+        continue;
+      }
+      // Above where the walk started: the kernel's own "..", which no link can redirect.
+      const int up = open_dir_nofollow(base, "..");
+      if (up < 0) {
+        const int e = errno;
+        refuse("cannot open '" + shown("..") + "': " + errno_text(e));
+      }
+      ::close(base);
+      base = up;
+      base_shown = shown("..");
+      continue;
+    }
+    const std::string at = shown(name);
+    int fd = open_dir_nofollow(here(), name.c_str());
+    if (fd < 0 && errno == ENOENT && create) {
+      if (::mkdirat(here(), name.c_str(), 0755) != 0 && errno != EEXIST) {
+        const int e = errno;
+        refuse("cannot create the output directory '" + path + "': " + errno_text(e) +
+               (at == path ? "" : " (at '" + at + "')"));
+      }
+      fd = open_dir_nofollow(here(), name.c_str());
+    }
+    if (fd < 0) {
+      const int e = errno;
+      struct stat st {};
+      // Not there, or a folder that cannot be opened (no permission): the error says why.
+      if (::fstatat(here(), name.c_str(), &st, AT_SYMLINK_NOFOLLOW) != 0 || S_ISDIR(st.st_mode))
+        refuse("cannot open the output directory '" + path + "': " + errno_text(e) +
+               (at == path ? "" : " (at '" + at + "')"));
+      if (S_ISLNK(st.st_mode) && must[i] == Must::kBeClimbedOutOf)
+        refuse("the output directory '" + path + "' climbs out of the symbolic link '" + at +
+               "' with '..' (which leads to the parent of the link's target); pass the "
+               "directory it means");
+      if (S_ISLNK(st.st_mode) && must[i] == Must::kBeTheFolder)
+        refuse("the output directory '" + path + "' is a symbolic link" +
+               (at == path ? "" : " ('" + at + "')") +
+               " (links are never followed in output; pass the directory it points to)");
+      if (!S_ISLNK(st.st_mode))
+        refuse(at == path ? "the output directory '" + path + "' is " + kind_of(st)
+                          : "cannot open the output directory '" + path + "': '" + at + "' is " +
+                                kind_of(st));
+      // A link on the way to the output folder: the user's choice of place.
+      fd = ::openat(here(), name.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+      if (fd < 0) {
+        const int e2 = errno;
+        refuse("cannot open the output directory '" + path + "': " + errno_text(e2) + " (at '" +
+               at + "')");
+      }
+    }
+    steps.push_back({fd, at});
   }
+  // The folder the path names: `base` when every named component was climbed out of again.
+  int fd = -1;
+  if (steps.empty()) {
+    fd = base;
+    base = -1;
+  } else {
+    fd = steps.back().fd;
+    steps.pop_back();
+  }
+  close_all(steps, base);
   // A directory we can list but not write to (read-only or virtual file systems such as /proc)
   // is bad input too, found now rather than at the first row.
-  if (::faccessat(fd, ".", W_OK, AT_EACCESS) != 0) {
-    const int e2 = errno;
+  if (create && ::faccessat(fd, ".", W_OK, AT_EACCESS) != 0) {
+    const int e = errno;
     ::close(fd);
-    throw OutputDirError("cannot write into the output directory '" + path +
-                         "': " + errno_text(e2));
+    throw OutputDirError("cannot write into the output directory '" + path + "': " + errno_text(e));
   }
   OutputDir d;
   d.fd_ = std::make_shared<Fd>();
@@ -141,15 +237,12 @@ OutputDir OutputDir::open(const std::string& path) {
   return d;
 }
 
+OutputDir OutputDir::open(const std::string& path) {
+  return open_walk(path, true);
+}
+
 OutputDir OutputDir::open_existing(const std::string& path) {
-  const int fd =
-      ::open(path.empty() ? "." : path.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-  if (fd < 0) throw OutputDirError("cannot open the folder '" + path + "': " + errno_text(errno));
-  OutputDir d;
-  d.fd_ = std::make_shared<Fd>();
-  d.fd_->fd = fd;
-  d.path_ = path;
-  return d;
+  return open_walk(path.empty() ? "." : path, false);
 }
 
 int OutputDir::fd() const {
@@ -264,8 +357,12 @@ void OutputDir::clear_subdir(const std::string& name, std::string_view suffix) c
 }
 
 std::vector<std::string> OutputDir::list() const {
+  return folder_entries(fd());
+}
+
+std::vector<std::string> folder_entries(int dir_fd) {
   std::vector<std::string> names;
-  const int dup = open_dir_nofollow(fd(), ".");
+  const int dup = open_dir_nofollow(dir_fd, ".");
   if (dup < 0) return names;
   DIR* d = ::fdopendir(dup);
   if (d == nullptr) {

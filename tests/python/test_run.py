@@ -48,6 +48,23 @@ class Run(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, "camera"):
             cmasim.run(small_world(), out=scratch_dir("bad3"), frames=True, cameras=["nope"])
 
+    def test_a_linked_out_is_refused_however_it_ends(self):
+        # Issue 26: out="LINK/" went around the refusal of a linked folder, and with force=True
+        # removed the target's tum/ and frames/. Python goes through the CLI's C++ path.
+        root = scratch_dir("linked")
+        target = os.path.join(root, "target")
+        os.makedirs(os.path.join(target, "tum"))
+        with open(os.path.join(target, "tum", "keep.txt"), "w") as f:
+            f.write("not cmasim's\n")
+        link = os.path.join(root, "link")
+        os.symlink("target", link)
+        for out in (link, link + "/", link + "/.", link + "//"):
+            for force in (False, True):
+                with self.assertRaisesRegex(ValueError, "symbolic link"):
+                    cmasim.run(small_world(), out=out, force=force, tum=True)
+        self.assertEqual(sorted(os.listdir(target)), ["tum"])
+        self.assertEqual(os.listdir(os.path.join(target, "tum")), ["keep.txt"])
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -235,6 +235,14 @@ ReplayStats write_replay_page(const std::string& dir, const ReplayOptions& optio
   struct stat st {};
   if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
     throw ReplayInputError({dir + ": error: not a directory"});
+  // DIR is where replay.html goes: checked as an output folder before anything is read (never a
+  // link, however it is written: "LINK", "LINK/", "LINK/.").
+  OutputDir out;
+  try {
+    out = OutputDir::open(dir);
+  } catch (const OutputDirError& e) {
+    throw ReplayInputError({dir + ": error: " + e.what()});
+  }
   const std::string scene_path = dir + "/scene.json", traj_path = dir + "/trajectory.csv",
                     obst_path = dir + "/obstacles.csv", events_path = dir + "/events.csv",
                     summary_path = dir + "/summary.json";
@@ -393,7 +401,7 @@ ReplayStats write_replay_page(const std::string& dir, const ReplayOptions& optio
   ReplayStats stats;
   stats.path = dir + "/replay.html";
   try {
-    write_file_atomically(stats.path, html);
+    out.write_atomically("replay.html", html);
   } catch (const std::exception& e) {
     throw ReplayInputError({stats.path + ": error: " + e.what()});
   }

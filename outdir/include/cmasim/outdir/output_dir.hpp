@@ -25,10 +25,13 @@ class OutputDirError : public std::runtime_error {
 class OutputDir {
  public:
   OutputDir() = default;  // writes nothing (valid() is false)
-  // Creates `path` (and missing parents) and opens it. The last component must not be a
-  // symlink. Throws OutputDirError.
+  // Creates `path` (and missing parents, each with mkdirat in its parent, never through a
+  // link) and opens it. One rule for every caller: the folder the path names must not be a
+  // symbolic link however it is written ("LINK", "LINK/", "LINK/.", "LINK/sub/.."), and no
+  // component that a later ".." climbs out of may be one; the components before the folder
+  // may be links (the user's choice of place). Throws OutputDirError.
   static OutputDir open(const std::string& path);
-  // Opens an existing folder (the last component not a link) without creating anything.
+  // Opens an existing folder by the same rule, without creating anything.
   static OutputDir open_existing(const std::string& path);
 
   bool valid() const { return fd_ != nullptr; }
@@ -65,6 +68,7 @@ class OutputDir {
   void write_atomically(const std::string& name, std::string_view text) const;
 
  private:
+  static OutputDir open_walk(const std::string& path, bool create);
   struct Fd;
   std::shared_ptr<Fd> fd_;
   std::string path_;
@@ -73,6 +77,10 @@ class OutputDir {
 // `path` split into its folder and file name, the folder opened as an OutputDir, and `text`
 // written atomically into it (for single output files such as `render --at`'s still).
 void write_file_atomically(const std::string& path, std::string_view text);
+
+// The names in the folder open as `dir_fd` (not "." or ".."), unsorted; none if it cannot be
+// listed. The fd is not moved or closed (the listing uses a fresh one).
+std::vector<std::string> folder_entries(int dir_fd);
 
 // Whether `name` is one safe path component: not empty, not "." or "..", at most 255 bytes,
 // no '/', NUL, control character or DEL. World names and camera names must be.

@@ -1,0 +1,1 @@
+cmasim_add_test(outdir_tests SOURCES output_dir_test.cpp LIBS cmasim_outdir)
