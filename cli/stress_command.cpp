@@ -15,6 +15,7 @@
 #include "cmasim/batch/shards.hpp"
 #include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/stress/campaign.hpp"
+#include "cmasim/stress/shard_files.hpp"
 #include "commands.hpp"
 #include "interrupt.hpp"
 #include "world_input.hpp"
@@ -39,8 +40,18 @@ struct StressArgs {
   BackendArgs backend;
 };
 
+std::string shard_name(int k, int n) {
+  return "shard-" + std::to_string(k) + "-of-" + std::to_string(n);
+}
+
 std::string shard_dir(const std::string& out, int k, int n) {
-  return out + "/shards/shard-" + std::to_string(k) + "-of-" + std::to_string(n);
+  return out + "/shards/" + shard_name(k, n);
+}
+
+// OUT/shards/shard-K-of-N/, created and opened folder by folder below OUT: never through a link
+// planted at shards/ or at the shard's name.
+OutputDir open_shard_dir(const OutputDir& out, int k, int n) {
+  return out.subdir("shards").subdir(shard_name(k, n));
 }
 
 // Shard K/N of this campaign is in its directory, complete.
@@ -81,9 +92,9 @@ int print_outcome(const stress::Report& r, const std::string& out,
 }
 
 int merge_into(const std::vector<stress::Report>& shards, const StressArgs& a,
-               const std::string& out);
+               const OutputDir& out);
 
-int run_merge(const StressArgs& a, const std::string& out) {
+int run_merge(const StressArgs& a, const OutputDir& out) {
   std::vector<stress::Report> shards;
   for (const std::string& dir : a.merge) {
     const std::string path = dir + "/report.json";
@@ -103,7 +114,7 @@ int run_merge(const StressArgs& a, const std::string& out) {
 }
 
 int merge_into(const std::vector<stress::Report>& shards, const StressArgs& a,
-               const std::string& out) {
+               const OutputDir& out) {
   stress::Report merged;
   try {
     merged = stress::merge_reports(shards);
@@ -111,23 +122,10 @@ int merge_into(const std::vector<stress::Report>& shards, const StressArgs& a,
     std::cerr << "cmasim: error: cannot merge: " << e.what() << '\n';
     return kExitBadInput;
   }
-  std::filesystem::create_directories(out);
-  // The fail files and the meshes they use come along.
-  for (const std::string& dir : a.merge) {
-    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-      const std::string name = entry.path().filename().string();
-      if (name.rfind("fail_", 0) == 0)
-        std::filesystem::copy_file(entry.path(), std::filesystem::path(out) / name,
-                                   std::filesystem::copy_options::overwrite_existing);
-    }
-    if (std::filesystem::exists(std::filesystem::path(dir) / "models"))
-      std::filesystem::copy(std::filesystem::path(dir) / "models",
-                            std::filesystem::path(out) / "models",
-                            std::filesystem::copy_options::recursive |
-                                std::filesystem::copy_options::overwrite_existing);
-  }
+  // The fail files and the meshes they use come along (regular files only, through out's fd).
+  for (const std::string& dir : a.merge) stress::copy_shard_files(dir, out);
   stress::write_report(out, merged);
-  const int code = print_outcome(merged, out, a.tolerate);
+  const int code = print_outcome(merged, out.path(), a.tolerate);
   if (merged.complete) return code;
   // Not an interruption of this command: the campaign it describes is unfinished.
   std::cerr << "cmasim: error: the merged campaign is incomplete (a shard is missing or was "
@@ -175,7 +173,12 @@ int run_elsewhere(const StressArgs& a, const std::string& out) {
     StressArgs m = a;
     m.merge.clear();
     for (int k = 1; k <= n; ++k) m.merge.push_back(shard_dir(dir, k, n));
-    return run_merge(m, dir);
+    try {
+      return run_merge(m, OutputDir::open(dir));
+    } catch (const OutputDirError& e) {
+      std::cerr << "cmasim: error: " << e.what() << '\n';
+      return kExitBadInput;
+    }
   };
   return run_on_backend(a.backend, job, a.jobs);
 }
@@ -219,8 +222,9 @@ void register_stress_command(CLI::App& app, int& exit_code) {
 
   cmd->callback([a, &exit_code] {
     std::string out = a->out.empty() ? "out/stress" : a->out;
+    OutputDir out_dir;
     try {
-      OutputDir::open(out);  // bad --out is bad input, found before any work
+      out_dir = OutputDir::open(out);  // bad --out is bad input, found before any work
     } catch (const std::exception& e) {
       std::cerr << "cmasim: error: " << e.what() << '\n';
       exit_code = kExitBadInput;
@@ -264,6 +268,7 @@ void register_stress_command(CLI::App& app, int& exit_code) {
               print_outcome(stress::report_from_json(nlohmann::json::parse(in)), out, a->tolerate);
           return;
         }
+        out_dir = open_shard_dir(out_dir, shard->index, shard->count);  // main: exit 2
         out = shard_dir(out, shard->index, shard->count);
       }
       if (batch::fail_shard_on_purpose(*shard)) {
@@ -279,7 +284,10 @@ void register_stress_command(CLI::App& app, int& exit_code) {
     }
     if (!a->merge.empty()) {
       try {
-        exit_code = run_merge(*a, out);
+        exit_code = run_merge(*a, out_dir);
+      } catch (const OutputDirError& e) {  // a link planted in --out
+        std::cerr << "cmasim: error: " << e.what() << '\n';
+        exit_code = kExitBadInput;
       } catch (const std::exception& e) {
         std::cerr << "cmasim: error: " << e.what() << '\n';
         exit_code = kExitFailure;
@@ -308,6 +316,7 @@ void register_stress_command(CLI::App& app, int& exit_code) {
     }
     o.jobs = a->jobs;
     o.out_dir = out;
+    o.out = out_dir;
     o.info.rerun_every = a->rerun_every;
     o.trial_timeout_s = a->trial_timeout;
     o.stop = &install_stop_handlers();
@@ -315,6 +324,9 @@ void register_stress_command(CLI::App& app, int& exit_code) {
     try {
       const stress::Report r = stress::run_campaign(o);
       exit_code = print_outcome(r, out, a->tolerate);
+    } catch (const OutputDirError& e) {  // a link planted in --out
+      std::cerr << "cmasim: error: " << e.what() << '\n';
+      exit_code = kExitBadInput;
     } catch (const std::exception& e) {
       std::cerr << "cmasim: error: " << e.what() << '\n';
       exit_code = kExitFailure;

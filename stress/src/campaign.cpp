@@ -136,12 +136,12 @@ void print_progress(int done, int total, int failed, double elapsed_s) {
 
 }  // namespace
 
-void write_report(const std::string& dir, const Report& report) {
-  write_file_atomically(dir + "/report.json", report_json(report).dump(2) + "\n");
-  write_file_atomically(dir + "/report.md", report_markdown(report));
+void write_report(const OutputDir& dir, const Report& report) {
+  dir.write_atomically("report.json", report_json(report).dump(2) + "\n");
+  dir.write_atomically("report.md", report_markdown(report));
 }
 
-void write_fail_file(const std::string& dir, const CampaignOptions& options, const TrialResult& r) {
+void write_fail_file(const OutputDir& dir, const CampaignOptions& options, const TrialResult& r) {
   const TrialWorld t = generate_trial(options.info.seed, r.index, options.ranges);
   // The world first, unchanged, so file:line:col in the messages point into this file.
   std::string text = t.yaml;
@@ -157,11 +157,11 @@ void write_fail_file(const std::string& dir, const CampaignOptions& options, con
     const EmbeddedFile* mesh = find_builtin_file(std::string(kBuiltinPrefix) + kSharedMesh);
     if (!mesh) throw std::runtime_error(std::string("no embedded ") + kSharedMesh);
     const std::filesystem::path rel(kSharedMesh);
-    OutputDir target = OutputDir::open(dir);
+    OutputDir target = dir;
     for (const auto& part : rel.parent_path()) target = target.subdir(part.string());
     target.write_atomically(rel.filename().string(), mesh->text);
   }
-  write_file_atomically(dir + "/" + fail_file_name(r.seed), text);
+  dir.write_atomically(fail_file_name(r.seed), text);
 }
 
 Report run_campaign(const CampaignOptions& o) {
@@ -171,7 +171,9 @@ Report run_campaign(const CampaignOptions& o) {
   if (o.info.mode == "replay") report.info.trials = static_cast<int>(o.world_files.size());
   const int jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
   report.jobs = jobs;
-  if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);
+  const OutputDir out = o.out.valid()       ? o.out
+                        : o.out_dir.empty() ? OutputDir()
+                                            : OutputDir::open(o.out_dir);
 
   std::vector<int> todo;
   for (int i = 0; i < report.info.trials; ++i)
@@ -196,15 +198,15 @@ Report run_campaign(const CampaignOptions& o) {
     TrialResult r = collect(o, c, status, timed_out);
     if (!r.passed()) {
       ++failed;
-      if (!o.out_dir.empty() && o.info.mode == "generated") write_fail_file(o.out_dir, o, r);
+      if (out.valid() && o.info.mode == "generated") write_fail_file(out, o, r);
     }
     report.trials.push_back(std::move(r));
     std::sort(report.trials.begin(), report.trials.end(),
               [](const TrialResult& a, const TrialResult& b) { return a.index < b.index; });
     // The report on disk follows the campaign (at most once a second, and at the end).
-    if (!o.out_dir.empty() && Clock::now() - last_report > std::chrono::seconds(1)) {
+    if (out.valid() && Clock::now() - last_report > std::chrono::seconds(1)) {
       report.wall_time = std::chrono::duration<double>(Clock::now() - wall_start).count();
-      write_report(o.out_dir, report);
+      write_report(out, report);
       last_report = Clock::now();
     }
   };
@@ -213,7 +215,7 @@ Report run_campaign(const CampaignOptions& o) {
 
   report.complete = !interrupted && report.trials.size() == todo.size();
   report.wall_time = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  if (!o.out_dir.empty()) write_report(o.out_dir, report);
+  if (out.valid()) write_report(out, report);
   return report;
 }
 
