@@ -105,6 +105,9 @@ int run_elsewhere(const SweepArgs& a, const sweep::Sweep& sw, const std::string&
   job.merge_here = [dir, out] {
     try {
       return report_merge(sweep::merge_sweep({dir}, dir), out);
+    } catch (const OutputDirError& e) {  // a link planted in --out
+      std::cerr << "cmasim: error: " << e.what() << '\n';
+      return kExitBadInput;
     } catch (const std::exception& e) {
       std::cerr << "cmasim: error: cannot merge: " << e.what() << '\n';
       return kExitFailure;

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -32,9 +33,19 @@ std::string job_name(const ShardedJob& job) {
   return "cmasim-" + job.kind;
 }
 
-// Through the folder's fd: exclusive .tmp, no link followed (docs/security.md).
-void write_script(const fs::path& path, const std::string& text) {
-  write_file_atomically(path.string(), text);
+// OUT/<name>/ (and OUT/<name>/<sub>/, for the program to write into), created and opened below
+// the output folder's fd: never through a link planted there (docs/security.md). A folder that
+// cannot be used is bad input (exit 2).
+std::optional<OutputDir> backend_dir(const ShardedJob& job, const std::string& name,
+                                     const char* sub, std::ostream& err) {
+  try {
+    OutputDir dir = OutputDir::open(job.dir).subdir(name);
+    if (sub != nullptr) dir.subdir(sub);
+    return dir;
+  } catch (const OutputDirError& e) {
+    err << "cmasim: error: " << e.what() << '\n';
+    return std::nullopt;
+  }
 }
 
 std::string header(const ShardedJob& job, const SlurmOptions& o, const std::string& name,
@@ -148,9 +159,11 @@ int run_slurm(const ShardedJob& job, const SlurmOptions& o, std::ostream& out, s
     err << "cmasim: error: " << e.what() << '\n';
     return 2;
   }
-  fs::create_directories(dir / "logs");
-  write_script(dir / "array.sbatch", array_script);
-  write_script(dir / "merge.sbatch", merge_script);
+  // The scripts through slurm/'s fd (exclusive .tmp, no link followed); slurm/logs/ for Slurm.
+  const std::optional<OutputDir> slurm = backend_dir(job, "slurm", "logs", err);
+  if (!slurm) return 2;
+  slurm->write_atomically("array.sbatch", array_script);
+  slurm->write_atomically("merge.sbatch", merge_script);
 
   std::string array = format_array_list(tasks);
   if (o.array_limit > 0) array += "%" + std::to_string(o.array_limit);
@@ -248,7 +261,9 @@ int run_parallel(const ShardedJob& job, const ParallelOptions& o, std::ostream& 
   const fs::path dir = fs::path(job.dir) / "parallel";
   // GNU parallel writes its joblog itself: a link planted in its place goes first, so it is
   // never written through.
-  const OutputDir parallel_dir = OutputDir::open(dir.string());
+  const std::optional<OutputDir> parallel = backend_dir(job, "parallel", nullptr, err);
+  if (!parallel) return 2;
+  const OutputDir& parallel_dir = *parallel;
   struct stat st {};
   if (::fstatat(parallel_dir.fd(), "joblog", &st, AT_SYMLINK_NOFOLLOW) == 0 && S_ISLNK(st.st_mode))
     parallel_dir.remove("joblog");
