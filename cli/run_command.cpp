@@ -53,7 +53,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
                   "Chunk compression of run.mcap (as record.mcap_compression)")
       ->check(CLI::IsMember({"none", "zstd", "lz4"}));
   cmd->add_flag("--tum", args->tum,
-                "Also write DIR/tum/<community>_<id>.txt for evo (as record.tum: true)");
+                "Also write DIR/tum/drone_<community>_<id>.txt for evo (as record.tum: true)");
   cmd->add_flag("--depth", args->depth,
                 "Write every sensor's depth frames to DIR/depth/<sensor>/NNNNNN.png (16-bit, mm)");
   cmd->add_flag("--time-stamp", args->time_stamp, "Draw the simulated time on rendered frames");

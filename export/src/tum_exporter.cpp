@@ -17,8 +17,8 @@ namespace {
 // (about 4 KiB per body however many bodies).
 constexpr std::size_t kFlushBytes = 4096;
 
-// A file-safe stem, at most kMaxStem bytes: with "_<id>.txt.partial" it stays below the 255-byte
-// name limit however long the community's name is.
+// A file-safe stem, at most kMaxStem bytes: with "drone_" and "_<id>.txt.partial" it stays below
+// the 255-byte name limit however long the community's name is.
 constexpr std::size_t kMaxStem = 200;
 
 std::string safe_stem(const std::string& s) {
@@ -40,10 +40,13 @@ void append_line(std::string& buf, double t, const Vec3& p, const Quat& q) {
 
 }  // namespace
 
+// Drone files start with "drone_" and obstacle files with "obstacle_": whatever a community is
+// called (even "obstacle"), a drone's file never takes an obstacle's name. Among drones the names
+// differ too, as the id (the drone's index, digits only) ends each one.
 std::string TumExporter::drone_file(const WorldSpec& spec, int i) {
   const int c = spec.drones[static_cast<std::size_t>(i)].community;
-  return safe_stem(spec.communities[static_cast<std::size_t>(c)].name) + "_" + std::to_string(i) +
-         ".txt";
+  return "drone_" + safe_stem(spec.communities[static_cast<std::size_t>(c)].name) + "_" +
+         std::to_string(i) + ".txt";
 }
 
 std::string TumExporter::obstacle_file(int i) {
@@ -106,9 +109,18 @@ void TumExporter::write(const RecordedFrame& f) {
 void TumExporter::finish() {
   if (finished_) return;
   finished_ = true;
-  for (Body& b : bodies_) {
-    flush(b);
-    dir_.rename(b.name + ".partial", b.name);
+  // Every file is written whole before any is renamed: a failed write leaves them all .partial,
+  // never some under final names that look complete.
+  for (Body& b : bodies_) flush(b);
+  std::size_t renamed = 0;
+  try {
+    for (; renamed < bodies_.size(); ++renamed)
+      dir_.rename(bodies_[renamed].name + ".partial", bodies_[renamed].name);
+  } catch (...) {
+    for (std::size_t i = 0; i < renamed; ++i)  // back to .partial, best effort
+      ::renameat(dir_.fd(), bodies_[i].name.c_str(), dir_.fd(),
+                 (bodies_[i].name + ".partial").c_str());
+    throw;
   }
 }
 

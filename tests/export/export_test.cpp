@@ -88,8 +88,8 @@ TEST(Tum, OneFilePerBodyWithTheQuaternionScalarLastAndTheCsvsValues) {
   ASSERT_TRUE(spec);
   const fs::path dir = fresh_dir("tum");
   run_with_exports(*spec, dir);
-  EXPECT_EQ(exports::TumExporter::drone_file(*spec, 0), "alpha_0.txt");
-  EXPECT_EQ(exports::TumExporter::drone_file(*spec, 3), "beta_3.txt");
+  EXPECT_EQ(exports::TumExporter::drone_file(*spec, 0), "drone_alpha_0.txt");
+  EXPECT_EQ(exports::TumExporter::drone_file(*spec, 3), "drone_beta_3.txt");
   for (int i = 0; i < 4; ++i)
     EXPECT_TRUE(fs::exists(dir / "tum" / exports::TumExporter::drone_file(*spec, i)));
   for (int i = 0; i < 4; ++i)
@@ -139,6 +139,66 @@ TEST(Tum, OneFilePerBodyWithTheQuaternionScalarLastAndTheCsvsValues) {
   EXPECT_NEAR(std::abs(q.w() * qw + q.x() * qx + q.y() * qy + q.z() * qz), 1.0, 1e-9)
       << "TUM gives " << qx << " " << qy << " " << qz << " " << qw;
   EXPECT_NEAR(x, 4.0, 1e-9);
+}
+
+// Issue 26: a community named "obstacle" gave drone 0 the file of obstacle 0; the run failed,
+// yet tum/obstacle_0.txt kept its final name with the drone's poses in it.
+TEST(Tum, ACommunityNamedObstacleKeepsItsOwnFiles) {
+  const fs::path dir = fresh_dir("tum_names");
+  std::string text = slurp(kWorld);
+  const std::size_t at = text.find("{name: alpha,");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 12, "{name: obstacle");
+  const std::string mesh = "file: ../../../models/meshes/crate.obj";
+  const std::size_t m = text.find(mesh);
+  ASSERT_NE(m, std::string::npos);
+  text.replace(m, mesh.size(),
+               "file: " + std::string(CMASIM_SOURCE_DIR) + "/models/meshes/crate.obj");
+  const fs::path world = dir / "world.yaml";
+  std::ofstream(world) << text;
+  Diagnostics diag;
+  LoadOptions o;
+  o.duration = 1.0;
+  const auto renamed = load_world_file(world.string(), o, diag);
+  ASSERT_TRUE(renamed);
+  const auto plain = load(1.0);
+  ASSERT_TRUE(plain);
+  run_with_exports(*renamed, dir / "renamed");
+  run_with_exports(*plain, dir / "plain");
+  EXPECT_EQ(exports::TumExporter::drone_file(*renamed, 0), "drone_obstacle_0.txt");
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir / "renamed" / "tum")) {
+    EXPECT_EQ(e.path().extension(), ".txt") << "left behind: " << e.path();
+    ++files;
+  }
+  EXPECT_EQ(files, 8);  // 4 drones and 4 obstacles, none sharing a name
+  // The obstacles' files hold the obstacles, as in the same world with its own names.
+  for (int i = 0; i < 4; ++i) {
+    const std::string f = exports::TumExporter::obstacle_file(i);
+    EXPECT_EQ(slurp(dir / "renamed" / "tum" / f), slurp(dir / "plain" / "tum" / f)) << f;
+  }
+}
+
+// Every file is written whole before any is renamed: a failure at the last body leaves every
+// file .partial, none under a final name that looks complete.
+TEST(Tum, AFailedFinishLeavesNoFileUnderItsFinalName) {
+  auto spec = load(1.0);
+  ASSERT_TRUE(spec);
+  const fs::path dir = fresh_dir("tum_fail");
+  const OutputDir out = OutputDir::open(dir.string());
+  exports::TumExporter tum(*spec, out);
+  const std::vector<DroneState> drones(spec->drones.size());
+  const std::vector<ObstacleState> obstacles(spec->obstacles.size());
+  RecordedFrame f;
+  f.has_state = true;
+  f.drones = drones;
+  f.obstacles = obstacles;
+  tum.write(f);
+  const int last = static_cast<int>(spec->obstacles.size()) - 1;
+  fs::remove(dir / "tum" / (exports::TumExporter::obstacle_file(last) + ".partial"));
+  EXPECT_THROW(tum.finish(), std::runtime_error);
+  for (const auto& e : fs::directory_iterator(dir / "tum"))
+    EXPECT_EQ(e.path().extension(), ".partial") << "final name after a failure: " << e.path();
 }
 
 TEST(Csv, ColumnsNameTheirFrame) {

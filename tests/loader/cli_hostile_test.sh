@@ -138,7 +138,7 @@ mkdir -p "$work/real_out"
 expect 2 "symbolic link" -- run "$tiny" --out "$work/link_out"
 # The exports (run.mcap, tum/) and scene.json: planted links are removed, not written through;
 # a tum/ folder that is a link is refused.
-for planted in run.mcap.partial run.mcap scene.json.tmp tum/a_0.txt.partial; do
+for planted in run.mcap.partial run.mcap scene.json.tmp tum/drone_a_0.txt.partial; do
   d="$work/planted_x_${planted//\//_}"
   mkdir -p "$d/tum"
   ln -s "$target" "$d/$planted"

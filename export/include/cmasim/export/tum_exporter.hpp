@@ -1,11 +1,13 @@
 #pragma once
 // TumExporter: TUM RGB-D trajectory files, the format evo reads (`evo_traj tum ...`):
-//   DIR/tum/<community>_<id>.txt   one per drone (community name made file-safe)
-//   DIR/tum/obstacle_<id>.txt      one per obstacle
+//   DIR/tum/drone_<community>_<id>.txt   one per drone (community name made file-safe)
+//   DIR/tum/obstacle_<id>.txt            one per obstacle
+// The two prefixes keep drones and obstacles apart whatever the communities are called.
 // Each line is `timestamp tx ty tz qx qy qz qw`: simulated time [s], the body's position in W
 // [m] and its orientation in W as a unit quaternion, scalar LAST (trajectory.csv has it first).
 // A RecordSink: lines are formatted on the writer thread into small per-body buffers, appended
-// to `<name>.txt.partial` files as they fill, and the files are renamed when the run ends.
+// to `<name>.txt.partial` files as they fill, and the files are renamed when the run ends (all
+// of them, once every one is written whole).
 #include <string>
 #include <vector>
 

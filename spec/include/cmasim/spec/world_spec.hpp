@@ -189,7 +189,7 @@ struct RecordSpec {
   double rate_hz = 60.0;  // trajectory and obstacle rows per second of simulated time
   bool mcap = false;      // also write run.mcap (Foxglove); `cmasim run --mcap` turns it on
   McapCompressionKind mcap_compression = McapCompressionKind::Zstd;  // its chunks
-  bool tum = false;  // also write tum/<community>_<id>.txt (evo); `--tum` turns it on
+  bool tum = false;  // also write tum/drone_<community>_<id>.txt (evo); `--tum` turns it on
   SourceLoc loc;
 };
 
