@@ -32,6 +32,12 @@ if(TARGET cmasim)
     set_tests_properties(loader.cli_hostile.${section} PROPERTIES TIMEOUT 600
                          ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
   endforeach()
+  # Hostile output folders (issue 26): --out as a link however the path ends, links planted
+  # inside --out (shards/, models/, slurm/, parallel/), for every command that writes.
+  add_test(NAME loader.cli_hostile.outputs
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_outputs_test.sh $<TARGET_FILE:cmasim>)
+  set_tests_properties(loader.cli_hostile.outputs PROPERTIES TIMEOUT 600
+                       ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
 endif()
 # strace and `ulimit -v` do not work under the sanitizers (LeakSanitizer needs ptrace, ASan
 # reserves terabytes of address space): these two run in the normal build only.
