@@ -32,6 +32,17 @@ if(TARGET cmasim)
     set_tests_properties(loader.cli_hostile.${section} PROPERTIES TIMEOUT 600
                          ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
   endforeach()
+  # One script per surface of issue 26 (hostile_SURFACE_test.sh). Peak memory is checked
+  # outside the sanitizers only (their shadow memory counts as resident).
+  if(CMASIM_SANITIZE)
+    set(cmasim_check_rss 0)
+  else()
+    set(cmasim_check_rss 1)
+  endif()
+  add_test(NAME loader.cli_hostile.view
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_view_test.sh $<TARGET_FILE:cmasim>)
+  set_tests_properties(loader.cli_hostile.view PROPERTIES TIMEOUT 600
+                       ENVIRONMENT "GALLIUM_DRIVER=llvmpipe;CMASIM_CHECK_RSS=${cmasim_check_rss}")
 endif()
 # strace and `ulimit -v` do not work under the sanitizers (LeakSanitizer needs ptrace, ASan
 # reserves terabytes of address space): these two run in the normal build only.

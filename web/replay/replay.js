@@ -23,22 +23,29 @@
   view.appendChild(renderer.domElement);
   const scene = new THREE.Scene();
   scene.background = new THREE.Color(0xf4f4f2);
-  const camera = new THREE.PerspectiveCamera(50, 1, 0.05, 1000);
+  const [ax, ay, az] = data.arena;
+  // The arena may be up to 1e6 m a side (cmasim view checks it): the camera's depth range and
+  // the zoom follow its size.
+  const arenaDiagonal = Math.hypot(ax, ay, az);
+  const far = Math.max(1000, 4 * arenaDiagonal);
+  const camera = new THREE.PerspectiveCamera(50, 1, Math.max(0.05, far / 1e6), far);
   camera.up.set(0, 0, 1);
   scene.add(new THREE.HemisphereLight(0xffffff, 0x777777, 2.2));
   const sun = new THREE.DirectionalLight(0xffffff, 1.6);
   sun.position.set(0.3, -0.5, 1);
   scene.add(sun);
 
-  const [ax, ay, az] = data.arena;
   const floor = new THREE.Mesh(new THREE.PlaneGeometry(ax, ay),
     new THREE.MeshLambertMaterial({ color: 0xdcdcd6 }));
   floor.position.set(ax / 2, ay / 2, 0);
   scene.add(floor);
-  // A 1 m grid on the floor, exactly the arena's extent.
+  // A grid on the floor, exactly the arena's extent: 1 m, or 10 m, 100 m, ... so that it has at
+  // most 200 lines a side.
+  let gridStep = 1;
+  while (Math.max(ax, ay) / gridStep > 200) gridStep *= 10;
   const gridPoints = [];
-  for (let x = 0; x <= ax + 1e-9; x += 1) gridPoints.push(x, 0, 0.002, x, ay, 0.002);
-  for (let y = 0; y <= ay + 1e-9; y += 1) gridPoints.push(0, y, 0.002, ax, y, 0.002);
+  for (let i = 0; i * gridStep <= ax + 1e-9; i++) gridPoints.push(i * gridStep, 0, 0.002, i * gridStep, ay, 0.002);
+  for (let i = 0; i * gridStep <= ay + 1e-9; i++) gridPoints.push(0, i * gridStep, 0.002, ax, i * gridStep, 0.002);
   const gridGeometry = new THREE.BufferGeometry();
   gridGeometry.setAttribute("position", new THREE.Float32BufferAttribute(gridPoints, 3));
   scene.add(new THREE.LineSegments(gridGeometry, new THREE.LineBasicMaterial({ color: 0xbdbdb5 })));
@@ -140,7 +147,7 @@
   }
 
   // --- cameras -----------------------------------------------------------------------------
-  const orbit = { target: new THREE.Vector3(ax / 2, ay / 2, az * 0.3), dist: 1.25 * Math.hypot(ax, ay, az), az: -Math.PI / 2 + 0.5, el: 0.75 };
+  const orbit = { target: new THREE.Vector3(ax / 2, ay / 2, az * 0.3), dist: 1.25 * arenaDiagonal, az: -Math.PI / 2 + 0.5, el: 0.75 };
   const cameraSelect = document.getElementById("camera");
   cameraSelect.add(new Option("orbit", "orbit"));
   data.drones.forEach((d, i) => cameraSelect.add(new Option(`follow drone ${i} (${data.communities[d.community].name})`, String(i))));
@@ -174,7 +181,7 @@
   });
   renderer.domElement.addEventListener("wheel", (e) => {
     e.preventDefault();
-    orbit.dist = Math.min(500, Math.max(1, orbit.dist * Math.exp(0.001 * e.deltaY)));
+    orbit.dist = Math.min(Math.max(500, 2 * arenaDiagonal), Math.max(1, orbit.dist * Math.exp(0.001 * e.deltaY)));
   }, { passive: false });
 
   // --- controls ----------------------------------------------------------------------------
@@ -196,7 +203,12 @@
   document.getElementById("status").textContent =
     `${nd} drones, ${no} obstacles, ${data.outcome}\n` +
     `drone contacts: ${byKind[0]} drone\u2013obstacle, ${byKind[1]} drone\u2013drone, ` +
-    `${byKind[2]} drone\u2013arena; ${byKind[3] + byKind[4]} obstacle contacts`;
+    `${byKind[2]} drone\u2013arena; ${byKind[3] + byKind[4]} obstacle contacts` +
+    // The page's frames are a sample of the recorded ones: say so when some were left out.
+    (nf < data.recorded_frames
+      ? `\n${nf} of ${data.recorded_frames} recorded frames shown (at most ${data.rate} per second` +
+        (data.stride > 1 ? `, every ${data.stride}th at most, to fit the page` : "") + "); every contact shown"
+      : "");
   const legend = document.getElementById("legend");
   data.communities.forEach((c) => {
     const row = document.createElement("div");
