@@ -1,7 +1,9 @@
 # The export formats (export/, web/): C++ checks, the independent MCAP reader (node), the page's
 # JavaScript unit tests, and the replay page in a real browser (chromium, headless).
-cmasim_add_test(export_tests SOURCES export_test.cpp
-                LIBS cmasim_export cmasim_web cmasim_recording)
+cmasim_add_test(export_tests SOURCES export_test.cpp replay_input_test.cpp
+                LIBS cmasim_export cmasim_web cmasim_recording nlohmann_json::nlohmann_json)
+# replay_input_test.cpp tests the page's readers, which are internal to the web library.
+target_include_directories(export_tests PRIVATE ${PROJECT_SOURCE_DIR}/web/src)
 find_program(CMASIM_NODE_FOR_TESTS node)
 if(CMASIM_NODE_FOR_TESTS)
   add_test(NAME mcap_independent_reader

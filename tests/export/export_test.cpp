@@ -268,6 +268,45 @@ TEST(ReplayPage, HoldsTheRunAndStaysSmall) {
   EXPECT_EQ(web::write_replay_page(dir.string(), o).frames, 13);  // t = 0, 0.25, ..., 3
 }
 
+// The page's budget of numbers covers the scene, every contact and the frames: frames are
+// thinned to fit, and the page says so; contacts are never dropped, so too many are refused.
+TEST(ReplayPage, TheBudgetThinsFramesAndNeverDropsAContact) {
+  auto spec = load();
+  ASSERT_TRUE(spec);
+  const fs::path dir = fresh_dir("budget");
+  run_with_exports(*spec, dir);
+  web::ReplayOptions o;
+  o.max_samples = 6000;  // the scene (a mesh, 8 bodies) and about 40 of the 91 frames
+  const web::ReplayStats s = web::write_replay_page(dir.string(), o);
+  EXPECT_EQ(s.recorded_frames, 91);
+  EXPECT_LT(s.frames, 91);
+  EXPECT_GE(s.frames, 10);
+  const std::string page = slurp(dir / "replay.html");
+  EXPECT_NE(page.find("\"recorded_frames\":91"), std::string::npos);
+  EXPECT_EQ(page.find("\"stride\":1,"), std::string::npos);  // thinned beyond the rate
+
+  // 2000 contacts (8000 numbers) do not fit in 6000: refused, events.csv named, whether the
+  // file's size says so first (rows of 30 bytes) or the count of its rows (rows of 18).
+  for (const char* t : {"1.000000000", "1"}) {
+    {
+      std::ofstream e(dir / "events.csv", std::ios::binary);
+      e << "t,kind,a,b\n";
+      for (int i = 0; i < 2000; ++i) e << t << ",drone-arena,0,-1\n";
+    }
+    try {
+      web::write_replay_page(dir.string(), o);
+      ADD_FAILURE() << "a page that dropped contacts";
+    } catch (const web::ReplayInputError& e) {
+      ASSERT_EQ(e.problems().size(), 1u);
+      EXPECT_NE(e.problems()[0].find("events.csv:"), std::string::npos) << e.problems()[0];
+      EXPECT_NE(e.problems()[0].find("contacts are never dropped"), std::string::npos)
+          << e.problems()[0];
+    }
+  }
+  // With the default budget they all are on the page.
+  EXPECT_EQ(web::write_replay_page(dir.string()).contacts, 2000);
+}
+
 std::vector<std::string> view_problems(const std::string& dir) {
   try {
     web::write_replay_page(dir);

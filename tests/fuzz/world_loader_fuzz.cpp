@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cmasim/spec/world_loader.hpp"
+#include "line_lengths.hpp"
 
 namespace {
 
@@ -25,14 +26,7 @@ namespace {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string kName = "fuzz.yaml";
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  // Length in bytes of each line, for checking that errors point inside the text.
-  std::vector<std::size_t> line_bytes(1, 0);
-  for (char c : text) {
-    if (c == '\n')
-      line_bytes.push_back(0);
-    else
-      ++line_bytes.back();
-  }
+  const std::vector<std::size_t> line_bytes = line_lengths(text);
 
   cmasim::Diagnostics diag;
   // The guidance is searched on small grids only: a field of millions of cells is legitimate

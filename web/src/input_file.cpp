@@ -30,7 +30,7 @@ std::string what_is_there(const std::string& path) {
 }
 
 std::unique_ptr<ByteReader> open_input(const std::string& path, std::uint64_t max_bytes,
-                                       std::string& problem, std::uint64_t* size) {
+                                       std::string& problem, const std::string& bound) {
   const auto fail = [&](const std::string& what) {
     problem = path + ": error: " + what;
     return nullptr;
@@ -53,9 +53,8 @@ std::unique_ptr<ByteReader> open_input(const std::string& path, std::uint64_t ma
   if (bytes > max_bytes) {
     ::close(fd);
     return fail("is " + std::to_string(bytes) + " bytes, more than the " +
-                std::to_string(max_bytes) + " allowed for it (docs/replay.md)");
+                std::to_string(max_bytes) + " allowed for it (" + bound + ")");
   }
-  if (size) *size = bytes;
   // Reads block from here on (a regular file never blocks; the flag only matters for open).
   ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
   return std::make_unique<ByteReader>(fd, max_bytes);

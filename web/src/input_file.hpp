@@ -16,7 +16,9 @@ std::string what_is_there(const std::string& path);
 // Opens `path` for reading (O_NOFOLLOW | O_NONBLOCK, checked again with fstat after opening).
 // On a problem, returns null and sets `problem` ("PATH: error: is a FIFO (named pipe)", "PATH:
 // error: is 9000000000 bytes, more than the 8589934592 allowed for it", ...).
+// `bound` says where the bound comes from, in that message.
 std::unique_ptr<ByteReader> open_input(const std::string& path, std::uint64_t max_bytes,
-                                       std::string& problem, std::uint64_t* size = nullptr);
+                                       std::string& problem,
+                                       const std::string& bound = "docs/replay.md");
 
 }  // namespace cmasim::web

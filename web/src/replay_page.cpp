@@ -47,9 +47,10 @@ std::string b64(const std::vector<T>& v) {
 
 // Opens one input, or adds its problem.
 std::unique_ptr<ByteReader> open_or_note(const std::string& path, std::uint64_t max_bytes,
-                                         std::vector<std::string>& problems) {
+                                         std::vector<std::string>& problems,
+                                         const std::string& bound = "docs/replay.md") {
   std::string problem;
-  auto in = open_input(path, max_bytes, problem);
+  auto in = open_input(path, max_bytes, problem, bound);
   if (!in) problems.push_back(problem);
   return in;
 }
@@ -107,7 +108,10 @@ ReplayStats write_replay_page(const std::string& dir, const ReplayOptions& optio
   std::vector<float> events;
   {
     const std::size_t max_events = (budget - fixed - 3 * per_frame) / 4;
-    auto in = open_or_note(events_path, 4096 + max_events * kMaxEventRowBytes, problems);
+    auto in = open_or_note(events_path, 4096 + max_events * kMaxEventRowBytes, problems,
+                           "the page holds " + std::to_string(max_events) +
+                               " contacts beside this scene, and contacts are never dropped; "
+                               "docs/replay.md");
     if (in) read_events(*in, events_path, nd, no, max_time, max_events, events, problems);
   }
   if (!problems.empty()) refuse(problems);

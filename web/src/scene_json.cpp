@@ -63,7 +63,6 @@ struct Schema {
   std::size_t max_bytes = kMaxText;  // strings
 };
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::size_t kAny = std::numeric_limits<std::size_t>::max();
 
 constexpr Schema text(Slot s = Slot::None) {
@@ -292,6 +291,7 @@ class SceneReader : public json::json_sax_t {
     const std::size_t at = what.find(": ", what.find("column"));
     if (at != std::string::npos) what = what.substr(at + 2);
     if (!in_.error().empty()) what = "cannot read on: " + in_.error();
+    stack_.clear();  // the key path of where the parser stopped would mislead
     problem(in_.here(),
             "not valid JSON: " + printable(what, 200) +
                 (in_.peek() < 0 ? " (truncated? the run did not finish writing it)" : ""));

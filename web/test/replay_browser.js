@@ -163,6 +163,33 @@ async function main() {
     await b2.close();
   }
   errors2.forEach((e) => fail("default world console: " + e));
+
+  // The largest arena scene.json allows (1e6 m a side, issue 26: a 1e9 m one left a blank page)
+  // loads cleanly with a finite camera; a page with fewer frames than recorded says so.
+  const wide = path.join(work, "wide");
+  fs.cpSync(dir, wide, { recursive: true });
+  const wideScene = JSON.parse(fs.readFileSync(path.join(wide, "scene.json"), "utf8"));
+  wideScene.arena.size = [1e6, 1e6, 1e6];
+  fs.writeFileSync(path.join(wide, "scene.json"), JSON.stringify(wideScene));
+  run(["view", wide, "--rate", "4"]);
+  const b3 = await launch(chromium, { width: 800, height: 600 });
+  const errors3 = [];
+  try {
+    if (!(await openPage(b3, path.join(wide, "replay.html"), errors3))) fail("1e6 m arena page never became ready");
+    const cam = await evaluate(b3, "cmasimReplay.camera()");
+    if (![...cam.view, ...cam.projection].every(Number.isFinite)) fail("1e6 m arena: a camera matrix that is not finite");
+    const status = await evaluate(b3, "document.getElementById('status').textContent");
+    if (!/13 of 91 recorded frames shown \(at most 4 per second\)/.test(status)) fail(`thinned page's status '${status}'`);
+    // The arena's floor centre and far corner lie inside the camera's depth range.
+    for (const p of [[5e5, 5e5, 0], [1e6, 1e6, 1e6], [0, 0, 0]]) {
+      const mul = (m, v) => [0, 1, 2, 3].map((r) => m[r] * v[0] + m[4 + r] * v[1] + m[8 + r] * v[2] + m[12 + r] * v[3]);
+      const clip = mul(cam.projection, mul(cam.view, [...p, 1]));
+      if (!(clip[3] > 0 && Math.abs(clip[2] / clip[3]) <= 1)) fail(`1e6 m arena: (${p}) is outside the camera's depth range`);
+    }
+  } finally {
+    await b3.close();
+  }
+  errors3.forEach((e) => fail("1e6 m arena console: " + e));
   if (failures.length) process.exit(1);
   console.log("replay page: all checks passed");
 }
