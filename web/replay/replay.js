@@ -207,7 +207,7 @@
     // The page's frames are a sample of the recorded ones: say so when some were left out.
     (nf < data.recorded_frames
       ? `\n${nf} of ${data.recorded_frames} recorded frames shown (at most ${data.rate} per second` +
-        (data.stride > 1 ? `, every ${data.stride}th at most, to fit the page` : "") + "); every contact shown"
+        (data.stride > 1 ? `, at most 1 in ${data.stride} recorded, to fit the page` : "") + "); every contact shown"
       : "");
   const legend = document.getElementById("legend");
   data.communities.forEach((c) => {

@@ -31,8 +31,9 @@ constexpr std::uint64_t kMaxSummaryBytes = std::uint64_t{1} << 20;
 // The longest events.csv row a run writes: t (at most 13 integer digits, 9 decimals), the
 // longest kind, two indices of at most 6 digits, 3 commas and a newline.
 constexpr std::uint64_t kMaxEventRowBytes = 24 + 17 + 2 * 6 + 4;
-// scene.json: every value of it takes at least 2 bytes ("0,"); a number at most 25.
-constexpr std::uint64_t kMaxSceneValueBytes = 32;
+// scene.json: 16 bytes per value of its bound of values (twice the page's budget): 256 MiB by
+// default. A run's mesh coordinates take about 20 bytes each, its other values far fewer.
+constexpr std::uint64_t kSceneBytesPerValue = 16;
 
 template <typename T>
 std::string b64(const std::vector<T>& v) {
@@ -86,7 +87,7 @@ ReplayStats write_replay_page(const std::string& dir, const ReplayOptions& optio
   const std::size_t max_scene_values = 2 * budget;
   Scene scene;
   {
-    auto in = open_or_note(scene_path, max_scene_values * kMaxSceneValueBytes / 2, problems);
+    auto in = open_or_note(scene_path, max_scene_values * kSceneBytesPerValue, problems);
     if (!in || !read_scene(*in, scene_path, max_scene_values, scene, problems)) refuse(problems);
   }
   const int nd = static_cast<int>(scene.drones.size()),

@@ -23,8 +23,9 @@ class ReplayInputError : public std::runtime_error {
 
 struct ReplayOptions {
   double rate_hz = 30.0;  // frames per second of simulated time kept on the page (at most)
-  // Bound on the page's sampled numbers (frames x bodies x 7): longer or larger runs keep fewer
-  // frames, so a page stays small enough for a browser (~8M floats = 43 MB of base64).
+  // Bound on the page's numbers, all inputs together (~8M floats = 43 MB of base64): the scene's,
+  // every contact's (never dropped: too many is bad input), and the frames' (1 + 7 per body),
+  // thinned to fit. scene.json is bounded at twice this many values (docs/replay.md).
   std::size_t max_samples = 8'000'000;
 };
 
