@@ -21,6 +21,8 @@ fresh() {  # fresh NAME: a copy of the run to tamper with, in $work/NAME
 }
 fresh good
 expect 0 "1 drones, 1 obstacles" -- view "$work/good"
+expect 2 "--rate: must be a number in [1, 1000] Hz, got 'nan'" -- view --rate nan "$work/good"
+expect 2 "--rate: must be in [1, 1000] Hz, got 0.5" -- view --rate 0.5 "$work/good"
 
 # within_bounds LIMIT_MB LIMIT_S -- ARGS: cmasim ARGS exits 2 within LIMIT_S s and LIMIT_MB of
 # peak memory (not checked under the sanitizers, whose shadow memory is counted).

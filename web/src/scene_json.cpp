@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "csv_reader.hpp"
+#include "json_positions.hpp"
 #include "printable.hpp"
 
 namespace cmasim::web {
@@ -171,65 +172,6 @@ const char* type_name(Type t) {
   }
   return "?";
 }
-
-// --- where each token starts ----------------------------------------------------------------
-
-// The bytes nlohmann's lexer reads, with the line and column where the last token began (the
-// SAX events carry no position; a value's event comes right after its token is read).
-class JsonInput {
- public:
-  explicit JsonInput(ByteReader& in) : in_(in) {}
-  int peek() { return in_.peek(); }
-  void advance() {
-    const int c = in_.peek();
-    if (c < 0) return;
-    in_.advance();
-    if (in_string_) {
-      if (escape_)
-        escape_ = false;
-      else if (c == '\\')
-        escape_ = true;
-      else if (c == '"')
-        in_string_ = false;
-      return;
-    }
-    const bool space = c == ' ' || c == '\t' || c == '\n' || c == '\r';
-    const bool separator = space || c == ',' || c == ':' || c == ']' || c == '}';
-    const bool opener = c == '[' || c == '{' || c == '"';
-    if (opener || (!separator && after_separator_)) token_ = {in_.line(), in_.column()};
-    in_string_ = c == '"';
-    after_separator_ = separator || c == '[' || c == '{';
-  }
-  Where token() const { return token_; }
-  Where here() const { return {in_.line(), std::max(1L, in_.column())}; }
-  const std::string& error() const { return in_.error(); }
-
- private:
-  ByteReader& in_;
-  bool in_string_ = false, escape_ = false, after_separator_ = true;
-  Where token_{1, 1};
-};
-
-struct JsonIterator {
-  using iterator_category = std::input_iterator_tag;
-  using value_type = char;
-  using difference_type = std::ptrdiff_t;
-  using pointer = const char*;
-  using reference = char;
-  JsonInput* in = nullptr;  // null: the end
-  char operator*() const { return static_cast<char>(in->peek()); }
-  JsonIterator& operator++() {
-    in->advance();
-    return *this;
-  }
-  JsonIterator operator++(int) {
-    JsonIterator old = *this;
-    in->advance();
-    return old;
-  }
-  bool done() const { return in == nullptr || in->peek() < 0; }
-  bool operator==(const JsonIterator& o) const { return done() == o.done(); }
-};
 
 // --- the SAX handler ------------------------------------------------------------------------
 
