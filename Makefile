@@ -74,7 +74,7 @@ asan-test: deps web-deps
 
 # libFuzzer run of the world loader for FUZZ_SECONDS (clang, ASan, UBSan; build-fuzz). New corpus
 # entries and crash inputs go to a scratch directory, never into the repository. docs/fuzzing.md.
-FUZZ_SECONDS ?= 60
+FUZZ_SECONDS ?= 120
 fuzz:
 	tools/fuzz.sh $(FUZZ_SECONDS)
 

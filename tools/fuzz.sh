@@ -2,15 +2,16 @@
 # Builds the fuzz targets (clang, libFuzzer + ASan + UBSan) in build-fuzz and runs each for a
 # bounded time: the world loader, seeded with every shipped world and the bad corpus, then the
 # mesh loader, seeded with OBJ, STL (ASCII and binary), PLY (ASCII and binary) and DAE files,
-# then the sweep merge's shard files, seeded with real shard files of small sweeps.
-# Usage: tools/fuzz.sh [SECONDS]   (default 60 in all: 2/5 each for the loaders, 1/5 for shards)
+# then the sweep merge's shard files, seeded with real shard files of small sweeps, then what
+# `cmasim view` reads (scene.json, the CSV files), seeded with a real run's files.
+# Usage: tools/fuzz.sh [SECONDS]   (default 120 in all: an equal share for each target)
 # Exit code: 0 if nothing was found; non-zero on a crash, leak, hang (> 5 s on one input) or
 # memory blow-up (> 2 GB). The offending input is written to $FUZZ_OUT/artifacts/ (kept);
 # a clean run without FUZZ_OUT removes its scratch directory.
 # Environment: FUZZ_OUT (scratch directory for the new corpus entries and artifacts; default a
 # fresh directory under /tmp), JOBS (build parallelism, default 2).
 set -euo pipefail
-seconds="${1:-60}"
+seconds="${1:-120}"
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="$root/build-fuzz"
 jobs="${JOBS:-2}"
@@ -24,10 +25,10 @@ if [[ ! -f "$build/build.ninja" ]]; then
     -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMASIM_FUZZ=ON \
     -DCMASIM_BUILD_TESTS=OFF -DCMASIM_BUILD_BENCH=OFF -DCMASIM_BUILD_RENDER=OFF >/dev/null
 fi
-cmake --build "$build" --target world_loader_fuzz mesh_loader_fuzz shard_merge_fuzz -j "$jobs"
-# SECONDS is the total: each target has its share.
-shard_share=$(((seconds + 4) / 5))
-half=$(((seconds - shard_share + 1) / 2))
+targets=(world_loader_fuzz mesh_loader_fuzz shard_merge_fuzz scene_json_fuzz)
+cmake --build "$build" --target "${targets[@]}" -j "$jobs"
+# SECONDS is the total: each target has an equal share.
+share=$(((seconds + ${#targets[@]} - 1) / ${#targets[@]}))
 
 # Seeds: read-only inputs. New entries go to $out/corpus, never into the repository.
 seeds="$out/seeds"
@@ -47,7 +48,7 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 status=0
 "$build/tests/fuzz/world_loader_fuzz" \
-  -max_total_time="$half" -timeout=5 -rss_limit_mb=2048 -max_len=65536 \
+  -max_total_time="$share" -timeout=5 -rss_limit_mb=2048 -max_len=65536 \
   -dict="$root/tests/fuzz/world.dict" -artifact_prefix="$out/artifacts/" \
   -print_final_stats=1 \
   "$out/corpus" "$seeds" || status=$?
@@ -57,7 +58,7 @@ mkdir -p "$out/mesh_corpus"
 if [[ $status -eq 0 ]]; then
   LSAN_OPTIONS="suppressions=$root/tests/fuzz/mesh_lsan.supp" \
     "$build/tests/fuzz/mesh_loader_fuzz" \
-    -max_total_time="$half" -timeout=5 -rss_limit_mb=1024 -max_len=65536 \
+    -max_total_time="$share" -timeout=5 -rss_limit_mb=1024 -max_len=65536 \
     -artifact_prefix="$out/artifacts/mesh-" -print_final_stats=1 \
     "$out/mesh_corpus" "$root/tests/fuzz/mesh_seeds" || status=$?
 fi
@@ -65,9 +66,18 @@ fi
 mkdir -p "$out/shard_corpus"
 if [[ $status -eq 0 ]]; then
   "$build/tests/fuzz/shard_merge_fuzz" \
-    -max_total_time="$shard_share" -timeout=5 -rss_limit_mb=2048 -max_len=65536 \
+    -max_total_time="$share" -timeout=5 -rss_limit_mb=2048 -max_len=65536 \
     -artifact_prefix="$out/artifacts/shard-" -print_final_stats=1 \
     "$out/shard_corpus" "$root/tests/fuzz/shard_seeds" || status=$?
+fi
+# What `cmasim view` reads: scene.json against its schema, and (inputs starting "t,") the CSV
+# readers. -rss_limit_mb catches a count that is allocated before it is bounded.
+mkdir -p "$out/view_corpus"
+if [[ $status -eq 0 ]]; then
+  "$build/tests/fuzz/scene_json_fuzz" \
+    -max_total_time="$share" -timeout=5 -rss_limit_mb=1024 -max_len=65536 \
+    -dict="$root/tests/fuzz/scene.dict" -artifact_prefix="$out/artifacts/view-" \
+    -print_final_stats=1 "$out/view_corpus" "$root/tests/fuzz/view_seeds" || status=$?
 fi
 if [[ $status -ne 0 ]]; then
   echo "fuzz: FAILED (exit $status); the input is in $out/artifacts/" >&2
