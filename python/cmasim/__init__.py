@@ -61,7 +61,8 @@ def run(world=None, out=None, *, seed=None, duration=None, force=False, frames=F
     Returns summary.json as a dict (with "out" added). Ctrl-C raises KeyboardInterrupt after
     the run stopped cleanly: complete rows, summary.json with "complete": false. An exception
     of a planner ends the run the same way and then propagates. Raises cmasim.WorldError for a
-    bad world and ValueError for bad arguments.
+    bad world, ValueError for bad arguments, and OSError when an output cannot be written (a
+    full disk: the message names the file and the reason; the files keep their .partial names).
     """
     if not isinstance(world, World):
         world = load_world(world, seed=seed, duration=duration)
@@ -71,8 +72,14 @@ def run(world=None, out=None, *, seed=None, duration=None, force=False, frames=F
         out = _os.path.join("out", world.name)
     out = _os.fspath(out)
     _core_run = _core_module()._run
-    _core_run(world, out, force, frames, video, list(cameras or []), mcap, mcap_compression,
-              tum, time_stamp, progress, planner)
+    result = _core_run(world, out, force, frames, video, list(cameras or []), mcap,
+                       mcap_compression, tum, time_stamp, progress, planner)
+    if result["outcome"] == "recording_failed":
+        # A full disk or an I/O error: the files keep their .partial names, and summary.json
+        # (complete: false) exists only if there was room for it. Never a summary returned as
+        # if the run had been recorded.
+        raise OSError("cmasim.run: recording failed: " + result["failure"] +
+                      " (what was written keeps its .partial name; see docs/output.md)")
     with open(_os.path.join(out, "summary.json"), encoding="utf-8") as f:
         summary = _json.load(f)
     summary["out"] = out

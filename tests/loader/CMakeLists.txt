@@ -32,6 +32,25 @@ if(TARGET cmasim)
     set_tests_properties(loader.cli_hostile.${section} PROPERTIES TIMEOUT 600
                          ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
   endforeach()
+  # Issue 26's surfaces, one script each (hostile_SURFACE_test.sh, beside hostile_common.sh).
+  # names: control bytes in every name through run, view and the exports. diskfull: a disk
+  # that fills mid-run (tmpfs, root only: exit 77 skips), from the CLI and from Python;
+  # estimate: outputs refused up front by their projected size.
+  set(hostile_python_env "")
+  if(TARGET cmasim_python AND NOT CMASIM_SANITIZE)
+    set(hostile_python_env PYTHONPATH=${PROJECT_BINARY_DIR}/python CMASIM_HOSTILE_PYTHON=1)
+  endif()
+  foreach(case diskfull:diskfull)
+    string(REPLACE ":" ";" parts ${case})
+    list(GET parts 0 surface)
+    list(GET parts 1 section)
+    add_test(NAME loader.cli_hostile.${section}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_${surface}_test.sh $<TARGET_FILE:cmasim>
+                     ${section})
+    set_tests_properties(loader.cli_hostile.${section} PROPERTIES TIMEOUT 600
+                         ENVIRONMENT "GALLIUM_DRIVER=llvmpipe;${hostile_python_env}"
+                         SKIP_RETURN_CODE 77)
+  endforeach()
 endif()
 # strace and `ulimit -v` do not work under the sanitizers (LeakSanitizer needs ptrace, ASan
 # reserves terabytes of address space): these two run in the normal build only.

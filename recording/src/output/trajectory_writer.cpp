@@ -15,11 +15,14 @@ constexpr int kTimeDecimals = 9, kLinearDecimals = 6, kQuatDecimals = 9, kRpmDec
 constexpr std::size_t kFieldBytes = 41;
 
 // Writes one CSV row straight into a file's buffer, with a ',' before every field but the first.
+// end() finishes the row, and may throw (a full buffer is written out, and the disk may be full):
+// so it is a call of its own, never the destructor's work. A destructor that throws terminates
+// the process (destructors are noexcept), which is how a full disk once aborted a run.
 class RowWriter {
  public:
   RowWriter(OutputFile& f, std::size_t max_bytes)
       : f_(f), begin_(f.reserve(max_bytes)), p_(begin_) {}
-  ~RowWriter() {
+  void end() {
     f_.commit_reserved(static_cast<std::size_t>(p_ - begin_));
     f_.end_row();
   }
@@ -205,7 +208,8 @@ void TrajectoryWriter::write_rows(const Frame& f) {
         .num(ev.t, kTimeDecimals)
         .text(to_string(ev.e.kind))
         .integer(ev.e.a)
-        .integer(ev.e.b);
+        .integer(ev.e.b)
+        .end();
   }
   if (!f.has_rows) return;
   for (std::size_t i = 0; i < f.drones.size(); ++i) {
@@ -224,6 +228,7 @@ void TrajectoryWriter::write_rows(const Frame& f) {
         row.empty();
       }
     }
+    row.end();
   }
   for (std::size_t i = 0; i < f.obstacles.size(); ++i) {
     const ObstacleState& o = f.obstacles[i];
@@ -233,7 +238,8 @@ void TrajectoryWriter::write_rows(const Frame& f) {
         .vec(o.p_WO, kLinearDecimals)
         .vec(o.v_WO_W, kLinearDecimals)
         .quat(o.q_WO)
-        .vec(o.w_WO_W, kLinearDecimals);
+        .vec(o.w_WO_W, kLinearDecimals)
+        .end();
   }
 }
 
