@@ -2,6 +2,8 @@
 
 #include <ostream>
 
+#include "cmasim/spec/names.hpp"
+
 namespace cmasim {
 
 void Diagnostics::error(const SourceLoc& loc, std::string message) {
@@ -19,8 +21,10 @@ void Diagnostics::print(std::ostream& os) const {
   for (const Diagnostic& d : items_) os << format_diagnostic(d) << '\n';
 }
 
+// File names and messages quote what a file holds (an unknown key, a name): printed through
+// printable(), a crafted file can never send a terminal control sequence.
 std::string format_diagnostic(const Diagnostic& d) {
-  std::string out = d.loc.file.empty() ? std::string("cmasim") : d.loc.file;
+  std::string out = d.loc.file.empty() ? std::string("cmasim") : printable(d.loc.file);
   if (d.loc.line > 0) {
     out += ':' + std::to_string(d.loc.line);
     if (d.loc.column > 0) out += ':' + std::to_string(d.loc.column);
@@ -36,7 +40,7 @@ std::string format_diagnostic(const Diagnostic& d) {
       out += ": note: ";
       break;
   }
-  return out + d.message;
+  return out + printable(d.message);
 }
 
 }  // namespace cmasim

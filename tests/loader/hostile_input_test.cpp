@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "cmasim/spec/names.hpp"
 #include "loader/mesh_loader.hpp"
 #include "loader/yaml_parse.hpp"
 #include "test_util.hpp"
@@ -45,13 +46,40 @@ TEST(HostileInput, NamesAreOneSafePathComponent) {
     EXPECT_EQ(test::load_text("name: " + name + "\nduration: 1\narena: {size: [4, 4, 4]}\n", diag),
               nullptr)
         << name;
-    EXPECT_TRUE(test::has_error(diag, 1, 7, "must be a single safe file name")) << test::dump(diag);
+    EXPECT_TRUE(test::has_error(diag, 1, 7, "the world's name")) << test::dump(diag);
   }
   Diagnostics diag;
   const auto ok =
       test::load_text("name: room-2_v1.5\nduration: 1\narena: {size: [4, 4, 4]}\n", diag);
   ASSERT_NE(ok, nullptr) << test::dump(diag);
   EXPECT_EQ(ok->name, "room-2_v1.5");
+}
+
+// One rule for every name (cmasim/spec/names.hpp): every control character class, direction
+// overrides and bytes that are not UTF-8 are refused; other UTF-8 is a name.
+TEST(HostileInput, NameRuleRefusesEveryControlClass) {
+  for (int c = 0; c < 0x20; ++c)
+    EXPECT_NE(name_problem(std::string("a") + static_cast<char>(c) + "b"), "") << c;
+  for (const std::string& bad : std::vector<std::string>{
+           "a\x7f", "a\xc2\x80", "a\xc2\x9b[2J", "a\xc2\x9f", "\xe2\x80\xae", "\xe2\x81\xa6",
+           "\xe2\x80\x8f", "\xff", "a\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80", "a\xe2\x82",
+           "a/b", "a\\b", ".", "..", "", std::string(65, 'n')})
+    EXPECT_NE(name_problem(bad), "") << printable(bad);
+  for (const std::string& good :
+       std::vector<std::string>{"alpha", "a,b", "q\"uote", "\xce\xa9mega", "-x", "a b", "...",
+                                std::string(64, 'n'), "\xf0\x9f\x9a\x81"})
+    EXPECT_EQ(name_problem(good), "") << good;
+  EXPECT_EQ(printable("a\x1b[2J\n\xc2\x9b\xff\xce\xa9"), "a\\x1b[2J\\x0a\\xc2\\x9b\\xff\xce\xa9");
+}
+
+// A diagnostic never carries a control byte to the terminal, whatever the file held.
+TEST(HostileInput, DiagnosticsArePrintable) {
+  Diagnostics diag;
+  EXPECT_EQ(test::load_text("duration: 1\narena: {size: [4, 4, 4]}\n\"k\\e]0;x\\a\": 1\n", diag),
+            nullptr);
+  for (const Diagnostic& d : diag.all())
+    for (const char c : format_diagnostic(d)) EXPECT_GE(static_cast<unsigned char>(c), 0x20);
+  EXPECT_FALSE(diag.all().empty());
 }
 
 // The placement grid fits the region: a nearly empty 10 km cube takes its 1e5 tiny spheres.

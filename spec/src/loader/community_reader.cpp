@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 
+#include "loader/name_reader.hpp"
 #include "loader/obstacle_reader.hpp"
 #include "loader/planner_reader.hpp"
 #include "loader/sensor_reader.hpp"
@@ -61,8 +62,7 @@ std::vector<YAML::Node> read_communities(Reader& r, const YAML::Node& seq,
     for (const char* key : {"name", "model", "count", "start", "goal"})
       r.require(n, key, "a community");
     if (n["name"].IsDefined()) {
-      if (auto s = r.string(n["name"], "name")) {
-        if (s->empty()) r.error(n["name"], "a community's name must not be empty");
+      if (auto s = read_name(r, n["name"], "a community's")) {
         c.name = *s;
         if (auto it = names.find(c.name); it != names.end()) {
           r.error(n["name"], "duplicate community name '" + c.name + "'");

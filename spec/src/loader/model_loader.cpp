@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "cmasim/spec/embedded_files.hpp"
+#include "loader/name_reader.hpp"
 #include "loader/yaml_parse.hpp"
 #include "loader/yaml_reader.hpp"
 
@@ -121,7 +122,10 @@ std::optional<VehicleModel> load_model_text(std::string_view text, const std::st
   m.loc = r.loc(n);
   m.name = default_name;
   if (n["name"].IsDefined()) {
-    if (auto s = r.string(n["name"], "name")) m.name = *s;
+    if (auto s = read_name(r, n["name"], "a model's")) m.name = *s;
+  } else {
+    // The file's stem names the model: it reaches scene.json and the MCAP file like any name.
+    check_name(r, m.loc, m.name, "a model without 'name:' is named by its file's stem; its");
   }
   for (const char* key :
        {"mass", "inertia", "arm_length", "rotors", "kf", "km", "max_rpm", "collision"})

@@ -2,6 +2,8 @@
 
 #include <map>
 
+#include "loader/name_reader.hpp"
+
 namespace cmasim::loader {
 namespace {
 
@@ -63,13 +65,11 @@ void read_render(Reader& r, const YAML::Node& n, RenderSpec& out) {
     cam.loc = r.loc(c);
     for (const char* key : {"name", "position", "look_at"}) r.require(c, key, "a camera");
     if (c["name"].IsDefined()) {
-      if (auto s = r.string(c["name"], "name")) {
+      if (auto s = read_name(r, c["name"], "a camera's")) {
         cam.name = *s;
         bool builtin = false;
         for (auto b : kBuiltinCameras) builtin = builtin || b == *s;
-        if (s->empty())
-          r.error(c["name"], "a camera's name must not be empty");
-        else if (builtin)
+        if (builtin)
           r.error(c["name"], "camera name '" + *s + "' is taken by a built-in camera (" +
                                  join(kBuiltinCameras) + ")");
         else if (!names.emplace(*s, 0).second)

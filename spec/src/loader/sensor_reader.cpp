@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "cmasim/outdir/output_dir.hpp"
+#include "loader/name_reader.hpp"
 
 namespace cmasim::loader {
 namespace {
@@ -33,12 +33,6 @@ int read_choice(Reader& r, const YAML::Node& n, std::string_view what,
   if (auto c = closest_match(*s, choices)) msg += "; did you mean '" + std::string(*c) + "'?";
   r.error(n, msg + " (valid: " + join(choices) + ")");
   return -1;
-}
-
-// A sensor name names a folder (DIR/depth/<name>/): one safe path component of at most 64
-// bytes, without a backslash (a folder name on every system the files may be copied to).
-bool safe_name(const std::string& s) {
-  return s.size() <= 64 && s.find('\\') == std::string::npos && is_safe_path_component(s);
 }
 
 void read_slice(Reader& r, const YAML::Node& n, std::string_view what, DepthSlice& out) {
@@ -72,13 +66,10 @@ void read_sensors(Reader& r, const YAML::Node& seq, WorldSpec& world) {
     s.loc = r.loc(n);
     for (const char* key : {"name", "position", "look_at"}) r.require(n, key, "a sensor");
     if (const YAML::Node v = n["name"]; v.IsDefined()) {
-      if (auto name = r.string(v, "name")) {
+      // The name also names the folder depth/<name>/.
+      if (auto name = read_name(r, v, "a sensor's")) {
         s.name = *name;
-        if (!safe_name(*name))
-          r.error(v,
-                  "a sensor's name must be 1-64 characters without '/', '\\' or control "
-                  "characters, and not '.' or '..' (it names the folder depth/<name>/)");
-        else if (!names.emplace(*name, static_cast<int>(i)).second)
+        if (!names.emplace(*name, static_cast<int>(i)).second)
           r.error(v, "duplicate sensor name '" + *name + "'");
       }
     }

@@ -5,13 +5,14 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/spec/embedded_files.hpp"
 #include "cmasim/spec/guidance.hpp"
+#include "cmasim/spec/names.hpp"
 #include "cmasim/spec/world_tree.hpp"
 #include "loader/community_reader.hpp"
 #include "loader/mesh_loader.hpp"
 #include "loader/model_loader.hpp"
+#include "loader/name_reader.hpp"
 #include "loader/obstacle_reader.hpp"
 #include "loader/planner_reader.hpp"
 #include "loader/random_placement.hpp"
@@ -35,24 +36,6 @@ constexpr std::string_view kArenaKeys[] = {"size", "restitution", "friction"};
 constexpr double kMaxRateHz = 100000.0;
 // BulletWorld::kMaxSubsteps: the most substeps one physics step takes.
 constexpr int kMaxSubstepsPerStep = 64;
-
-// A string for a message: printable ASCII as is, anything else as \xNN, at most 60 bytes.
-std::string quoted_for_message(const std::string& s) {
-  std::string out = "'";
-  for (std::size_t i = 0; i < s.size() && i < 60; ++i) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    if (c >= 0x20 && c < 0x7f && c != '\\') {
-      out += static_cast<char>(c);
-    } else {
-      static constexpr char kHex[] = "0123456789abcdef";
-      out += "\\x";
-      out += kHex[c >> 4];
-      out += kHex[c & 15];
-    }
-  }
-  if (s.size() > 60) out += "...";
-  return out + "'";
-}
 
 void read_physics(Reader& r, const YAML::Node& n, PhysicsSpec& p) {
   p.loc = r.loc(n);
@@ -355,19 +338,15 @@ std::unique_ptr<const WorldSpec> load_world_tree(const YAML::Node& root,
     w->base_dir = base_dir;
     w->loc = r.loc(root);
     w->name = stem_of(display_name);
-    if (!is_safe_path_component(w->name)) w->name = "world";
+    if (!name_problem(w->name).empty() || w->name.front() == '-') w->name = "world";
     if (const YAML::Node n = root["name"]; n.IsDefined()) {
-      if (auto s = r.string(n, "name")) {
-        // The name becomes a folder, out/<name>/: it is data, never a path.
-        std::string why;
-        if (is_safe_path_component(*s, &why) && s->front() != '-') {
+      // The name becomes a folder, out/<name>/: it is data, never a path, nor an option.
+      if (auto s = read_name(r, n, "the world's")) {
+        if (s->front() == '-')
+          r.error(n, "the world's name " + quoted_name(*s) +
+                         " must not start with '-' (it names the output folder out/<name>/)");
+        else
           w->name = *s;
-        } else {
-          if (why.empty()) why = "it starts with '-'";
-          r.error(n, "the world's name " + quoted_for_message(*s) +
-                         " must be a single safe file name (it names the output folder out/" +
-                         "<name>/): " + why);
-        }
       }
     }
     if (const YAML::Node n = root["seed"]; n.IsDefined()) {
