@@ -5,6 +5,7 @@
 #include <iostream>
 #include <iterator>
 
+#include "arg_checks.hpp"
 #include "cmasim/batch/shards.hpp"
 #include "interrupt.hpp"
 
@@ -18,15 +19,15 @@ void add_backend_options(CLI::App& cmd, BackendArgs& a) {
   cmd.add_option("--shards", a.shards,
                  "Number of shards (array tasks, parallel jobs); inside a Slurm array task: the "
                  "array's size, the shard index being SLURM_ARRAY_TASK_ID + 1")
-      ->check(CLI::Range(1, 1000000));
+      ->check(integer_in(1, 1000000));
   cmd.add_option("--partition", a.partition, "slurm: sbatch --partition");
   cmd.add_option("--time", a.time, "slurm: sbatch --time of each array task (e.g. 02:00:00)");
   cmd.add_option("--cpus-per-task", a.cpus_per_task,
                  "slurm: sbatch --cpus-per-task; each task runs that many at once")
-      ->check(CLI::Range(1, 4096));
+      ->check(integer_in(1, 4096));
   cmd.add_option("--array-limit", a.array_limit,
                  "slurm: at most this many array tasks at once (%limit)")
-      ->check(CLI::Range(1, 1000000));
+      ->check(integer_in(1, 1000000));
   cmd.add_option("--sbatch-arg", a.sbatch_args,
                  "slurm: an extra sbatch argument, passed through as is (repeatable)")
       ->allow_extra_args(false);
@@ -35,7 +36,7 @@ void add_backend_options(CLI::App& cmd, BackendArgs& a) {
                  "default every task whose shard is not complete");
   cmd.add_flag("--no-wait", a.no_wait, "slurm: return once submitted; print the job ids");
   cmd.add_option("--poll", a.poll, "slurm: seconds between squeue calls while following")
-      ->check(CLI::Range(0.2, 3600.0));
+      ->check(number_in(0.2, 3600.0, false, "s"));
   cmd.add_option("-S,--hosts", a.hosts,
                  "parallel: run on these ssh hosts (parallel -S); ':' is this host")
       ->allow_extra_args(false);

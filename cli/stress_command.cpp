@@ -187,10 +187,10 @@ void register_stress_command(CLI::App& app, int& exit_code) {
       "stress", "Randomized collision campaigns checked against physical invariants");
   auto a = std::make_shared<StressArgs>();
   cmd->add_option("--trials", a->trials, "Trials in the campaign (all shards)")
-      ->check(CLI::Range(1, 1000000));
+      ->check(integer_in(1, 1000000));
   add_seed_option(cmd, a->seed_text, "Campaign seed: trial i's world depends on (seed, i) only");
   cmd->add_option("--jobs,-j", a->jobs, "Trials run at once (default: every core)")
-      ->check(CLI::Range(1, 1024));
+      ->check(integer_in(1, 1024));
   cmd->add_option("--out", a->out, "Output directory (default: out/stress)");
   cmd->add_option("--shard", a->shard,
                   "Run the K-th of N slices of the campaign (K/N); inside a Slurm array task the "
@@ -206,7 +206,7 @@ void register_stress_command(CLI::App& app, int& exit_code) {
   merge->excludes(replay);
   cmd->add_option("--rerun-every", a->rerun_every,
                   "Run every n-th trial twice to check determinism (0: never)")
-      ->check(CLI::Range(0, 1000000));
+      ->check(integer_in(0, 1000000));
   cmd->add_option("--trial-timeout", a->trial_timeout, "Wall seconds before a trial counts as hung")
       ->check(number_in(0.0, 1e9, true, "s"));
   std::vector<std::string> kinds;

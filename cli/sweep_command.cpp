@@ -8,6 +8,7 @@
 #include <iostream>
 #include <thread>
 
+#include "arg_checks.hpp"
 #include "backend_options.hpp"
 #include "cmasim/batch/process.hpp"
 #include "cmasim/batch/shards.hpp"
@@ -123,14 +124,14 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
   cmd->add_option("spec", a->spec, "Sweep spec (YAML: worlds, grid, points, seeds, metrics)");
   cmd->add_option("--out", a->out, "Output directory (default: out/sweeps/<spec name>)");
   cmd->add_option("--jobs,-j", a->jobs, "Runs at once, each its own process (default: every core)")
-      ->check(CLI::Range(1, 1024));
+      ->check(integer_in(1, 1024));
   cmd->add_option("--shard", a->shard, "Run the K-th of N slices of the sweep (K/N)");
   cmd->add_flag("--force", a->force,
                 "The output directory holds an earlier version of this sweep: keep its runs whose "
                 "world and seed are unchanged, run the rest");
   cmd->add_flag("--retry-failed", a->retry_failed, "Run again the runs recorded as failed");
   cmd->add_option("--run-timeout", a->run_timeout, "Wall seconds before a run is killed (timeout)")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(0.0, 1e9, true, "s"));
   auto* merge = cmd->add_option("--merge", a->merge, "Merge the shard files in these directories");
   add_backend_options(*cmd, a->backend);
 

@@ -4,6 +4,7 @@
 // arguments, prints progress and writes the CSV, Markdown and PNG files atomically.
 #include <unistd.h>
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "arg_checks.hpp"
 #include "cmasim/outdir/output_dir.hpp"
 #include "cmasim/planner/grid2d/movingai.hpp"
 #include "cmasim/planner/verify/movingai_run.hpp"
@@ -37,6 +39,7 @@ struct VerifyArgs {
   int placements = -1, trials = -1, arc_segments = -1;
   double clearance = -1, cell = -1, jitter = -1, cma_rate = -1;
   std::uint64_t seed = 1;
+  std::string seed_text = "1";  // --seed, checked by parse_seed
   bool figure4 = false;
   bool check = false;
   std::string map, scen;
@@ -90,23 +93,16 @@ bool read_bounded(const std::string& path, std::string& text, std::string& error
   return true;
 }
 
-// "N" or "A..B".
+// "N" or "A..B": finite numbers, the whole text (no NaN, no "5abc", no leading blanks).
 bool parse_range(const std::string& s, double& lo, double& hi) {
+  const auto number = [](std::string_view t, double& v) {
+    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    return !t.empty() && ec == std::errc() && end == t.data() + t.size() && std::isfinite(v);
+  };
   const std::size_t dots = s.find("..");
-  try {
-    std::size_t used = 0;
-    if (dots == std::string::npos) {
-      lo = hi = std::stod(s, &used);
-      return used == s.size();
-    }
-    const std::string a = s.substr(0, dots), b = s.substr(dots + 2);
-    lo = std::stod(a, &used);
-    if (used != a.size()) return false;
-    hi = std::stod(b, &used);
-    return used == b.size() && lo <= hi;
-  } catch (const std::exception&) {
-    return false;
-  }
+  if (dots == std::string::npos) return number(s, lo) && number(s, hi);
+  const std::string_view all(s);
+  return number(all.substr(0, dots), lo) && number(all.substr(dots + 2), hi) && lo <= hi;
 }
 
 std::string fmt(const char* f, double x) {
@@ -507,18 +503,27 @@ void register_verify_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--obstacles", args->obstacles, "obstacle count N or range A..B (max 200)");
   cmd->add_option("--size", args->size, "obstacle side S or range A..B [cm]");
-  cmd->add_option("--placements", args->placements, "random placements per count (paper: 5)");
-  cmd->add_option("--trials", args->trials, "trials per placement (paper: 3)");
+  // Every number is range-checked as it is parsed (arg_checks.hpp): NaN or -1 is an error, never
+  // the "not given" default the -1 fields stand for.
+  cmd->add_option("--placements", args->placements, "random placements per count (paper: 5)")
+      ->check(integer_in(1, 1000));
+  cmd->add_option("--trials", args->trials, "trials per placement (paper: 3)")
+      ->check(integer_in(1, 1000));
   cmd->add_option("--pairs", args->pairs, "crossing (default) or random start/goal pairs");
   cmd->add_option("--clearance", args->clearance,
-                  "vehicle radius every planner avoids by [cm] (default 2.5)");
-  cmd->add_option("--cell", args->cell, "A*/Theta* grid cell [cm] (default 1)");
-  cmd->add_option("--arc-segments", args->arc_segments, "edges per grown quarter arc (default 8)");
+                  "vehicle radius every planner avoids by [cm] (default 2.5)")
+      ->check(number_in(0.0, 1e6, false, "cm"));
+  cmd->add_option("--cell", args->cell, "A*/Theta* grid cell [cm] (default 1)")
+      ->check(number_in(0.0, 1e6, true, "cm"));
+  cmd->add_option("--arc-segments", args->arc_segments, "edges per grown quarter arc (default 8)")
+      ->check(integer_in(1, 64));
   cmd->add_option("--jitter", args->jitter,
-                  "crossing: start/goal height jitter of trials > 0 [cm] (default 5)");
+                  "crossing: start/goal height jitter of trials > 0 [cm] (default 5)")
+      ->check(number_in(0.0, 1e6, false, "cm"));
   cmd->add_option("--cma-rate", args->cma_rate,
-                  "CMA planner rate [Hz]; sets the step per tick (default: the planner's 48)");
-  cmd->add_option("--seed", args->seed, "seed of every random draw")->capture_default_str();
+                  "CMA planner rate [Hz]; sets the step per tick (default: the planner's 48)")
+      ->check(number_in(0.0, 10000.0, true, "Hz"));
+  add_seed_option(cmd, args->seed_text, "seed of every random draw (default 1)");
   cmd->add_flag("--figure4", args->figure4, "Fig. 4: one obstacle, optimizations on vs off");
   add_perception_figure_flags(cmd, args->perception);
   cmd->add_flag("--check", args->check, "exit 1 if an acceptance check fails");
@@ -526,11 +531,13 @@ void register_verify_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--scen", args->scen, "Moving AI .scen file (with --map)");
   cmd->add_flag("--no-cma", args->no_cma, "Moving AI: skip CMA");
   cmd->add_option("--map-cell", args->map_cell,
-                  "Moving AI: metres per map cell as CMA flies it (default 1)");
+                  "Moving AI: metres per map cell as CMA flies it (default 1)")
+      ->check(number_in(0.0, 1000.0, true, "m"));
   cmd->add_option("--cma", args->cma_variant, "Moving AI: cma or cma-paper")->capture_default_str();
   cmd->callback([args, &exit_code] {
     v::ProtocolOptions o;
     std::string error;
+    args->seed = *parse_seed(args->seed_text, error);  // checked by --seed's validator
     if (!apply_preset(*args, o, error)) {
       std::cerr << "cmasim verify: " << error << "\n";
       exit_code = kExitBadInput;
@@ -538,11 +545,6 @@ void register_verify_command(CLI::App& app, int& exit_code) {
     }
     if (args->map.empty() != args->scen.empty()) {
       std::cerr << "cmasim verify: --map and --scen go together\n";
-      exit_code = kExitBadInput;
-      return;
-    }
-    if (args->map_cell != -1 && !(args->map_cell > 0 && args->map_cell <= 1000)) {
-      std::cerr << "cmasim verify: --map-cell must be in (0, 1000] m\n";
       exit_code = kExitBadInput;
       return;
     }

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "arg_checks.hpp"
 #include "cmasim/web/replay.hpp"
 #include "commands.hpp"
 
@@ -15,7 +16,7 @@ void register_view_command(CLI::App& app, int& exit_code) {
   cmd->add_option("dir", *dir, "A run's output directory (cmasim run --out DIR)")->required();
   cmd->add_option("--rate", options->rate_hz,
                   "Frames per second of simulated time kept on the page (default 30)")
-      ->check(CLI::Range(1.0, 1000.0));
+      ->check(number_in(1.0, 1000.0, false, "Hz"));
   cmd->callback([dir, options, &exit_code] {
     try {
       const web::ReplayStats s = web::write_replay_page(*dir, *options);

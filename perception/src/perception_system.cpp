@@ -347,8 +347,9 @@ PerceptionStats PerceptionSystem::stats() const {
   s.detected = e.detected();
   s.false_blobs = e.false_blobs();
   s.matched_blobs = e.matched();
-  s.p95_error_m = e.error_quantile(0.95);
-  s.max_error_m = e.max_error();
+  // Without a matched blob there is no error to measure: NaN (null), not 0 m.
+  s.p95_error_m = s.matched_blobs > 0 ? e.error_quantile(0.95) : NAN;
+  s.max_error_m = s.matched_blobs > 0 ? e.max_error() : NAN;
   return s;
 }
 

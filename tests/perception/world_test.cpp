@@ -24,6 +24,33 @@ std::unique_ptr<const WorldSpec> load(double duration) {
   return w;
 }
 
+// A sensor that sees no obstacle has no detection rate (NaN, null in summary.json), not 1:
+// the summary once said 1 for a sensor whose look_at had overflowed to NaN.
+TEST(PerceptionStats, NothingInViewIsNoRate) {
+  Diagnostics diag;
+  const auto w = load_world_text(R"(
+duration: 0.2
+arena: {size: [4, 4, 3]}
+obstacles:
+  - {shape: sphere, radius: 0.2, position: [3.5, 3.5, 0.5]}
+communities:
+  - {name: a, model: crazyflie2, count: 1, start: [1, 1, 1], goal: [1, 2, 1]}
+sensors: [{name: s, position: [0.5, 0.5, 2.9], look_at: [0.2, 0.2, 0], rate: 30}]
+)",
+                                 "<nothing-in-view>", ".", {}, diag);
+  ASSERT_TRUE(w);
+  PerceptionSystem p(*w, {});
+  Simulation sim(*w);
+  sim.set_obstacle_source(&p);
+  while (sim.step() == StepStatus::Running) {
+  }
+  const PerceptionStats s = p.stats();
+  EXPECT_GT(s.frames, 0);
+  EXPECT_EQ(s.in_view, 0);
+  EXPECT_TRUE(std::isnan(s.detection_rate()));
+  EXPECT_TRUE(std::isnan(s.p95_error_m));
+}
+
 TEST(PerceivedRoom, PlansOnWhatTheCeilingSensorsSee) {
   const auto w = load(3.0);
   ASSERT_TRUE(w);

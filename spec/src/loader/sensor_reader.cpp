@@ -83,6 +83,19 @@ void read_sensors(Reader& r, const YAML::Node& seq, WorldSpec& world) {
         r.error(v, "a sensor must be inside the arena (0, 0, 0) .. " + format_vec3(a) + ", got " +
                        format_vec3(p));
     }
+    if (const YAML::Node v = n["look_at"]; v.IsDefined()) {
+      // A point to aim at, not a direction: within one arena's largest side of the arena. Far
+      // beyond it the view direction (look_at - position) loses its precision, and at 1e308 it
+      // overflows to NaN: the sensor saw nothing at all.
+      const Vec3& p = s.look_at_W;
+      const Vec3& a = world.arena.size;
+      const double m = a.maxCoeff();
+      if (!(p.x() >= -m && p.y() >= -m && p.z() >= -m && p.x() <= a.x() + m && p.y() <= a.y() + m &&
+            p.z() <= a.z() + m))
+        r.error(v, "a sensor's look_at must lie within the arena grown by its largest side, " +
+                       format_vec3(Vec3(-m, -m, -m)) + " .. " + format_vec3(a + Vec3(m, m, m)) +
+                       ", got " + format_vec3(p));
+    }
     if (n["position"].IsDefined() && n["look_at"].IsDefined() &&
         (s.position_W - s.look_at_W).norm() < 1e-6)
       r.error(n["look_at"], "a sensor's look_at must differ from its position");

@@ -16,6 +16,7 @@
 // Frame timing: frame k of a sensor is taken when the engine asks it to sense (at the start of
 // the plan stage) in the first tick with t >= k / rate. Planning reads each confirmed track
 // predicted to the current time.
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -48,8 +49,10 @@ struct PerceptionStats {
   std::int64_t matched_blobs = 0;  // obstacle blobs that matched one
   double p95_error_m = 0.0;        // 95th percentile of the matched blobs' position error
   double max_error_m = 0.0;
+  // NaN (null in summary.json) when no obstacle was ever in view: a rate over zero
+  // opportunities is unknown, not perfect (a sensor looking nowhere once reported 1).
   double detection_rate() const {
-    return in_view > 0 ? static_cast<double>(detected) / in_view : 1.0;
+    return in_view > 0 ? static_cast<double>(detected) / static_cast<double>(in_view) : NAN;
   }
 };
 
