@@ -37,6 +37,7 @@ int run_and_record(const WorldSpec& spec, const RecordRequest& req) {
   if (req.mcap_compression == "lz4") job.mcap_compression = McapCompressionKind::Lz4;
   job.tum = req.tum;
   job.depth = req.depth;
+  job.space_check = req.space_check;
   job.progress = true;
   job.stop = &install_stop_handlers();
 

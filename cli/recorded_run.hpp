@@ -27,7 +27,8 @@ struct RecordRequest {
   bool mcap = false;
   std::string mcap_compression;  // none, zstd, lz4; empty: record.mcap_compression
   bool tum = false;
-  bool depth = false;  // every sensor's depth frames (world with `sensors:`)
+  bool depth = false;       // every sensor's depth frames (world with `sensors:`)
+  bool space_check = true;  // refuse outputs projected past the free space (--no-space-check)
 };
 
 // Runs `spec` into `req.out`; prints a short report and returns the exit code.

@@ -27,6 +27,7 @@ struct RenderArgs {
   bool force = false;
   bool no_paths = false;
   bool no_trails = false;
+  bool no_space_check = false;
   double at = -1.0;  // >= 0: render one still at this simulated time
 };
 
@@ -58,6 +59,8 @@ void register_render_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--force", args->force, "Overwrite results already in the output directory");
   cmd->add_flag("--no-paths", args->no_paths, "Do not write paths.png and flight.png");
   cmd->add_flag("--no-trails", args->no_trails, "Do not draw trails behind the drones");
+  cmd->add_flag("--no-space-check", args->no_space_check,
+                "Run even if the projected outputs exceed the free space of --out's file system");
   auto* at = cmd->add_option("--at", args->at,
                              "Render one still at this simulated time [s] to --out FILE.png "
                              "(first --camera; default still.png); at most the run's duration")
@@ -90,6 +93,7 @@ void register_render_command(CLI::App& app, int& exit_code) {
     RecordRequest req;
     req.out = args->out.empty() ? "out/" + spec->name + "-render" : args->out;
     req.force = args->force;
+    req.space_check = !args->no_space_check;
     req.render = true;
     req.format = args->format == "mp4" ? render::FrameFormat::Video : render::FrameFormat::Png;
     req.cameras = args->cameras;

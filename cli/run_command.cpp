@@ -24,6 +24,7 @@ struct RunArgs {
   bool tum = false;
   bool depth = false;
   bool time_stamp = false;
+  bool no_space_check = false;
 };
 
 }  // namespace
@@ -57,6 +58,8 @@ void register_run_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--depth", args->depth,
                 "Write every sensor's depth frames to DIR/depth/<sensor>/NNNNNN.png (16-bit, mm)");
   cmd->add_flag("--time-stamp", args->time_stamp, "Draw the simulated time on rendered frames");
+  cmd->add_flag("--no-space-check", args->no_space_check,
+                "Run even if the projected outputs exceed the free space of --out's file system");
   cmd->callback([args, world, duration, seed, &exit_code] {
     if (!world_argument_ok(world, args->world)) {
       exit_code = kExitBadInput;
@@ -89,6 +92,7 @@ void register_run_command(CLI::App& app, int& exit_code) {
     RecordRequest req;
     req.out = args->out.empty() ? "out/" + spec->name : args->out;
     req.force = args->force;
+    req.space_check = !args->no_space_check;
     req.render = args->frames || args->video;
     req.format = args->video ? render::FrameFormat::Video : render::FrameFormat::Png;
     if (!args->cameras.empty()) req.cameras = args->cameras;

@@ -16,6 +16,7 @@
 #include "cmasim/render/frame_recorder.hpp"
 #include "cmasim/render/paths_plot.hpp"
 #include "cmasim/render/png_io.hpp"
+#include "output_estimate.hpp"
 
 namespace cmasim {
 namespace {
@@ -55,9 +56,16 @@ void remove_earlier_results(const OutputDir& out) {
 std::string perception_line(const perception::PerceptionSystem& p) {
   const perception::PerceptionStats s = p.stats();
   std::ostringstream o;
-  o << "perception: " << s.frames << " frames, detection rate " << s.detection_rate()
-    << ", false blobs " << s.false_blobs << ", p95 position error " << s.p95_error_m * 1000
-    << " mm";
+  o << "perception: " << s.frames << " frames, ";
+  if (s.in_view > 0)
+    o << "detection rate " << s.detection_rate();
+  else
+    o << "no obstacle in view (detection rate undefined)";
+  o << ", false blobs " << s.false_blobs << ", p95 position error ";
+  if (s.matched_blobs > 0)
+    o << s.p95_error_m * 1000 << " mm";
+  else
+    o << "none (nothing matched)";
   return o.str();
 }
 
@@ -90,6 +98,11 @@ bool holds_run_results(const std::string& dir) {
 }
 
 RunJobResult run_job(const WorldSpec& spec, const RunJobOptions& job) {
+  if (job.depth && spec.sensors.empty())
+    throw RunSetupError("--depth needs a world with 'sensors' (docs/perception.md)");
+  // Before anything is written, the output folder included: a run that cannot fit is refused
+  // now, not when the disk is full hours later.
+  if (std::string e = check_output_size(spec, job); !e.empty()) throw RunSetupError(e);
   OutputDir out;
   try {
     out = OutputDir::open(job.out);
@@ -102,9 +115,6 @@ RunJobResult run_job(const WorldSpec& spec, const RunJobOptions& job) {
   } catch (const std::exception& e) {
     throw RunSetupError(e.what());
   }
-  if (job.depth && spec.sensors.empty())
-    throw RunSetupError("--depth needs a world with 'sensors' (docs/perception.md)");
-
   RunOptions options;
   options.out = out;
   options.progress = job.progress;

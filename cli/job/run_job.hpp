@@ -36,13 +36,17 @@ struct RunJobOptions {
   bool tum = false;                                     // also tum/*.txt (or record.tum)
   bool depth = false;     // every sensor's frames to out/depth/<sensor>/NNNNNN.png (16-bit mm)
   bool progress = false;  // a progress line on stderr (on a terminal)
+  // Refuse (RunSetupError) a run whose projected outputs exceed the free space of `out`'s file
+  // system (output_estimate.hpp). Off: only the fixed limit of 1 TB holds (--no-space-check).
+  bool space_check = true;
   const std::atomic<bool>* stop = nullptr;  // polled every tick
   ExternalPlanner* external_planner = nullptr;
   std::vector<SimInspector*> inspectors;
 };
 
 // A problem found before anything ran (an unusable output folder, results there without
-// force, an unknown camera, no ffmpeg): the command line's bad input (exit 2).
+// force, an unknown camera, no ffmpeg, outputs projected past the limit or the free space): the
+// command line's bad input (exit 2).
 class RunSetupError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

@@ -44,7 +44,7 @@ __all__ = [
 
 def run(world=None, out=None, *, seed=None, duration=None, force=False, frames=False,
         video=False, cameras=None, mcap=False, mcap_compression=None, tum=False,
-        time_stamp=False, planner=None, progress=False):
+        time_stamp=False, planner=None, progress=False, space_check=True):
     """Runs a world to its end and writes its results, as ``cmasim run`` does.
 
     world: a cmasim.World, a path or YAML text (see load_world), or None for the default world.
@@ -57,6 +57,8 @@ def run(world=None, out=None, *, seed=None, duration=None, force=False, frames=F
     planner: for worlds with ``planner: {type: external}`` communities: a callable
         planner(snapshot) -> array (n, 3) for all of them, or a dict {community: callable}.
     progress: a progress line on stderr (on a terminal).
+    space_check: refuse (ValueError) a run whose projected outputs exceed the free space of
+        out's file system, as ``cmasim run`` does unless --no-space-check (docs/cli.md).
 
     Returns summary.json as a dict (with "out" added). Ctrl-C raises KeyboardInterrupt after
     the run stopped cleanly: complete rows, summary.json with "complete": false. An exception
@@ -73,7 +75,7 @@ def run(world=None, out=None, *, seed=None, duration=None, force=False, frames=F
     out = _os.fspath(out)
     _core_run = _core_module()._run
     result = _core_run(world, out, force, frames, video, list(cameras or []), mcap,
-                       mcap_compression, tum, time_stamp, progress, planner)
+                       mcap_compression, tum, time_stamp, progress, planner, space_check)
     if result["outcome"] == "recording_failed":
         # A full disk or an I/O error: the files keep their .partial names, and summary.json
         # (complete: false) exists only if there was room for it. Never a summary returned as

@@ -39,7 +39,7 @@ void bind_run(py::module_& m) {
       "_run",
       [](const World& world, const std::string& out, bool force, bool frames, bool video,
          std::vector<std::string> cameras, bool mcap, std::optional<std::string> compression,
-         bool tum, bool time_stamp, bool progress, py::object planner) {
+         bool tum, bool time_stamp, bool progress, py::object planner, bool space_check) {
         const WorldSpec& spec = *world.spec;
         if (holds_run_results(out) && !force)
           throw py::value_error("'" + out +
@@ -65,6 +65,7 @@ void bind_run(py::module_& m) {
         job.tum = tum;
         job.time_stamp = time_stamp;
         job.progress = progress;
+        job.space_check = space_check;
 
         PyPlanner py_planner(world.spec);
         bool external = false;
@@ -112,7 +113,7 @@ void bind_run(py::module_& m) {
       },
       py::arg("world"), py::arg("out"), py::arg("force"), py::arg("frames"), py::arg("video"),
       py::arg("cameras"), py::arg("mcap"), py::arg("mcap_compression"), py::arg("tum"),
-      py::arg("time_stamp"), py::arg("progress"), py::arg("planner"),
+      py::arg("time_stamp"), py::arg("progress"), py::arg("planner"), py::arg("space_check") = true,
       "Internal: cmasim.run() without the summary.json reading.");
 }
 

@@ -33,14 +33,15 @@ if(TARGET cmasim)
                          ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
   endforeach()
   # Issue 26's surfaces, one script each (hostile_SURFACE_test.sh, beside hostile_common.sh).
-  # names: control bytes in every name through run, view and the exports. diskfull: a disk
+  # names: control bytes in every name through run, view and the exports. flags: every numeric
+  # option of every command against NaN, inf and out-of-range values. diskfull: a disk
   # that fills mid-run (tmpfs, root only: exit 77 skips), from the CLI and from Python;
   # estimate: outputs refused up front by their projected size.
   set(hostile_python_env "")
   if(TARGET cmasim_python AND NOT CMASIM_SANITIZE)
     set(hostile_python_env PYTHONPATH=${PROJECT_BINARY_DIR}/python CMASIM_HOSTILE_PYTHON=1)
   endif()
-  foreach(case names:names diskfull:diskfull)
+  foreach(case names:names flags:flags diskfull:diskfull diskfull:estimate)
     string(REPLACE ":" ";" parts ${case})
     list(GET parts 0 surface)
     list(GET parts 1 section)

@@ -58,7 +58,9 @@ while :; do
   fill=$((avail - free_kib * 1024))
   [[ $fill -gt 0 ]] && fallocate -l "$fill" "$mnt/filler"
   out="$mnt/o"
-  err="$("$cmasim" run "$work/w.yaml" "${extra[@]}" --out "$out" 2>&1 >/dev/null)"
+  # --no-space-check: the disk is filled before the start on purpose, so that it runs out at
+  # each file in turn; the up-front refusal by projected size is hostile_diskfull_test.sh's.
+  err="$("$cmasim" run "$work/w.yaml" "${extra[@]}" --no-space-check --out "$out" 2>&1 >/dev/null)"
   rc=$?
   rm -f "$mnt/filler"
   files="$(cd "$out" 2>/dev/null && ls | tr '\n' ' ')"

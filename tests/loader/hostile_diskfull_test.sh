@@ -60,7 +60,7 @@ if want diskfull; then
       tmpfs "$kb"
       out="$m/o"
       # shellcheck disable=SC2086
-      msg="$(timeout 120 "$cmasim" run --out "$out" $extra 2>&1 </dev/null)"
+      msg="$(timeout 120 "$cmasim" run --out "$out" --no-space-check $extra 2>&1 </dev/null)"
       check_failed_run "$out" $? "$msg" "run $extra on $kb kB"
     done
     [[ -n "${CMASIM_HOSTILE_PYTHON:-}" ]] || continue  # no module (a sanitizer build)
@@ -70,7 +70,7 @@ if want diskfull; then
 import sys
 import cmasim
 try:
-    cmasim.run(out=sys.argv[1])
+    cmasim.run(out=sys.argv[1], space_check=False)
 except OSError as e:
     print("OSError:", e)
     sys.exit(1)
@@ -81,6 +81,66 @@ PY
     [[ $rc -ne 1 || "$msg" == *"OSError: cmasim.run: recording failed"* ]] ||
       fail "python on $kb kB: no OSError: ${msg:0:300}"
   done
+fi
+
+if want estimate; then
+  # 16 Kinects at 120 Hz for 100000 s: about 15 TB of depth frames. Refused before anything is
+  # written, with the projected size.
+  {
+    echo "name: big"
+    echo "duration: 100000"
+    echo "arena: {size: [4, 4, 3]}"
+    echo "record: {rate: 1}"
+    echo "communities:"
+    echo "  - {name: a, model: crazyflie2, count: 1, start: [1, 1, 1], goal: [3, 3, 1]}"
+    echo "sensors:"
+    for i in $(seq 1 16); do
+      echo "  - {name: s$i, position: [2, 0.5, 2.5], look_at: [2, 2, 0], rate: 120}"
+    done
+  } >big.yaml
+  expect 2 "this run would write about 1" -- run big.yaml --depth --out big
+  expect 2 "depth/ 1" -- run big.yaml --depth --out big
+  expect 2 "one run may write" -- run big.yaml --depth --out big --no-space-check
+  [[ -e big ]] && fail "a refused run created its output folder"
+  # Frames for a million seconds, a video, an MCAP with them.
+  cat >tiny.yaml <<'YAML'
+name: tiny
+duration: 0.2
+arena: {size: [4, 4, 3]}
+record: {rate: 1}
+communities:
+  - {name: a, model: crazyflie2, count: 1, start: [1, 1, 1], goal: [3, 3, 1]}
+YAML
+  expect 2 "frames/ " -- run tiny.yaml --duration 1e6 --frames --out f1
+  expect 2 "videos " -- run tiny.yaml --duration 1e6 --video --out f2
+  expect 2 "run.mcap " -- run tiny.yaml --duration 1e6 --frames --mcap --mcap-compression none --out f3
+  expect 2 "frames/ " -- render tiny.yaml --duration 1e6 --out f4
+  for d in f1 f2 f3 f4; do [[ -e $d ]] && fail "a refused run created $d"; done
+  expect 0 "" -- run tiny.yaml --out fits
+  # Past the free space of --out's file system (statvfs): the default world's CSV rows alone are
+  # megabytes; a 200 kB tmpfs cannot hold them.
+  if tmpfs 200; then
+    expect 2 "free on the file system of '$m/o'" -- run --out "$m/o"
+    expect 2 "free on the file system of '$m/new/deeper'" -- run --out "$m/new/deeper"
+    [[ -e "$m/o" || -e "$m/new" ]] && fail "a refused run wrote into the tmpfs: $(ls "$m")"
+    expect 0 "" -- run tiny.yaml --out "$m/tiny"
+    if [[ -n "${CMASIM_HOSTILE_PYTHON:-}" ]]; then
+      msg="$(timeout 120 /usr/bin/python3 - "$m/p" 2>&1 <<'PY'
+import sys
+import cmasim
+try:
+    cmasim.run(out=sys.argv[1])
+except ValueError as e:
+    print("ValueError:", e)
+PY
+)"
+      [[ "$msg" == *"ValueError: this run would write about"*"free on the file system"* ]] ||
+        fail "python: no ValueError for a run past the free space: ${msg:0:300}"
+      [[ -e "$m/p" ]] && fail "python: a refused run wrote $m/p"
+    fi
+  else
+    echo "cannot mount a tmpfs here (not root?): the free-space checks skipped"
+  fi
 fi
 
 finish
