@@ -2,7 +2,8 @@
 # Hostile category "outputs-size" (issue 26): a disk that fills in the middle of a run, and
 # outputs too large to write at all.
 #   diskfull: the default world (not a 1 s world that writes everything at its end) on tmpfs
-#     folders of 120 to 300 kB, from the CLI with and without --mcap --tum, and from Python
+#     folders of 120 to 300 kB, from the CLI with and without --mcap --tum, a sensor world with
+#     --depth (filled by the depth frames), and from Python
 #     cmasim.run. Never an abort (exit 134, "terminate called"): exit 1, a message naming the
 #     file and "No space left on device", no CSV with its final name, and a summary.json, if
 #     there was room for it, that says complete: false. Python raises OSError with that message.
@@ -63,6 +64,13 @@ if want diskfull; then
       msg="$(timeout 120 "$cmasim" run --out "$out" --no-space-check $extra 2>&1 </dev/null)"
       check_failed_run "$out" $? "$msg" "run $extra on $kb kB"
     done
+    # Depth frames fill it (perception's writes, not the CSV writer's): the CSVs must still keep
+    # their .partial names, as after any failed write.
+    tmpfs "$kb"
+    out="$m/o"
+    msg="$(timeout 120 "$cmasim" run "$root/worlds/perceived_room.yaml" --depth --no-space-check \
+      --out "$out" 2>&1 </dev/null)"
+    check_failed_run "$out" $? "$msg" "perceived_room --depth on $kb kB"
     [[ -n "${CMASIM_HOSTILE_PYTHON:-}" ]] || continue  # no module (a sanitizer build)
     tmpfs "$kb"
     out="$m/o"

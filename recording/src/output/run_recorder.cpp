@@ -178,8 +178,8 @@ void RunRecorder::sample_metrics(const SimState& state) {
   }
 }
 
-std::string RunRecorder::finish() {
-  return writer_ ? writer_->finish() : std::string();
+std::string RunRecorder::finish(bool keep_partial) {
+  return writer_ ? writer_->finish(keep_partial) : std::string();
 }
 
 void RunRecorder::fill(RunResult& result, const SimState& state) {

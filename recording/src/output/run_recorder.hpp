@@ -27,8 +27,9 @@ class RunRecorder final : public SimObserver {
 
   // Writes what is left and renames the CSV files to their final names (a run that ended, even
   // by an interruption, leaves whole files). After a write error nothing is renamed: the files
-  // keep their .partial names. Returns the first write error, empty if none.
-  std::string finish();
+  // keep their .partial names, as they do with `keep_partial` (another output failed). Returns
+  // the first write error, empty if none.
+  std::string finish(bool keep_partial = false);
   // A CSV write failed: the run must stop (rows are being dropped).
   bool write_failed() const { return writer_ && writer_->failed(); }
   // Fills the metric parts of `result` (drones, communities, collisions, sha).

@@ -243,7 +243,7 @@ void TrajectoryWriter::write_rows(const Frame& f) {
   }
 }
 
-std::string TrajectoryWriter::finish() {
+std::string TrajectoryWriter::finish(bool keep_partial) {
   if (finished_) return error_;
   finished_ = true;
   if (!thread_.joinable()) {
@@ -267,7 +267,8 @@ std::string TrajectoryWriter::finish() {
     // The sinks complete their files first: if one fails, the CSV files keep their .partial
     // names too, so no file of a failed recording looks complete.
     for (RecordSink* s : sinks_) s->finish();
-    for (OutputFile* f : files) f->rename();
+    if (!keep_partial)
+      for (OutputFile* f : files) f->rename();
   } catch (const std::exception& e) {
     error_ = e.what();
     failed_.store(true);

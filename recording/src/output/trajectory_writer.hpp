@@ -43,8 +43,9 @@ class TrajectoryWriter {
   void add_frame(const SimState& state);
   // Writes what is left and stops the thread. If every byte of every file was written, renames
   // them all to their final names; after any write error none is renamed (each keeps its
-  // `.partial` name). Returns the first error, empty on success. Never throws.
-  std::string finish();
+  // `.partial` name), nor with `keep_partial` (another output of the run failed: nothing of it
+  // may look complete). Returns the first error, empty on success. Never throws.
+  std::string finish(bool keep_partial = false);
   // A write failed (disk full, I/O error): rows are dropped from then on. Cheap; any thread.
   bool failed() const { return failed_.load(std::memory_order_relaxed); }
   // SHA-256 of trajectory.csv's and obstacles.csv's bytes; after finish().
