@@ -119,7 +119,8 @@ double free_bytes_for(const std::string& out) {
     p = p.parent_path();
   }
   struct statvfs v {};
-  if (::statvfs(p.c_str(), &v) != 0) return -1.0;
+  // No blocks at all: a pseudo file system (/proc) that tells nothing; opening the folder will.
+  if (::statvfs(p.c_str(), &v) != 0 || v.f_blocks == 0) return -1.0;
   return static_cast<double>(v.f_bavail) * static_cast<double>(v.f_frsize);
 }
 

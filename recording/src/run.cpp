@@ -248,13 +248,15 @@ RunResult run_world(const WorldSpec& spec, const RunOptions& options) {
 
   const bool complete = result.outcome == RunOutcome::Completed;
   sim.finish(complete);  // observers (the recorder among them) close what they hold
-  // Every other output first, the CSVs last: if anything failed (a depth frame, a video,
-  // paths.png, ...), the CSVs keep their .partial names, so no file of a failed run looks whole.
-  // A recording error that already stopped the loop is not reported twice.
+  // The CSVs are written and synced first (as before), but renamed only after every other
+  // output: if anything failed (a depth frame, a video, paths.png, ...), they keep their
+  // .partial names, so no file of a failed run looks whole. A recording error that already
+  // stopped the loop is not reported twice.
   if (options.recording_error && result.outcome != RunOutcome::RecordingFailed)
     recording_failed(options.recording_error());
+  recording_failed(recorder.finish(/*keep_partial=*/true));
   for (const auto& finish : options.finishers) recording_failed(finish());
-  recording_failed(recorder.finish(result.outcome == RunOutcome::RecordingFailed));
+  if (result.outcome != RunOutcome::RecordingFailed) recording_failed(recorder.rename_files());
   recorder.fill(result, sim.state());
   result.sim_time = sim.state().t;
   result.steps = sim.state().tick;

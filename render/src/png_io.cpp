@@ -18,19 +18,29 @@
 namespace cmasim::render {
 namespace {
 
-// Returns nullptr on success, else libpng's message (static storage of the png struct).
+// libpng's default handlers print "libpng error: Write Error" on stderr: the caller reports the
+// failure itself, with the file's name and the reason (errno, e.g. "No space left on device").
+void silent_error(png_structp png, png_const_charp) {
+  png_longjmp(png, 1);
+}
+void silent_warning(png_structp, png_const_charp) {}
+
+// Returns nullptr on success, else why it failed (static storage).
 const char* write_rows(FILE* fp, int width, int height, const std::uint8_t* rgba,
                        PngEncoding encoding, png_bytep* rows) {
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_structp png =
+      png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, silent_error, silent_warning);
   if (png == nullptr) return "out of memory";
   png_infop info = png_create_info_struct(png);
   if (info == nullptr) {
     png_destroy_write_struct(&png, nullptr);
     return "out of memory";
   }
+  errno = 0;
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    return "libpng write error";
+    // A failed fwrite (the usual cause: a full disk) left errno set.
+    return errno != 0 ? std::strerror(errno) : "libpng write error";
   }
   png_init_io(png, fp);
   png_set_compression_level(png, encoding.zlib_level);
@@ -53,7 +63,8 @@ const char* write_rows(FILE* fp, int width, int height, const std::uint8_t* rgba
 }
 
 const char* read_rows(FILE* fp, RgbaImage* out) {
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_structp png =
+      png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, silent_error, silent_warning);
   if (png == nullptr) return "out of memory";
   png_infop info = png_create_info_struct(png);
   if (info == nullptr) {

@@ -42,6 +42,9 @@ check_failed_run() {
   [[ $rc -eq 1 ]] || fail "$label: exit $rc, expected 1 (never an abort); output: ${msg:0:300}"
   [[ "$msg" != *"terminate called"* ]] || fail "$label: terminate called: ${msg:0:300}"
   [[ "$msg" == *"No space left on device"* ]] || fail "$label: no errno text in: ${msg:0:300}"
+  # Every failure is cmasim's own message, naming its file and reason; no library's raw line.
+  [[ "$msg" != *"libpng error"* && "$msg" != *"libpng write error"* ]] ||
+    fail "$label: a raw libpng message: ${msg:0:300}"
   [[ "$msg" == *"$out/"* ]] || fail "$label: the message names no file of $out: ${msg:0:300}"
   for f in trajectory.csv obstacles.csv events.csv run.mcap; do
     [[ -e "$out/$f" ]] && fail "$label: $f has its final name after a failed run"

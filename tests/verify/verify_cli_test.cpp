@@ -257,7 +257,11 @@ TEST(VerifyCli, BadArgumentsExitTwoWithAMessage) {
       {{"--map", map}, "--map and --scen go together"},
       {{"--map", map, "--scen", map + ".scen", "--cma", "fast"}, "--cma must be cma or cma-paper"},
       {{"--no-such-option"}, "no-such-option"},
-      {{"--map", map, "--scen", map + ".scen", "--map-cell", "0"}, "--map-cell must be in"},
+      {{"--map", map, "--scen", map + ".scen", "--map-cell", "0"},
+       "--map-cell: must be in (0, 1000] m, got 0"},
+      // Every number is range-checked as it is parsed: NaN was the "not given" default once.
+      {{"--clearance", "nan"}, "--clearance: must be a number in [0, 1e+06] cm, got 'nan'"},
+      {{"--seed", "-1"}, "[0, 2^64 - 1]"},
   };
   for (const Case& c : cases) {
     std::vector<std::string> args = {"--out", out};

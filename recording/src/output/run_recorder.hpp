@@ -30,6 +30,8 @@ class RunRecorder final : public SimObserver {
   // keep their .partial names, as they do with `keep_partial` (another output failed). Returns
   // the first write error, empty if none.
   std::string finish(bool keep_partial = false);
+  // After finish(true): the final names, unless a write failed (TrajectoryWriter::rename_files).
+  std::string rename_files() { return writer_ ? writer_->rename_files() : std::string(); }
   // A CSV write failed: the run must stop (rows are being dropped).
   bool write_failed() const { return writer_ && writer_->failed(); }
   // Fills the metric parts of `result` (drones, communities, collisions, sha).

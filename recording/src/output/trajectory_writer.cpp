@@ -267,8 +267,17 @@ std::string TrajectoryWriter::finish(bool keep_partial) {
     // The sinks complete their files first: if one fails, the CSV files keep their .partial
     // names too, so no file of a failed recording looks complete.
     for (RecordSink* s : sinks_) s->finish();
-    if (!keep_partial)
-      for (OutputFile* f : files) f->rename();
+  } catch (const std::exception& e) {
+    error_ = e.what();
+    failed_.store(true);
+  }
+  return keep_partial ? error_ : rename_files();
+}
+
+std::string TrajectoryWriter::rename_files() {
+  if (!error_.empty()) return error_;
+  try {
+    for (OutputFile* f : {trajectory_.get(), obstacles_.get(), events_.get()}) f->rename();
   } catch (const std::exception& e) {
     error_ = e.what();
     failed_.store(true);

@@ -46,6 +46,9 @@ class TrajectoryWriter {
   // `.partial` name), nor with `keep_partial` (another output of the run failed: nothing of it
   // may look complete). Returns the first error, empty on success. Never throws.
   std::string finish(bool keep_partial = false);
+  // After finish(true): gives the files their final names unless a write failed. Returns the
+  // first error, empty on success. Never throws.
+  std::string rename_files();
   // A write failed (disk full, I/O error): rows are dropped from then on. Cheap; any thread.
   bool failed() const { return failed_.load(std::memory_order_relaxed); }
   // SHA-256 of trajectory.csv's and obstacles.csv's bytes; after finish().
