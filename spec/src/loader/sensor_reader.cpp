@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "cmasim/outdir/output_dir.hpp"
+#include "loader/name_reader.hpp"
 
 namespace cmasim::loader {
 namespace {
@@ -33,12 +33,6 @@ int read_choice(Reader& r, const YAML::Node& n, std::string_view what,
   if (auto c = closest_match(*s, choices)) msg += "; did you mean '" + std::string(*c) + "'?";
   r.error(n, msg + " (valid: " + join(choices) + ")");
   return -1;
-}
-
-// A sensor name names a folder (DIR/depth/<name>/): one safe path component of at most 64
-// bytes, without a backslash (a folder name on every system the files may be copied to).
-bool safe_name(const std::string& s) {
-  return s.size() <= 64 && s.find('\\') == std::string::npos && is_safe_path_component(s);
 }
 
 void read_slice(Reader& r, const YAML::Node& n, std::string_view what, DepthSlice& out) {
@@ -72,13 +66,10 @@ void read_sensors(Reader& r, const YAML::Node& seq, WorldSpec& world) {
     s.loc = r.loc(n);
     for (const char* key : {"name", "position", "look_at"}) r.require(n, key, "a sensor");
     if (const YAML::Node v = n["name"]; v.IsDefined()) {
-      if (auto name = r.string(v, "name")) {
+      // The name also names the folder depth/<name>/.
+      if (auto name = read_name(r, v, "a sensor's")) {
         s.name = *name;
-        if (!safe_name(*name))
-          r.error(v,
-                  "a sensor's name must be 1-64 characters without '/', '\\' or control "
-                  "characters, and not '.' or '..' (it names the folder depth/<name>/)");
-        else if (!names.emplace(*name, static_cast<int>(i)).second)
+        if (!names.emplace(*name, static_cast<int>(i)).second)
           r.error(v, "duplicate sensor name '" + *name + "'");
       }
     }
@@ -91,6 +82,19 @@ void read_sensors(Reader& r, const YAML::Node& seq, WorldSpec& world) {
       if (!(p.x() > 0 && p.y() > 0 && p.z() > 0 && p.x() < a.x() && p.y() < a.y() && p.z() < a.z()))
         r.error(v, "a sensor must be inside the arena (0, 0, 0) .. " + format_vec3(a) + ", got " +
                        format_vec3(p));
+    }
+    if (const YAML::Node v = n["look_at"]; v.IsDefined()) {
+      // A point to aim at, not a direction: within one arena's largest side of the arena. Far
+      // beyond it the view direction (look_at - position) loses its precision, and at 1e308 it
+      // overflows to NaN: the sensor saw nothing at all.
+      const Vec3& p = s.look_at_W;
+      const Vec3& a = world.arena.size;
+      const double m = a.maxCoeff();
+      if (!(p.x() >= -m && p.y() >= -m && p.z() >= -m && p.x() <= a.x() + m && p.y() <= a.y() + m &&
+            p.z() <= a.z() + m))
+        r.error(v, "a sensor's look_at must lie within the arena grown by its largest side, " +
+                       format_vec3(Vec3(-m, -m, -m)) + " .. " + format_vec3(a + Vec3(m, m, m)) +
+                       ", got " + format_vec3(p));
     }
     if (n["position"].IsDefined() && n["look_at"].IsDefined() &&
         (s.position_W - s.look_at_W).norm() < 1e-6)
