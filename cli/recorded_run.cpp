@@ -1,6 +1,11 @@
 #include "recorded_run.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
+#include <string>
 
 #include "cmasim/outdir/output_dir.hpp"
 #include "commands.hpp"
@@ -14,6 +19,20 @@ namespace {
 int report_error(const std::exception& e) {
   std::cerr << "cmasim: error: " << e.what() << '\n';
   return dynamic_cast<const OutputDirError*>(&e) != nullptr ? kExitBadInput : kExitFailure;
+}
+
+// `v` to `digits` significant figures in plain notation, never with an exponent: 25.9208 -> "25.9",
+// 0.680663 -> "0.68", 38.08 -> "38", 1234.5 -> "1200". A report read by people, not parsed:
+// summary.json has the full numbers.
+std::string significant(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*e", digits - 1, v);  // rounded once, here
+  const double r = std::strtod(buf, nullptr);
+  if (r == 0.0) return "0";
+  const int whole = static_cast<int>(std::floor(std::log10(std::fabs(r)))) + 1;
+  std::snprintf(buf, sizeof buf, "%.*f", std::clamp(digits - whole, 0, 9), r);
+  return buf;
 }
 
 }  // namespace
@@ -52,9 +71,10 @@ int run_and_record(const WorldSpec& spec, const RecordRequest& req) {
   const RunResult& r = jr.run;
 
   // A short report; the details are in summary.json.
-  std::cout << spec.name << ": " << r.sim_time << " s simulated in " << r.wall_time << " s ("
-            << (r.wall_time > 0 ? r.sim_time / r.wall_time : 0.0) << "x real time), " << r.steps
-            << " steps";
+  std::cout << spec.name << ": " << significant(r.sim_time, 3) << " s simulated in "
+            << significant(r.wall_time, 2) << " s, "
+            << significant(r.wall_time > 0 ? r.sim_time / r.wall_time : 0.0, 2) << "x real time, "
+            << r.steps << " steps";
   if (jr.rendered)
     std::cout << ", " << jr.frames << " frames of " << jr.frame_width << "x" << jr.frame_height
               << " per camera";

@@ -47,6 +47,8 @@ std::string summary_json(const WorldSpec& spec, const RunResult& r, const RunOpt
   j["real_time_factor"] = r.wall_time > 0.0 ? r.sim_time / r.wall_time : 0.0;
   j["trajectory_sha256"] = r.trajectory_sha256;
   j["obstacles_sha256"] = r.obstacles_sha256;
+  // What min_clearance measures against: null there means this is 0 (no obstacle at all).
+  j["obstacle_count"] = spec.obstacles.size();
   auto count = [&r](ContactKind k) { return r.collisions[static_cast<std::size_t>(k)]; };
   j["collisions"] = {{"drone_obstacle", count(ContactKind::DroneObstacle)},
                      {"drone_drone", count(ContactKind::DroneDrone)},

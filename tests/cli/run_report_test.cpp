@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <string>
 
 #include "spawn_to_files.hpp"
@@ -42,6 +43,23 @@ TEST(CliRun, ReportsDroneArenaContactsPerCommunity) {
                          "drone-drone contacts 0, drone-arena contacts 0\n"),
             std::string::npos)
       << printed;
+  // The run line in sensible significant figures (issue 25: it printed "25.9208 s simulated in
+  // 0.680663 s (38.0818x real time)"): 3 for the simulated time, 2 for the wall time and factor.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(
+      printed, m,
+      std::regex(R"(^wall-crash: ([0-9.]+) s simulated in ([0-9.]+) s, ([0-9.]+)x real time, )"
+                 R"(\d+ steps\n)")))
+      << printed;
+  const auto significant = [](const std::string& v) {
+    std::string d;  // the digits without the point and the leading zeros
+    for (char c : v)
+      if (c != '.' && (c != '0' || !d.empty())) d += c;
+    return d.size();
+  };
+  EXPECT_EQ(m[1].str(), "3.79");  // the run ends when both have arrived
+  EXPECT_LE(significant(m[2].str()), 2u) << m[2];
+  EXPECT_LE(significant(m[3].str()), 2u) << m[3];
   if (!testing::Test::HasFailure()) fs::remove_all(dir);
 }
 

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -195,6 +196,56 @@ TEST(RunWorld, CountsDroneArenaContactsPerCommunity) {
                        bystander = {{"drone_obstacle", 0}, {"drone_drone", 0}, {"drone_arena", 0}};
   EXPECT_EQ(j["communities"][0]["contacts"], crasher);
   EXPECT_EQ(j["communities"][1]["contacts"], bystander);
+}
+
+// min_clearance and min_separation are the smallest distances seen, with no range cut-off
+// (issue 25: a summary said null while flight.png showed 0.58 m): two drones 2 m apart hover
+// 1.5 m below a box, farther than the 0.5 m the metrics' grid looks. The world without
+// obstacles has nothing to measure a clearance against: null there, and obstacle_count says why.
+TEST(RunWorld, MinimaAreNumbersWhateverTheDistance) {
+  auto spec = test::load_test_world(R"(
+name: far
+duration: 1
+arena: {size: [8, 6, 4]}
+obstacles:
+  - {shape: box, size: [1, 1, 0.4], position: [4, 3, 3]}
+communities:
+  - {name: a, model: crazyflie2, count: 1, start: [3, 3, 1.3], goal: [3, 3, 1.3]}
+  - {name: b, model: crazyflie2, count: 1, start: [5, 3, 1.3], goal: [5, 3, 1.3]}
+planner: {type: straight, rate: 48, vmax: 1.0}
+)");
+  ASSERT_TRUE(spec);
+  RunOptions options;
+  options.out_dir = fresh_dir("far").string();
+  const RunResult r = run_world(*spec, options);
+  ASSERT_EQ(r.outcome, RunOutcome::Completed);
+  const double radius = spec->models[spec->drones[0].model].bounding_radius();
+  for (const DroneResult& d : r.drones) {
+    // Hovering within a few cm of the start: 2 m apart; the box's underside is 1.5 m above.
+    EXPECT_NEAR(d.min_separation, 2.0, 0.1) << d.id;
+    EXPECT_NEAR(d.min_clearance, std::hypot(0.5, 1.5) - radius, 0.1) << d.id;
+  }
+  const auto j = nlohmann::json::parse(read_file(fs::path(options.out_dir) / "summary.json"));
+  EXPECT_EQ(j["obstacle_count"], 1);
+  for (const auto& c : j["communities"]) {
+    EXPECT_TRUE(c["min_clearance"].is_number()) << c.dump();
+    EXPECT_TRUE(c["min_separation"].is_number()) << c.dump();
+  }
+
+  auto lonely = test::load_test_world(R"(
+name: lonely
+duration: 0.5
+arena: {size: [8, 6, 4]}
+communities:
+  - {name: a, model: crazyflie2, count: 1, start: [3, 3, 1.3], goal: [3, 3, 1.3]}
+)");
+  ASSERT_TRUE(lonely);
+  options.out_dir = fresh_dir("lonely").string();
+  ASSERT_EQ(run_world(*lonely, options).outcome, RunOutcome::Completed);
+  const auto k = nlohmann::json::parse(read_file(fs::path(options.out_dir) / "summary.json"));
+  EXPECT_EQ(k["obstacle_count"], 0);
+  EXPECT_TRUE(k["drones"][0]["min_clearance"].is_null());
+  EXPECT_TRUE(k["drones"][0]["min_separation"].is_null());
 }
 
 TEST(Simulation, NonFiniteStateStopsTheRunNamingTheBodyAndTick) {

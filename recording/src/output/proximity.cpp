@@ -70,25 +70,41 @@ void Proximity::compute_clearance(const SimState& state, std::vector<double>& cl
   for (int i = 0; i < n; ++i) drone_p_W_[i] = state.drones[i].p_WB;
   for (int j = 0; j < m; ++j) obstacle_p_W_[j] = state.obstacles[j].p_WO;
   obstacle_grid_.build_points(obstacle_p_W_, obstacle_cell_, false);
-  for (int i = 0; i < n; ++i) {
-    const Vec3& p = drone_p_W_[i];
-    double& best = clearance[i];
-    // An obstacle whose centre is at least `centre` away is at least centre - its radius away
-    // from p, and its clearance is that minus the drone's radius.
-    const double margin = max_obstacle_radius_ + drone_radius_[i];
-    obstacle_grid_.for_each_by_ring(
-        p,
-        [&](int j) {
-          // Cheap reject: the obstacle's bounding sphere is out of range.
-          const double reach = range_ + drone_radius_[i] + obstacle_radius_[j];
-          if ((obstacle_p_W_[j] - p).squaredNorm() > reach * reach) return;
-          const ObstacleState& s = state.obstacles[j];
-          const double d =
-              signed_distance_W(spec_.obstacles[j], s.p_WO, s.q_WO, p) - drone_radius_[i];
-          if (d <= range_) best = std::min(best, d);
-        },
-        [&](double centre) { return centre - margin <= std::min(best, range_); });
-  }
+  for (int i = 0; i < n; ++i) clearance[i] = nearest_clearance(state, i, range_);
+}
+
+double Proximity::nearest_clearance(const SimState& state, int i, double limit) const {
+  const Vec3& p = drone_p_W_[i];
+  double best = kNone;
+  // An obstacle whose centre is at least `centre` away is at least centre - its radius away
+  // from p, and its clearance is that minus the drone's radius.
+  const double margin = max_obstacle_radius_ + drone_radius_[i];
+  obstacle_grid_.for_each_by_ring(
+      p,
+      [&](int j) {
+        // Cheap reject: the obstacle's bounding sphere is beyond the limit.
+        const double reach = limit + drone_radius_[i] + obstacle_radius_[j];
+        if ((obstacle_p_W_[j] - p).squaredNorm() > reach * reach) return;
+        const ObstacleState& s = state.obstacles[j];
+        const double d =
+            signed_distance_W(spec_.obstacles[j], s.p_WO, s.q_WO, p) - drone_radius_[i];
+        if (d <= limit) best = std::min(best, d);
+      },
+      [&](double centre) { return centre - margin <= std::min(best, limit); });
+  return best;
+}
+
+double Proximity::nearest_separation(int i, double limit) const {
+  const Vec3& p = drone_p_W_[i];
+  double best2 = kNone;
+  drone_grid_.for_each_by_ring(
+      p,
+      [&](int j) {
+        if (j != i) best2 = std::min(best2, (drone_p_W_[j] - p).squaredNorm());
+      },
+      [&](double centre) { return centre * centre <= std::min(best2, limit * limit); });
+  const double d = std::sqrt(best2);
+  return d <= limit ? d : kNone;
 }
 
 }  // namespace cmasim

@@ -31,6 +31,13 @@ class Proximity {
                std::span<const char> skip = {});
   // Only the clearance (the same values as compute's), without the drone-drone search.
   void compute_clearance(const SimState& state, std::vector<double>& clearance);
+  // Beyond the range, for the minima of summary.json and the flight plot, which have no cut-off:
+  // drone i's clearance / separation in the state of the last compute_clearance / compute,
+  // searched only as far as `limit` (the caller's minimum so far, or +inf), so a far drone costs
+  // a search as wide as the distance it could still improve. kNone if nothing is nearer than
+  // `limit` (or nothing exists to measure: no obstacle, no other drone).
+  double nearest_clearance(const SimState& state, int i, double limit) const;
+  double nearest_separation(int i, double limit) const;
   double range() const { return range_; }
 
  private:

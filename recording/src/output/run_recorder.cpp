@@ -12,9 +12,9 @@ double min_or_none(double current, double sample) {
   return std::isnan(current) ? sample : std::min(current, sample);
 }
 
-// Metrics look for neighbours within a range of 0.5 m or three drone radii, whichever is
-// larger; farther ones are reported as "none". Near misses are what the metrics are for, and
-// a small range keeps the grid query cheap.
+// The grid query looks for neighbours within a range of 0.5 m or three drone radii, whichever
+// is larger (a small range keeps it cheap; phi_coll's pairs lie well within it); the minima
+// search farther where nothing is that near (sample_metrics).
 double proximity_range(const WorldSpec& spec) {
   double r = 0.0;
   for (const VehicleModel& m : spec.models) r = std::max(r, m.bounding_radius());
@@ -149,9 +149,20 @@ void RunRecorder::record_rows(const SimState& state) {
 void RunRecorder::sample_metrics(const SimState& state) {
   if (state.drones.empty()) return;
   proximity_.compute(state, separation_, clearance_, flock_pairs_, landed_);
+  // The minima have no cut-off: a drone with nothing within the range whose minimum so far is
+  // not within it either searches farther, as far as that minimum.
+  const double range = proximity_.range();
   for (std::size_t i = 0; i < state.drones.size(); ++i) {
-    drones_[i].min_separation = min_or_none(drones_[i].min_separation, separation_[i]);
-    drones_[i].min_clearance = min_or_none(drones_[i].min_clearance, clearance_[i]);
+    const int d = static_cast<int>(i);
+    double& sep = drones_[i].min_separation;
+    double& clear = drones_[i].min_clearance;
+    const auto limit = [](double m) { return std::isnan(m) ? Proximity::kNone : m; };
+    if (!std::isfinite(separation_[i]) && !(sep <= range))
+      separation_[i] = proximity_.nearest_separation(d, limit(sep));
+    if (!std::isfinite(clearance_[i]) && !(clear <= range))
+      clearance_[i] = proximity_.nearest_clearance(state, d, limit(clear));
+    sep = min_or_none(sep, separation_[i]);
+    clear = min_or_none(clear, clearance_[i]);
   }
   // Order parameter per community: mean pairwise cosine of velocities,
   // (|sum u|^2 - n) / (n (n - 1)) for unit velocities u, over members that move.
