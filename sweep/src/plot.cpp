@@ -68,11 +68,13 @@ void panel(render::Canvas& canvas, const render::PixelBox& box, const std::strin
   if (empty) lo = 0, hi = 1;
   if (hi - lo < 1e-9 * std::max(1.0, std::fabs(lo))) lo -= 0.5, hi += 0.5;  // one value
   const double pad = 0.05 * (hi - lo);
-  lo -= pad, hi += pad;
+  lo -= pad, hi += 3.0 * pad;  // room above the highest box for its "n = " label
   render::round_out_to_ticks(lo, hi, 6);
   render::ChartSpec s;
+  const std::string unit = metric_unit(metric);
   s.title = metric;
-  s.x_label = dim;
+  s.y_label = metric + (unit.empty() ? "" : " [" + unit + "]");
+  s.x_label = dim + "   (n: runs in the box)";
   s.x_lo = 0.5;
   s.x_hi = static_cast<double>(categories.size()) + 0.5;
   s.y_lo = lo;
@@ -107,6 +109,12 @@ void panel(render::Canvas& canvas, const render::PixelBox& box, const std::strin
     dot.marker_radius_px = 2.5;
     for (double o : v)
       if (o < wlo || o > whi) chart.marker({x, o}, dot);
+    // n above the box's top (its highest point), inside the plot: how many runs it summarises.
+    const double top_px = chart.to_px({x, v.back()}).y() - 0.4 * kText;
+    canvas.text(chart.to_px({x, v.back()}).x(),
+                std::max(top_px, pb.y + 0.3 * kText + 0.5 * render::line_height(kText)),
+                "n = " + std::to_string(v.size()),
+                {kText, render::kInk, false, render::HAlign::Center, render::VAlign::Baseline});
   }
   if (empty) {
     canvas.text(pb.x + 0.5 * pb.width, pb.y + 0.5 * pb.height, "no finished run has this figure",

@@ -45,6 +45,9 @@ void write_box_plots(const std::string& path, const TableInfo& info,
 // The per-run figures derived from summary.json (success, contacts, ...): null where undefined.
 Json derived_metrics(const Json& summary);
 
+// The unit of a metric ("s", "m", "J"), or "" when it has none (counts, ratios).
+const char* metric_unit(const std::string& metric);
+
 // Student's t quantile t_{p, dof} (p in (0.5, 1)), for the confidence intervals.
 double student_t_quantile(double p, double dof);
 

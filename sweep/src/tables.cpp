@@ -157,6 +157,8 @@ std::vector<Group> groups_of(const std::vector<Json>& records) {
   return groups;
 }
 
+}  // namespace
+
 const char* metric_unit(const std::string& m) {
   static const std::map<std::string, const char*> units = {
       {"time_to_goal", "s"}, {"min_separation", "m"},          {"min_clearance", "m"},
@@ -169,8 +171,6 @@ const char* metric_unit(const std::string& m) {
       return std::string_view(f).find("time") != std::string_view::npos ? "s" : "m";
   return "";
 }
-
-}  // namespace
 
 double student_t_quantile(double p, double dof) {
   double lo = 0.0, hi = 1e3;
@@ -333,7 +333,8 @@ std::string sweep_markdown(const TableInfo& info, const std::vector<Json>& recor
       "drone–obstacle, no drone–drone and no drone–arena (wall, floor, ceiling) contact. "
       "Contacts are summed over the runs. Means "
       "and 95 % confidence intervals (Student's t) are over the runs that finished and have "
-      "the figure; failed runs count only in \"failed\".\n\n";
+      "the figure; failed runs count only in \"failed\". A mean over fewer runs than finished "
+      "says \"(n = k of m)\"; the tables below give n for every figure.\n\n";
 
   md += "## Overview\n\n" + key_header() + " runs |" + (failed ? " failed |" : "") +
         " clean successes | all reached | drone–obstacle contacts | drone–drone contacts |"
@@ -371,7 +372,10 @@ std::string sweep_markdown(const TableInfo& info, const std::vector<Json>& recor
       int k = 0;
       for (const Json* r : g.records)
         if (const double v = metric_value(*r, m); std::isfinite(v)) sum += v, ++k;
-      md += " " + (k ? fmt(sum / k) : std::string("–")) + " |";
+      // A mean over fewer runs than finished says so: no run leaves a mean unseen.
+      const int ok = n - nf;
+      md += " " + (k ? fmt(sum / k) : std::string("–")) +
+            (k < ok ? " (n = " + std::to_string(k) + " of " + std::to_string(ok) + ")" : "") + " |";
     }
     md += "\n";
   }

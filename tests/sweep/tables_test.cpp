@@ -64,5 +64,24 @@ TEST(SweepTables, OverviewHasADroneArenaColumn) {
   EXPECT_NE(header.find(",drone_arena_contacts,"), std::string::npos) << header;
 }
 
+// A mean never drops runs silently (issue 25: the README's mean min_clearance covered 17 of 20
+// runs): a run without the figure makes the overview say over how many runs the mean is.
+TEST(SweepTables, AMeanOverFewerRunsThanFinishedSaysSo) {
+  TableInfo info;
+  info.spec = "s.yaml";
+  info.parameters = {"planner.type"};
+  info.metrics = {"min_clearance", "success"};
+  info.runs_total = 3;
+  Json with = summary(0, 0, 0), without = summary(0, 0, 0);
+  with["communities"][0]["min_clearance"] = 0.25;
+  without["communities"][0]["min_clearance"] = nullptr;
+  const std::vector<Json> records = {record(0, with), record(1, with), record(2, without)};
+  const std::string md = sweep_markdown(info, records, true);
+  EXPECT_NE(md.find("| `straight` | 3 | 3/3 | 3/3 | 0 | 0 | 0 | 0.25 (n = 2 of 3) | 1 |\n"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("mean min_clearance [m]"), std::string::npos) << md;
+}
+
 }  // namespace
 }  // namespace cmasim::sweep
