@@ -11,6 +11,7 @@
 #include "cmasim/render/png_io.hpp"
 #include "cmasim/render/render_error.hpp"
 #include "cmasim/render/renderer.hpp"
+#include "contact_marks.hpp"
 
 namespace cmasim::render {
 namespace {
@@ -138,11 +139,30 @@ void PathRecorder::on_start(const WorldSpec& spec, const SimState& state) {
   const bool prealloc = (n + no) * static_cast<std::size_t>(max_points_) <= kMaxPointsTotal / 4;
   for (auto* group : {&paths_, &obstacle_paths_})
     for (auto& p : *group) p.reserve(prealloc ? static_cast<std::size_t>(max_points_) + 1 : 64);
+  contacts_.clear();
+  contacts_.reserve(std::min<std::size_t>(kMaxContacts, 64 * (n + 1)));
+  std::fill(std::begin(contact_count_), std::end(contact_count_), 0);
   next_t_ = state.t;
   sample(state);
 }
 
 void PathRecorder::on_step(const WorldSpec& /*spec*/, const SimState& state) {
+  for (const ContactEvent& e : state.new_contacts) {
+    const auto mark = [&](int d) {
+      if (d >= 0 && static_cast<std::size_t>(d) < state.drones.size() &&
+          contacts_.size() < kMaxContacts)
+        contacts_.push_back({state.drones[static_cast<std::size_t>(d)].p_WB, e.kind});
+    };
+    if (e.kind == ContactKind::DroneObstacle || e.kind == ContactKind::DroneArena) {
+      mark(e.a);
+    } else if (e.kind == ContactKind::DroneDrone) {
+      mark(e.a);
+      mark(e.b);
+    } else {
+      continue;  // obstacles among themselves: their tracks show it
+    }
+    ++contact_count_[static_cast<std::size_t>(e.kind)];
+  }
   if (state.t + 1e-9 >= next_t_) sample(state);
 }
 
@@ -204,7 +224,7 @@ RgbaImage draw_paths_plot(const WorldSpec& spec, const PathRecorder& paths, int 
   const View v{std::round(left) + 0.5, std::round(top) + 0.5, ppm, ah};
   // An arena wider than the room left for it leaves rows unused below: the image ends at the
   // axis labels (or the legend, if that is longer).
-  const double legend_h = (5.5 + static_cast<double>(spec.communities.size())) * 1.6 * text;
+  const double legend_h = (10.0 + static_cast<double>(spec.communities.size())) * 1.6 * text;
   height = std::min(
       height,
       static_cast<int>(std::ceil(std::max(top + ah * ppm + bottom, top + legend_h) + 0.8 * text)));
@@ -354,6 +374,36 @@ RgbaImage draw_paths_plot(const WorldSpec& spec, const PathRecorder& paths, int 
     cairo_line_to(cr, gx + r, gy - r);
     cairo_stroke(cr);
   }
+  // Contacts on top of everything, the kinds in reverse order of kDroneContactKinds so that
+  // drone-obstacle ones are on top of the drone-drone ones a packed flock starts by the
+  // thousand: a cross with a white edge (obstacle, arena), a small dot (drone-drone).
+  const double mark = 4.0 * s + 1.0;
+  const auto contact_mark = [&](double x, double y, ContactKind k) {
+    const Rgba c = contact_color(k);
+    cairo_new_path(cr);
+    if (k == ContactKind::DroneDrone) {
+      // Translucent, so that the path under a run of them still shows.
+      cairo_arc(cr, x, y, 0.4 * mark, 0, 2 * std::numbers::pi);
+      cairo_set_source_rgba(cr, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 0.55);
+      cairo_fill(cr);
+      return;
+    }
+    cairo_move_to(cr, x - mark, y - mark);
+    cairo_line_to(cr, x + mark, y + mark);
+    cairo_move_to(cr, x - mark, y + mark);
+    cairo_line_to(cr, x + mark, y - mark);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_set_line_width(cr, std::max(3.5, 4.0 * s));
+    cairo_stroke_preserve(cr);
+    cairo_set_source_rgb(cr, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
+    cairo_set_line_width(cr, std::max(1.5, 2.0 * s));
+    cairo_stroke(cr);
+  };
+  for (int pass = 2; pass >= 0; --pass)
+    for (const PathRecorder::Contact& c : paths.contacts())
+      if (c.kind == kDroneContactKinds[pass])
+        contact_mark(v.px(c.p_W.x()), v.py(c.p_W.y()), c.kind);
   cairo_restore(cr);
 
   // The arena's outline over everything inside it.
@@ -367,12 +417,15 @@ RgbaImage draw_paths_plot(const WorldSpec& spec, const PathRecorder& paths, int 
   // Legend: communities (name, members, planner), then the obstacle marks.
   const double lx = v.px(aw) + 1.8 * text, row = 1.6 * text;
   double ly = v.py(ah) + 0.6 * text;
-  canvas.font(text, true);
-  cairo_set_source_rgb(cr, 0.12, 0.12, 0.12);
-  cairo_move_to(cr, lx, ly + 0.9 * text);
-  cairo_show_text(cr, "communities");
-  ly += row;
-  canvas.font(text, false);
+  const auto heading = [&](const char* label) {  // a bold row, then regular text again
+    canvas.font(text, true);
+    cairo_set_source_rgb(cr, 0.12, 0.12, 0.12);
+    cairo_move_to(cr, lx, ly + 0.9 * text);
+    cairo_show_text(cr, label);
+    ly += row;
+    canvas.font(text, false);
+  };
+  heading("communities");
   for (std::size_t c = 0; c < spec.communities.size() && ly < height - row; ++c) {
     const Rgb col = community_rgb(static_cast<int>(c));
     cairo_set_source_rgb(cr, col.r, col.g, col.b);
@@ -424,6 +477,18 @@ RgbaImage draw_paths_plot(const WorldSpec& spec, const PathRecorder& paths, int 
     cairo_line_to(cr, x + 2.0 * text, y + 0.55 * text);
     cairo_stroke(cr);
   });
+  ly += 0.5 * row;
+  heading("drone contacts");
+  long long contacts_total = 0;
+  for (ContactKind k : kDroneContactKinds) {
+    const long long n = paths.contact_count(k);
+    contacts_total += n;
+    if (n == 0) continue;
+    const std::string label = std::string(contact_kind_name(k)) + " (" + std::to_string(n) + ")";
+    mark_row(label.c_str(),
+             [&](double x, double y) { contact_mark(x + 1.0 * text, y + 0.55 * text, k); });
+  }
+  if (contacts_total == 0) mark_row("none", [](double, double) {});
   canvas.finish();
   return img;
 }

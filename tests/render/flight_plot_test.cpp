@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cmasim/render/chart.hpp"
+#include "cmasim/render/png_io.hpp"
 #include "cmasim/render/renderer.hpp"
 #include "test_scenes.hpp"
 
@@ -87,6 +88,62 @@ TEST(FlightPlot, ADenseChartStillDrawsEveryLineWhereItBelongs) {
   int gap = 0;
   for (std::size_t k = 1; k < rows.size(); ++k) gap = std::max(gap, rows[k] - rows[k - 1]);
   EXPECT_GT(gap, 60);  // two lines, not one smeared band
+}
+
+// Pictures that tell the truth (issue 25): the clearance axis goes below 0 when a drone
+// overlaps an obstacle, each contact is a red tick across the drone's line at its time, the
+// axis reaches the largest clearance (no fixed 0-5 m), and each community has its own vmax
+// line in its colour.
+TEST(FlightPlot, ShowsOverlapContactsAndEveryCommunitysVmax) {
+  WorldSpec w = test::small_world();
+  ASSERT_EQ(w.communities.size(), 2u);
+  w.communities[0].planner.vmax = 1.0;
+  w.communities[1].planner.vmax = 2.0;
+  FlightTrace trace;
+  trace.drones.resize(w.drones.size());
+  trace.contacts.resize(w.drones.size());
+  // Drone 0 (alpha): clearance 8 m down to -0.3 m (overlap) at t = 5 s and back up.
+  for (int i = 0; i <= 200; ++i) {
+    const float t = 0.05f * static_cast<float>(i);
+    const float c = -0.3f + 8.3f * std::abs(t - 5.0f) / 5.0f;
+    trace.drones[0].push_back({t, 0.5f, 0.5f, c});
+  }
+  trace.contacts[0].push_back({5.0f, ContactKind::DroneObstacle});
+  trace.contact_count[static_cast<std::size_t>(ContactKind::DroneObstacle)] = 1;
+  const RgbaImage img = draw_flight_plot(w, trace);
+  const auto is = [&](int x, int y, int r, int g, int b) {
+    const std::uint8_t* p = img.at(x, y);
+    return std::abs(p[0] - r) <= 8 && std::abs(p[1] - g) <= 8 && std::abs(p[2] - b) <= 8;
+  };
+  // The dashed contact line (grey 110) in the bottom chart, and the line's lowest pixel below it.
+  int zero_row = -1, lowest = -1, highest = img.height;
+  const Eigen::Vector3f alpha = community_color(0);
+  for (int y = 620; y < 880; ++y)
+    for (int x = 60; x < img.width - 20; ++x) {
+      if (zero_row < 0 && is(x, y, 110, 110, 110)) zero_row = y;
+      if (tinted(img, x, y, alpha)) lowest = std::max(lowest, y), highest = std::min(highest, y);
+    }
+  ASSERT_GT(zero_row, 0);
+  EXPECT_GT(lowest, zero_row + 5);  // the overlap is drawn, not clipped at 0
+  EXPECT_LT(highest, 660);          // 8 m is near the top, not cut at 5 m
+  // The red tick: pure red pixels in the bottom chart, in one column band at t = 5 s.
+  int red = 0, x_lo = img.width, x_hi = -1;
+  for (int y = 600; y < img.height; ++y)
+    for (int x = 60; x < img.width - 20; ++x)
+      if (is(x, y, 230, 0, 0) && y > 640) {
+        ++red;
+        x_lo = std::min(x_lo, x);
+        x_hi = std::max(x_hi, x);
+      }
+  EXPECT_GT(red, 8);
+  EXPECT_LE(x_hi - x_lo, 4);
+  // Both vmax lines in the speed chart: alpha's at 1 m/s and beta's (no drone data) at 2 m/s.
+  const Eigen::Vector3f beta = community_color(1);
+  int beta_px = 0;
+  for (int y = 40; y < 290; ++y)
+    for (int x = 100; x < img.width - 20; ++x) beta_px += tinted(img, x, y, beta);
+  EXPECT_GT(beta_px, 200);  // a dashed line across the chart
+  write_png(testing::TempDir() + "/flight_contacts.png", img);
 }
 
 }  // namespace

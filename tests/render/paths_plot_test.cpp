@@ -32,6 +32,34 @@ TEST(PathRecorder, SamplesAtItsIntervalAndStaysBounded) {
   EXPECT_DOUBLE_EQ(p.back().x(), 10.0);  // the final position is always kept
 }
 
+// The arena's frame in a paths plot: the columns and the row that are dark over most of it.
+struct Frame {
+  int left = -1, right = -1, bottom = -1;
+};
+bool dark_at(const RgbaImage& img, int x, int y) {
+  const std::uint8_t* p = img.at(x, y);
+  return p[0] < 60 && p[1] < 60 && p[2] < 60;
+}
+Frame arena_frame(const RgbaImage& img) {
+  Frame f;
+  // The middle band of rows lies inside the arena (title above, axis labels below).
+  const int band0 = img.height * 35 / 100, band1 = img.height * 65 / 100;
+  for (int x = 0; x < img.width; ++x) {
+    int n = 0;
+    for (int y = band0; y < band1; ++y) n += dark_at(img, x, y);
+    if (n > 0.95 * (band1 - band0)) {
+      if (f.left < 0) f.left = x;
+      f.right = x;
+    }
+  }
+  for (int y = img.height - 1; y >= 0 && f.bottom < 0 && f.left >= 0; --y) {
+    int n = 0;
+    for (int x = f.left; x <= f.right; ++x) n += dark_at(img, x, y);
+    if (n > 0.9 * (f.right - f.left)) f.bottom = y;
+  }
+  return f;
+}
+
 TEST(PathsPlot, DrawsPathsObstaclesAndAxesWhereExpected) {
   WorldSpec w = test::small_world();
   SimState s = test::initial_state(w);
@@ -45,28 +73,9 @@ TEST(PathsPlot, DrawsPathsObstaclesAndAxesWhereExpected) {
   }
   const RgbaImage img = draw_paths_plot(w, rec, 500, 400);
   ASSERT_EQ(img.width, 500);
-  // Locate the arena frame: the columns and the row that are dark over most of the plot.
-  auto dark = [&](int x, int y) {
-    const std::uint8_t* p = img.at(x, y);
-    return p[0] < 60 && p[1] < 60 && p[2] < 60;
-  };
-  int left = -1, right = -1, bottom = -1;
-  // The middle band of rows lies inside the arena (title above, axis labels below).
-  const int band0 = img.height * 35 / 100, band1 = img.height * 65 / 100;
-  for (int x = 0; x < img.width; ++x) {
-    int n = 0;
-    for (int y = band0; y < band1; ++y) n += dark(x, y);
-    if (n > 0.95 * (band1 - band0)) {
-      if (left < 0) left = x;
-      right = x;
-    }
-  }
+  const auto dark = [&](int x, int y) { return dark_at(img, x, y); };
+  const auto [left, right, bottom] = arena_frame(img);
   ASSERT_GT(right - left, 100);
-  for (int y = img.height - 1; y >= 0 && bottom < 0; --y) {
-    int n = 0;
-    for (int x = left; x <= right; ++x) n += dark(x, y);
-    if (n > 0.9 * (right - left)) bottom = y;
-  }
   ASSERT_GT(bottom, 0);
   const double ppm = (right - left) / w.arena.size.x();
   // 1:1 aspect: the frame's height is the arena's y size at the same scale.
@@ -114,6 +123,54 @@ TEST(PathsPlot, DrawsPathsObstaclesAndAxesWhereExpected) {
   }
   EXPECT_GT(label, 10);
   write_png(testing::TempDir() + "/paths.png", img);
+}
+
+// Contacts are marked where they happened (issue 25): a drone-obstacle contact at A and a
+// drone-arena one at B give a red and a black cross there, and the legend counts them.
+TEST(PathsPlot, MarksEachContactWhereItStarted) {
+  WorldSpec w = test::small_world();
+  SimState s = test::initial_state(w);
+  PathRecorder rec(0.1, 1000);
+  rec.on_start(w, s);
+  const Vec3 a(1.0, 0.6, 1.0), b(3.3, 2.6, 1.0);  // clear of obstacles, paths and markers
+  s.t = 0.1;
+  s.drones[0].p_WB = a;
+  s.drones[3].p_WB = b;
+  s.new_contacts = {{ContactKind::DroneObstacle, 0, 1},
+                    {ContactKind::DroneArena, 3, -1},
+                    {ContactKind::ObstacleObstacle, 0, 1}};
+  rec.on_step(w, s);
+  s.new_contacts.clear();
+  rec.on_finish(w, s, true);
+  EXPECT_EQ(rec.contact_count(ContactKind::DroneObstacle), 1);
+  EXPECT_EQ(rec.contact_count(ContactKind::DroneArena), 1);
+  EXPECT_EQ(rec.contact_count(ContactKind::ObstacleObstacle), 0);  // not the drones'
+  ASSERT_EQ(rec.contacts().size(), 2u);
+  const RgbaImage img = draw_paths_plot(w, rec, 1000, 800);
+  const auto dark = [&](int x, int y) { return dark_at(img, x, y); };
+  const auto [left, right, bottom] = arena_frame(img);
+  ASSERT_GT(right - left, 100);
+  const double ppm = (right - left) / w.arena.size.x();
+  // Pure red pixels inside the frame: around A only.
+  double sx = 0, sy = 0;
+  int red = 0;
+  for (int y = 0; y < bottom; ++y)
+    for (int x = left + 2; x < right - 1; ++x) {
+      const std::uint8_t* p = img.at(x, y);
+      // The contact red (230, 0, 0), not the red of community beta's path (214, 38, 41).
+      if (p[0] > 220 && p[1] < 12 && p[2] < 12) sx += x, sy += y, ++red;
+    }
+  ASSERT_GT(red, 10);
+  EXPECT_NEAR(sx / red, left + a.x() * ppm, 3.0);
+  EXPECT_NEAR(sy / red, bottom - a.y() * ppm, 3.0);
+  // The black cross at B: dark pixels at its centre.
+  int black = 0;
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx)
+      black += dark(static_cast<int>(left + b.x() * ppm) + dx,
+                    static_cast<int>(bottom - b.y() * ppm) + dy);
+  EXPECT_GT(black, 3);
+  write_png(testing::TempDir() + "/paths_contacts.png", img);
 }
 
 }  // namespace

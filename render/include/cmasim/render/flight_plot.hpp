@@ -1,7 +1,9 @@
 #pragma once
 // flight.png: three stacked charts over simulated time, one line per drone in its community's
-// colour: speed (with vmax dashed), |a|, and the distance from the drone's bounding sphere to the
-// nearest obstacle surface (0 dashed: contact). The data is a FlightTrace (filled by recording/'s
+// colour: speed (each community's vmax dashed in its colour), |a|, and the distance from the
+// drone's bounding sphere to the nearest obstacle surface (0 dashed: contact; below: overlap),
+// with a tick across the drone's line at every contact it started, coloured by kind. Every axis
+// is scaled to the data. The data is a FlightTrace (filled by recording/'s
 // FlightSeries); this file only draws it, into a raster (no GL).
 #include <string>
 

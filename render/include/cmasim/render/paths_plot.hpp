@@ -3,8 +3,10 @@
 // DejaVu Sans): a title (world, seed, planners, simulated time), every drone's path in its
 // community's colour with start (circle) and goal (cross) markers, each moving obstacle's track
 // (faded) from its start footprint (faded) to its final footprint, static obstacles, the arena
-// with a metre grid and axes, and a legend. No GL: x_W to the right, y_W up.
+// with a metre grid and axes, a ring where each drone contact started (coloured by kind), and a
+// legend. No GL: x_W to the right, y_W up.
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -36,6 +38,17 @@ class PathRecorder : public SimObserver {
   }
   double interval_s() const { return interval_s_; }
   double end_time() const { return end_t_; }  // simulated time of the last sample [s]
+  // Where drone contacts started: the drone's centre then (a drone-drone contact gives one for
+  // each drone). At most kMaxContacts are kept; contact_count counts them all, by ContactKind.
+  struct Contact {
+    Vec3 p_W;
+    ContactKind kind;
+  };
+  static constexpr std::size_t kMaxContacts = 1 << 16;
+  const std::vector<Contact>& contacts() const { return contacts_; }
+  long long contact_count(ContactKind k) const {
+    return contact_count_[static_cast<std::size_t>(k)];
+  }
 
  private:
   void sample(const SimState& state);
@@ -46,6 +59,8 @@ class PathRecorder : public SimObserver {
   std::vector<std::vector<Vec3>> obstacle_paths_;
   std::vector<ObstacleState> final_obstacles_;
   double end_t_ = 0.0;
+  std::vector<Contact> contacts_;
+  long long contact_count_[kContactKinds] = {};
 };
 
 // Draws the plot; width/height in pixels (the arena is fitted inside the axes, 1:1 aspect).
