@@ -178,7 +178,7 @@ RgbaImage draw_flight_plot(const WorldSpec& spec, const FlightTrace& trace, int 
       if (!have_clearance)
         canvas.text(chart.plot_box().x + 0.5 * chart.plot_box().width,
                     chart.plot_box().y + 0.5 * chart.plot_box().height,
-                    "no obstacles in this world",
+                    nd == 0 ? "no drones in this world" : "no obstacles in this world",
                     {text, kInk, false, HAlign::Center, VAlign::Middle});
       // A tick across the drone's line at each contact it started: drawn after every line, so
       // that no contact is hidden by another drone's line, and the kinds in reverse order of
