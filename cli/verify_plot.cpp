@@ -21,6 +21,22 @@ constexpr Rgba kStart{0, 170, 0, 255};
 constexpr Rgba kGoal{220, 0, 0, 255};
 constexpr double kText = 13.0, kTitle = 16.0;  // font sizes [px]
 
+// A path point in contact: a magenta cross, a colour no planner has.
+const LineStyle kContactMark{{230, 0, 230, 255}, 0, 0.0, Marker::Cross, 5};
+
+// The points of a path in contact with an obstacle (v::in_contact, what contact_ticks counts).
+std::vector<v::Vec2> contact_points(const v::InstanceResult& r, const v::MethodResult& m,
+                                    const v::ProtocolOptions& o) {
+  std::vector<v::Vec2> out;
+  for (const v::Vec2& q : m.path_F)
+    for (const planner::grid2d::Square& s : r.instance.squares)
+      if (v::in_contact(q, {s.center_F, v::Vec2(s.half, s.half)}, o.clearance)) {
+        out.push_back(q);
+        break;
+      }
+  return out;
+}
+
 std::string name(v::Method m) {
   return std::string(v::to_string(m));
 }
@@ -40,10 +56,7 @@ void y_range(const std::vector<std::vector<double>>& values, double& lo, double&
 
 // A chart of mean with min..max bars per obstacle count; series offset a little in x so their
 // bars do not hide each other.
-struct Points {
-  v::Method method;
-  std::vector<double> x, mean, lo, hi;
-};
+using Points = CountSeries;
 
 void draw_counts_chart(render::Canvas& canvas, const render::PixelBox& box, std::string title,
                        std::string y_label, const std::vector<Points>& series) {
@@ -69,7 +82,7 @@ void draw_counts_chart(render::Canvas& canvas, const render::PixelBox& box, std:
   const double spread = 0.04;
   for (std::size_t k = 0; k < series.size(); ++k) {
     const Points& p = series[k];
-    const LineStyle style = method_style(p.method);
+    const LineStyle& style = p.style;
     const double off = spread * (static_cast<double>(k) - 0.5 * (series.size() - 1));
     std::vector<Eigen::Vector2d> line;
     for (std::size_t i = 0; i < p.x.size(); ++i) {
@@ -99,15 +112,27 @@ LineStyle method_style(v::Method m) {
   return i < std::size(kStyles) ? kStyles[i] : LineStyle{};
 }
 
-render::RgbaImage verify_figure(const std::vector<v::Summary>& summaries, std::string_view title) {
+render::RgbaImage counts_figure(std::string_view title, const CountChart& left,
+                                const CountChart& right, const std::vector<LegendEntry>& legend,
+                                const std::string& legend_title) {
   constexpr int kWidth = 1400, kHeight = 600, kChartW = 590, kTop = 40;
   render::Canvas canvas(kWidth, kHeight);
   canvas.text(kWidth / 2.0, 10.0, render::fit_text(title, kWidth - 20.0, 1.2 * kTitle, true),
               {1.2 * kTitle, kInk, true, render::HAlign::Center, render::VAlign::Top});
+  draw_counts_chart(canvas, {0, kTop, kChartW, kHeight - kTop}, left.title, left.y_label,
+                    left.series);
+  draw_counts_chart(canvas, {kChartW, kTop, kChartW, kHeight - kTop}, right.title, right.y_label,
+                    right.series);
+  canvas.text(2 * kChartW + 10, kTop + 40, legend_title, {kText, kInk, true});
+  render::draw_legend(canvas, 2 * kChartW + 10, kTop + 60, legend, kText, kInk);
+  return canvas.take_image();
+}
+
+render::RgbaImage verify_figure(const std::vector<v::Summary>& summaries, std::string_view title) {
   std::vector<Points> lengths, deviations;
   std::vector<LegendEntry> legend;
   for (const v::Method m : v::kAllMethods) {
-    Points l{m, {}, {}, {}, {}}, d = l;
+    Points l{name(m), method_style(m), {}, {}, {}, {}}, d = l;
     for (const v::Summary& s : summaries) {
       if (s.method != m) continue;
       if (s.length.count > 0) {
@@ -128,13 +153,10 @@ render::RgbaImage verify_figure(const std::vector<v::Summary>& summaries, std::s
     legend.push_back(
         {name(m) + (m == v::Method::AStar ? " (reference, 0%)" : ""), method_style(m)});
   }
-  draw_counts_chart(canvas, {0, kTop, kChartW, kHeight - kTop}, "path length (mean, min..max)",
-                    "path length [cm]", lengths);
-  draw_counts_chart(canvas, {kChartW, kTop, kChartW, kHeight - kTop},
-                    "deviation from A* (mean, min..max)", "deviation from A* [%]", deviations);
-  canvas.text(2 * kChartW + 10, kTop + 40, "planner", {kText, kInk, true});
-  render::draw_legend(canvas, 2 * kChartW + 10, kTop + 60, legend, kText, kInk);
-  return canvas.take_image();
+  return counts_figure(
+      title, {"path length (mean, min..max)", "path length [cm]", std::move(lengths)},
+      {"deviation from A* (mean, min..max)", "deviation from A* [%]", std::move(deviations)},
+      legend, "planner");
 }
 
 render::RgbaImage field_figure(const std::vector<FieldPanel>& panels, const v::ProtocolOptions& o,
@@ -151,7 +173,20 @@ render::RgbaImage field_figure(const std::vector<FieldPanel>& panels, const v::P
     if (p.result == nullptr) continue;
     Layout l;
     v::Vec2 lo = p.view_lo, hi = p.view_hi;
-    if (!((hi - lo).array() > 0).all()) lo.setZero(), hi = v::Vec2(o.field_width, o.field_height);
+    if (!((hi - lo).array() > 0).all()) {
+      // The whole field, and every path however far it strays outside (a few cm of margin).
+      lo.setZero();
+      hi = v::Vec2(o.field_width, o.field_height);
+      for (const v::Method m : methods)
+        for (const v::Vec2& q : p.result->get(m).path_F)
+          if (q.allFinite()) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+      const v::Vec2 field(o.field_width, o.field_height);
+      if (lo != v::Vec2::Zero() || hi != field) {
+        const double margin = 0.02 * std::max(hi.x() - lo.x(), hi.y() - lo.y());
+        lo -= v::Vec2::Constant(margin);
+        hi += v::Vec2::Constant(margin);
+      }
+    }
     l.spec.title = p.title;
     l.spec.x_label = "x [cm]";
     l.spec.y_label = "y [cm]";
@@ -166,18 +201,23 @@ render::RgbaImage field_figure(const std::vector<FieldPanel>& panels, const v::P
     const double plot_w = width - m.left - m.right - 1;
     l.chart_h = m.top + m.bottom + 2 +
                 static_cast<int>(std::ceil(plot_w * (hi.y() - lo.y()) / (hi.x() - lo.x())));
+    bool any_contact = false;
     for (const v::Method m : methods) {
       const v::MethodResult& r = p.result->get(m);
       char buf[32] = "did not arrive";
       if (r.reached) std::snprintf(buf, sizeof buf, "%.2f cm", r.length);
       LineStyle style = method_style(m);
       style.marker = Marker::None;  // as drawn: a marker per CMA tick would hide the line
-      l.legend.push_back({name(m), style, buf});
+      // A path through an obstacle is no path: its length is not comparable, and it says so.
+      const bool contact = !contact_points(*p.result, r, o).empty();
+      any_contact = any_contact || contact;
+      l.legend.push_back({name(m) + (contact ? " (contacts)" : ""), style, buf});
     }
     l.legend.push_back({"start", {kStart, 0, 0.0, Marker::Disc, 4}});
     l.legend.push_back({"goal", {kGoal, 0, 0.0, Marker::Disc, 4}});
     l.legend.push_back({"obstacle", {kSquare, 0, 0.0, Marker::Square, 4}});
     l.legend.push_back({"grown by the clearance", {kGrown, 0, 0.0, Marker::Square, 4}});
+    if (any_contact) l.legend.push_back({"path point inside a grown obstacle", kContactMark});
     height += l.chart_h + render::legend_size(l.legend, kText).height + 16;
     layouts.push_back(std::move(l));
   }
@@ -199,6 +239,10 @@ render::RgbaImage field_figure(const std::vector<FieldPanel>& panels, const v::P
     for (std::size_t i = 0; i < methods.size(); ++i) {
       chart.polyline(p.result->get(methods[i]).path_F, l.legend[i].style);
     }
+    // Contacts over every path, so that no other path's line hides one.
+    for (const v::Method m : methods)
+      for (const v::Vec2& q : contact_points(*p.result, p.result->get(m), o))
+        chart.marker(q, kContactMark);
     chart.marker(p.result->instance.start_F, {kStart, 0, 0.0, Marker::Disc, 5});
     chart.marker(p.result->instance.goal_F, {kGoal, 0, 0.0, Marker::Disc, 5});
     chart.frame();

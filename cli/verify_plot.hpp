@@ -16,8 +16,24 @@ namespace cmasim::cli {
 // Colour, dash (the optimizations-off variants) and marker of a planner.
 render::LineStyle method_style(planner::verify::Method m);
 
+// One series of a chart over obstacle counts: mean with min..max bars at each count x.
+struct CountSeries {
+  std::string name;
+  render::LineStyle style;
+  std::vector<double> x, mean, lo, hi;
+};
+struct CountChart {
+  std::string title, y_label;
+  std::vector<CountSeries> series;
+};
+// Two such charts side by side (like the paper's Figs. 10 and 11) and a legend at the right.
+render::RgbaImage counts_figure(std::string_view title, const CountChart& left,
+                                const CountChart& right,
+                                const std::vector<render::LegendEntry>& legend,
+                                const std::string& legend_title);
+
 // Path length vs obstacle count per planner (left) and deviation from A* in % (right), mean
-// with min..max bars, and a shared legend.
+// with min..max bars, and a shared legend (counts_figure).
 render::RgbaImage verify_figure(const std::vector<planner::verify::Summary>& summaries,
                                 std::string_view title);
 

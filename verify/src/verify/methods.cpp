@@ -79,6 +79,12 @@ grid2d::OccupancyGrid instance_grid(const Instance& instance, const ProtocolOpti
   return grid2d::rasterize(options.field_width, options.field_height, options.cell, grown);
 }
 
+bool in_contact(const Vec2& p_F, const BoxObstacle& b, double clearance) {
+  const Vec2 d = (p_F - b.center_F).cwiseAbs() - b.half_F;
+  const bool inside = d.x() < 0.0 && d.y() < 0.0;
+  return inside || (clearance > 0.0 && d.cwiseMax(0.0).norm() < clearance);
+}
+
 MethodResult run_cma(const PlannerConfig& config, std::span<const BoxObstacle> boxes,
                      const Vec2& start_F, const Vec2& goal_F, const Vec2& field_F, double clearance,
                      const ProtocolOptions& options, bool keep_path) {
@@ -120,9 +126,7 @@ MethodResult run_cma(const PlannerConfig& config, std::span<const BoxObstacle> b
   for (const Vec3& p_W : a.path_W) {
     const Vec2 p_F(p_W.x() / kMetresPerCm, p_W.y() / kMetresPerCm);
     for (const BoxObstacle& b : boxes) {
-      const Vec2 d = (p_F - b.center_F).cwiseAbs() - b.half_F;
-      const bool inside = d.x() < 0.0 && d.y() < 0.0;
-      if (inside || (clearance > 0.0 && d.cwiseMax(0.0).norm() < clearance)) {
+      if (in_contact(p_F, b, clearance)) {
         ++m.contact_ticks;
         break;
       }

@@ -55,6 +55,10 @@ struct BoxObstacle {
   Vec2 center_F;
   Vec2 half_F;
 };
+// A path point in contact with the box: inside it, or nearer than `clearance` to it (inside the
+// box grown by the clearance, exactly: a rounded box). What MethodResult::contact_ticks counts,
+// and what the field figures mark.
+bool in_contact(const Vec2& p_F, const BoxObstacle& box, double clearance);
 MethodResult run_cma(const PlannerConfig& config, std::span<const BoxObstacle> boxes,
                      const Vec2& start_F, const Vec2& goal_F, const Vec2& field_F, double clearance,
                      const ProtocolOptions& options, bool keep_path);
