@@ -17,6 +17,7 @@
 #include "cmasim/render/chart.hpp"
 #include "cmasim/render/png_io.hpp"
 #include "commands.hpp"
+#include "verify_plot.hpp"
 
 namespace cmasim::cli {
 namespace {
@@ -33,6 +34,31 @@ render::Rgba heat(double ratio) {
   const double r = 255, g = 250 - 210 * t, b = 200 - 200 * std::min(1.0, 2 * t);
   return {static_cast<std::uint8_t>(r - 90 * std::max(0.0, t - 0.6) / 0.4),
           static_cast<std::uint8_t>(g), static_cast<std::uint8_t>(std::max(b, 0.0)), 255};
+}
+
+// The key to heat(): the ratio from 1 (exact) up, with ticks, as the paper's surface plot has.
+void draw_colour_bar(render::Canvas& canvas, const render::PixelBox& box) {
+  constexpr double kLo = 1.0, kHi = 2.5;  // heat()'s range; beyond it the colour stays
+  const double bar_w = 22, top = box.y + 48, h = box.height - 58;
+  canvas.text(box.x, box.y, "observed /", {12.0, render::kInk, true});
+  canvas.text(box.x, box.y + 15, "true area", {12.0, render::kInk, true});
+  for (int k = 0; k < static_cast<int>(h); ++k) {
+    const double ratio = kHi - (kHi - kLo) * (k + 0.5) / h;  // top: the largest
+    canvas.fill_rect(box.x, top + k, bar_w, 1.0, heat(ratio));
+  }
+  const render::Rgba ink = render::kInk;
+  canvas.fill_rect(box.x, top, bar_w, 1, ink);
+  canvas.fill_rect(box.x, top + h - 1, bar_w, 1, ink);
+  canvas.fill_rect(box.x, top, 1, h, ink);
+  canvas.fill_rect(box.x + bar_w - 1, top, 1, h, ink);
+  for (double r = kLo; r <= kHi + 1e-9; r += 0.25) {
+    const double y = top + (kHi - r) / (kHi - kLo) * (h - 1);
+    canvas.fill_rect(box.x + bar_w, y, 5, 1, ink);
+    canvas.text(box.x + bar_w + 8, y, fmt(r) + (r >= kHi - 1e-9 ? "+" : ""),
+                {11.0, ink, false, render::HAlign::Left, render::VAlign::Middle});
+  }
+  canvas.text(box.x, top + h + 8, "(the paper:", {11.0, ink, false});
+  canvas.text(box.x, top + h + 22, "up to 2.33)", {11.0, ink, false});
 }
 
 void draw_surface(render::Canvas& canvas, const render::PixelBox& box, const std::string& title,
@@ -106,11 +132,12 @@ int run_figure12(const std::string& out, bool check) {
      << fmt(peak_paper) << " (expected 1.8-2.5, paper 2.33)\n"
      << "- checks: " << (ok ? "all met" : "NOT met") << "\n";
   const OutputDir dir = OutputDir::open(out);
-  render::Canvas canvas(1400, 640);
+  render::Canvas canvas(1520, 640);
   draw_surface(canvas, {0, 0, 700, 600}, "Fig. 12, ideal Kinect: observed / true area", ideal,
                o.cell);
   draw_surface(canvas, {700, 0, 700, 600}, "paper-like: 1 px fattening, floor-depth area",
                paper_like, o.cell);
+  draw_colour_bar(canvas, {1410, 30, 100, 500});
   canvas.text(20, 612,
               "grey, crossed: not fully in view (the Kinect sees 2.33 x 1.75 m of the floor from "
               "2.10 m)",
@@ -133,6 +160,28 @@ int run_figure11(const std::string& out, const planner::verify::ProtocolOptions&
   csv << "sensor,obstacles,placement,trial,truth_length,perceived_length,deviation_pct,"
          "truth_reached,perceived_reached,perceived_contacts,goal_error_cm,max_vehicle_error_cm\n";
   bool ok = true;
+  // figure11.png: the paper's two charts, path length and deviation per obstacle count.
+  CountChart lengths{"path length (mean, min..max)", "path length [cm]", {}};
+  CountChart deviations{
+      "deviation from ground truth (mean, min..max)", "deviation from ground truth [%]", {}};
+  std::vector<render::LegendEntry> legend;
+  // Mean, min and max per obstacle count of value(run) over the runs where use(run).
+  const auto series = [](const std::vector<perception::Figure11Run>& runs, std::string name,
+                         render::LineStyle style, auto use, auto value) {
+    std::map<int, std::vector<double>> by;
+    for (const auto& r : runs)
+      if (use(r)) by[r.obstacles].push_back(value(r));
+    CountSeries cs{std::move(name), style, {}, {}, {}, {}};
+    for (const auto& [n, v] : by) {
+      double sum = 0;
+      for (double x : v) sum += x;
+      cs.x.push_back(n);
+      cs.mean.push_back(sum / static_cast<double>(v.size()));
+      cs.lo.push_back(*std::min_element(v.begin(), v.end()));
+      cs.hi.push_back(*std::max_element(v.begin(), v.end()));
+    }
+    return cs;
+  };
   for (const SensorNoise noise : {SensorNoise::Ideal, SensorNoise::Realistic}) {
     perception::Figure11Options o;
     o.protocol = protocol;
@@ -141,6 +190,26 @@ int run_figure11(const std::string& out, const planner::verify::ProtocolOptions&
     const char* name = noise == SensorNoise::Ideal ? "ideal" : "realistic";
     std::cerr << "figure11: " << name << " sensor...\n";
     const auto runs = perception::figure11(o);
+    {
+      using R = perception::Figure11Run;
+      render::LineStyle style = method_style(planner::verify::Method::CmaPaper);  // blue
+      if (noise == SensorNoise::Realistic) style = method_style(planner::verify::Method::CmaRaw);
+      if (noise == SensorNoise::Ideal) {
+        const render::LineStyle truth = method_style(planner::verify::Method::Cma);
+        lengths.series.push_back(series(
+            runs, "ground truth", truth, [](const R& r) { return r.truth_reached; },
+            [](const R& r) { return r.truth_length; }));
+        legend.push_back({"ground truth", truth});
+      }
+      const std::string label = std::string(name) + " Kinect";
+      lengths.series.push_back(series(
+          runs, label, style, [](const R& r) { return r.perceived_reached; },
+          [](const R& r) { return r.perceived_length; }));
+      deviations.series.push_back(series(
+          runs, label, style, [](const R& r) { return r.truth_reached && r.perceived_reached; },
+          [](const R& r) { return r.deviation; }));
+      legend.push_back({label, style});
+    }
     struct Agg {
       int runs = 0, reached = 0, contacts = 0;
       double mean = 0, lo = 1e9, hi = -1e9;
@@ -193,7 +262,11 @@ int run_figure11(const std::string& out, const planner::verify::ProtocolOptions&
   const OutputDir dir = OutputDir::open(out);
   dir.write_atomically("figure11.csv", csv.str());
   dir.write_atomically("figure11.md", md.str());
-  std::cout << md.str() << "wrote " << out << "/figure11.md, figure11.csv\n";
+  const render::RgbaImage img =
+      counts_figure("Fig. 11: CMA planning on what a simulated overhead Kinect V1 sees", lengths,
+                    deviations, legend, "cma planning on");
+  render::write_png(dir, "figure11.png", img.width, img.height, img.rgba.data(), 6);
+  std::cout << md.str() << "wrote " << out << "/figure11.md, figure11.csv, figure11.png\n";
   return check && !ok ? kExitFailure : kExitOk;
 }
 
