@@ -14,6 +14,7 @@
 #include "cmasim/perception/blob_detector.hpp"
 #include "cmasim/perception/depth_png.hpp"
 #include "cmasim/perception/depth_sensor.hpp"
+#include "cmasim/perception/kinect.hpp"
 #include "cmasim/perception/perceived_obstacles.hpp"
 #include "cmasim/perception/tracker.hpp"
 #include "perception_evaluator.hpp"
@@ -111,8 +112,10 @@ struct SensorRuntime {
   std::vector<int> blob_track;    // per blob: the track it updated (first group), or -1
   std::vector<int> match;         // per blob: matched true obstacle (evaluation)
   std::vector<double> error;      // per blob: position error (evaluation)
-  std::vector<std::uint16_t> mm;  // depth PNG
+  std::vector<std::uint16_t> mm;  // depth PNG (after a frame: the last one's millimetres)
   std::vector<std::uint8_t> png;
+  std::vector<std::uint8_t> preview_rgb;  // preview.png's pixels, made once at the end
+  bool wrote_frame = false;
   OutputDir depth_dir;  // DIR/depth/<sensor>/ with --depth, else invalid
   std::int64_t next_frame = 0;
   bool taken = false;  // a frame was taken this tick
@@ -312,6 +315,7 @@ void PerceptionSystem::sense(const WorldSpec& spec, const SimState& state) {
           char name[32];
           std::snprintf(name, sizeof name, "%06lld.png", static_cast<long long>(rt.frame.index));
           write_png16(rt.depth_dir, name, rt.frame.width, rt.frame.height, rt.mm.data(), rt.png);
+          rt.wrote_frame = true;
           if (I.options.depth_tap) I.options.depth_tap(static_cast<int>(s), state.t, rt.png);
         }
       }
@@ -326,6 +330,18 @@ void PerceptionSystem::sense(const WorldSpec& spec, const SimState& state) {
 
 void PerceptionSystem::on_finish(const WorldSpec&, const SimState&, bool complete) {
   Impl& I = *impl_;
+  // Each sensor's last depth frame once more, as a picture an ordinary viewer shows (the frames'
+  // 16-bit millimetres look black there): false colour over the Kinect's range.
+  for (SensorRuntime& rt : I.sensors) {
+    if (!rt.depth_dir.valid() || !rt.wrote_frame) continue;
+    try {
+      write_depth_preview(rt.depth_dir, "preview.png", rt.frame.width, rt.frame.height,
+                          rt.mm.data(), kinect_v1::kRangeMinM, kinect_v1::kRangeMaxM,
+                          rt.preview_rgb, rt.png);
+    } catch (const std::exception& e) {
+      if (I.error.empty()) I.error = e.what();
+    }
+  }
   if (!I.csv) return;
   try {
     if (complete) {

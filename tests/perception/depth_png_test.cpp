@@ -2,6 +2,7 @@
 // file exactly, and the metre-to-millimetre conversion rounds, keeps 0 as "no return" and clamps.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <random>
@@ -53,6 +54,37 @@ TEST(DepthPng, MetresBecomeRoundedClampedMillimetres) {
   EXPECT_EQ(mm[3], 801);
   EXPECT_EQ(mm[4], 65535);  // clamped to the format's range
   EXPECT_EQ(mm[5], 0);      // nothing negative is a return
+}
+
+// The preview an ordinary viewer shows (issue 25: the 16-bit frames look black): 8-bit RGB,
+// near red, far dark blue, no return black, and a file whose header says 8-bit RGB.
+TEST(DepthPng, ThePreviewIsFalseColourIn8BitRgb) {
+  const std::vector<std::uint16_t> mm = {0, 800, 2400, 4000, 9000};
+  std::vector<std::uint8_t> rgb(3 * mm.size());
+  depth_preview_rgb(mm, 0.8, 4.0, rgb);
+  const auto px = [&](int i) {
+    return std::array<int, 3>{rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]};
+  };
+  EXPECT_EQ(px(0), (std::array<int, 3>{0, 0, 0}));  // no return
+  EXPECT_GT(px(1)[0], 100);                         // 0.8 m: dark red
+  EXPECT_LT(px(1)[2], 30);
+  EXPECT_GT(px(2)[1], 150);            // 2.4 m: the green middle
+  EXPECT_GT(px(3)[2], px(3)[0] + 20);  // 4.0 m: dark blue
+  EXPECT_EQ(px(4), px(3));             // beyond the range: as far as it goes
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / "cmasim_depth_preview";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::vector<std::uint16_t> frame(64 * 48, 2000);
+  std::vector<std::uint8_t> scratch, buffer;
+  write_depth_preview(OutputDir::open(dir.string()), "preview.png", 64, 48, frame.data(), 0.8, 4.0,
+                      scratch, buffer);
+  ASSERT_GE(buffer.size(), 26u);
+  EXPECT_EQ(buffer[24], 8);  // IHDR bit depth
+  EXPECT_EQ(buffer[25], 2);  // IHDR colour type: RGB
+  EXPECT_EQ(static_cast<std::uintmax_t>(buffer.size()),
+            std::filesystem::file_size(dir / "preview.png"));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
