@@ -116,11 +116,12 @@ async function check(dir, expectImages) {
     ["/contacts", events.length],
   ]);
   for (let i = 0; i < nd; i++) expected.set(`/drone_${i}/state`, times.length);
-  // Depth frames (cmasim run --depth --mcap): one message per PNG in depth/<sensor>/.
+  // Depth frames (cmasim run --depth --mcap): one message per frame in depth/<sensor>/.
   const depthDir = path.join(dir, "depth");
   if (fs.existsSync(depthDir)) {
     for (const sensor of fs.readdirSync(depthDir)) {
-      const pngs = fs.readdirSync(path.join(depthDir, sensor)).filter((f) => f.endsWith(".png"));
+      // The frames, NNNNNN.png; not preview.png, the last frame again in false colour.
+      const pngs = fs.readdirSync(path.join(depthDir, sensor)).filter((f) => /^\d+\.png$/.test(f));
       expected.set(`/depth/${sensor}`, pngs.length);
     }
   }
