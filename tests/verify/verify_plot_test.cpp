@@ -90,5 +90,27 @@ TEST(FieldFigure, DrawsObstaclesAndPathsAndStacksPanels) {
   EXPECT_LT(two.height, 2 * one.height);
 }
 
+// A path that touches an obstacle is drawn as such (issue 25: example.png listed cma-paper as
+// shorter than the optimum while it crossed obstacles, unmarked): its points inside a grown
+// obstacle are magenta crosses; and the whole-field view grows to take in a path that leaves
+// the field, so no path runs off the plot.
+TEST(FieldFigure, MarksContactsAndShowsEveryPath) {
+  v::ProtocolOptions o;
+  v::InstanceResult r = v::run_instance(v::figure4_instance(o, 5.0), o, true);
+  const std::vector<v::Method> methods = {v::Method::Cma, v::Method::Optimum};
+  const render::Rgba magenta{230, 0, 230, 255};
+  const render::RgbaImage clean = field_figure({{&r, "clean"}}, o, methods);
+  EXPECT_EQ(count(clean, magenta), 0);
+  // Straight through the first square, then 30 cm below the field's edge.
+  ASSERT_FALSE(r.instance.squares.empty());
+  const v::Vec2 c = r.instance.squares[0].center_F;
+  std::vector<v::Vec2>& path = r.methods[static_cast<std::size_t>(v::Method::Cma)].path_F;
+  path = {r.instance.start_F, c - v::Vec2(1, 0),     c,
+          c + v::Vec2(1, 0),  v::Vec2(c.x(), -30.0), r.instance.goal_F};
+  const render::RgbaImage bad = field_figure({{&r, "bad"}}, o, methods);
+  EXPECT_GT(count(bad, magenta), 20);         // three crosses (and one in the legend)
+  EXPECT_GT(bad.height, clean.height + 100);  // 30 cm more at ~3.9 px/cm
+}
+
 }  // namespace
 }  // namespace cmasim::cli
