@@ -58,10 +58,13 @@ void register_render_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--force", args->force, "Overwrite results already in the output directory");
   cmd->add_flag("--no-paths", args->no_paths, "Do not write paths.png and flight.png");
   cmd->add_flag("--no-trails", args->no_trails, "Do not draw trails behind the drones");
-  auto* at = cmd->add_option("--at", args->at,
-                             "Render one still at this simulated time [s] to --out FILE.png "
-                             "(first --camera; default still.png); at most the run's duration")
-                 ->check(number_in(0.0, 1e9, false, "s"));
+  auto* at =
+      cmd->add_option(
+             "--at", args->at,
+             "Render one still at this simulated time [s] to --out FILE.png "
+             "(first --camera; default out/<world name>-render/still.png); at most the run's "
+             "duration")
+          ->check(number_in(0.0, 1e9, false, "s"));
   cmd->callback([args, world, duration, seed, at, &exit_code] {
     if (!world_argument_ok(world, args->world)) {
       exit_code = kExitBadInput;
@@ -80,11 +83,11 @@ void register_render_command(CLI::App& app, int& exit_code) {
         exit_code = kExitBadInput;
         return;
       }
-      exit_code =
-          render_still(*spec, args->at, args->cameras.front(),
-                       args->width > 0 ? args->width : spec->render.width,
-                       args->height > 0 ? args->height : spec->render.height,
-                       args->out.empty() ? std::string("still.png") : args->out, args->force);
+      exit_code = render_still(
+          *spec, args->at, args->cameras.front(),
+          args->width > 0 ? args->width : spec->render.width,
+          args->height > 0 ? args->height : spec->render.height,
+          args->out.empty() ? "out/" + spec->name + "-render/still.png" : args->out, args->force);
       return;
     }
     RecordRequest req;

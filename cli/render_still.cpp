@@ -11,6 +11,7 @@
 #include "cmasim/render/png_io.hpp"
 #include "cmasim/render/renderer.hpp"
 #include "commands.hpp"
+#include "output_guard.hpp"
 
 namespace cmasim::cli {
 
@@ -24,6 +25,8 @@ int render_still(const WorldSpec& spec, double at_s, const std::string& camera, 
     return kExitBadInput;
   }
   const std::filesystem::path png(out_png);
+  // A folder made for the still and left empty (the run diverged) goes again.
+  const NewFolderGuard new_folder(png.parent_path().string());
   OutputDir dir;
   try {
     dir = OutputDir::open(png.parent_path().empty() ? "." : png.parent_path().string());
@@ -37,7 +40,7 @@ int render_still(const WorldSpec& spec, double at_s, const std::string& camera, 
     return kExitBadInput;
   }
   if (dir.exists(name) && !force) {
-    std::cerr << "cmasim: error: '" << out_png << "' already exists; pass --force to replace it\n";
+    std::cerr << "cmasim: error: " << already_holds_results(out_png) << '\n';
     return kExitBadInput;
   }
   try {

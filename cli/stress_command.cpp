@@ -17,6 +17,7 @@
 #include "cmasim/stress/campaign.hpp"
 #include "commands.hpp"
 #include "interrupt.hpp"
+#include "output_guard.hpp"
 #include "world_input.hpp"
 
 namespace cmasim::cli {
@@ -219,6 +220,7 @@ void register_stress_command(CLI::App& app, int& exit_code) {
 
   cmd->callback([a, &exit_code] {
     std::string out = a->out.empty() ? "out/stress" : a->out;
+    const NewFolderGuard new_folder(out);  // a folder made here and left empty goes again
     try {
       OutputDir::open(out);  // bad --out is bad input, found before any work
     } catch (const std::exception& e) {
@@ -272,8 +274,7 @@ void register_stress_command(CLI::App& app, int& exit_code) {
       }
     }
     if (holds_results(out, {"report.json", "report.md"}) && !a->force) {
-      std::cerr << "cmasim: error: '" << out
-                << "' already holds a stress report; pass --force to overwrite it\n";
+      std::cerr << "cmasim: error: " << already_holds_results(out) << '\n';
       exit_code = kExitBadInput;
       return;
     }

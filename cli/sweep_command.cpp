@@ -29,6 +29,7 @@ struct SweepArgs {
   std::string shard;
   bool force = false;
   bool retry_failed = false;
+  bool check = false;
   double run_timeout = 0.0;
   std::vector<std::string> merge;
   BackendArgs backend;
@@ -129,6 +130,8 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
                 "The output directory holds an earlier version of this sweep: keep its runs whose "
                 "world and seed are unchanged, run the rest");
   cmd->add_flag("--retry-failed", a->retry_failed, "Run again the runs recorded as failed");
+  cmd->add_flag("--check", a->check,
+                "Check the spec and every run's world (as before a sweep), run and write nothing");
   cmd->add_option("--run-timeout", a->run_timeout, "Wall seconds before a run is killed (timeout)")
       ->check(CLI::PositiveNumber);
   auto* merge = cmd->add_option("--merge", a->merge, "Merge the shard files in these directories");
@@ -178,6 +181,11 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
     check.print(std::cerr);
     if (!ok) {
       exit_code = kExitBadInput;
+      return;
+    }
+    if (a->check) {  // what `cmasim validate` is for worlds
+      std::cout << a->spec << ": ok, " << sw->run_count() << " runs\n";
+      exit_code = kExitOk;
       return;
     }
     try {

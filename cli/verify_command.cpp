@@ -19,6 +19,7 @@
 #include "cmasim/render/png_io.hpp"
 #include "cmasim/render/render_error.hpp"
 #include "commands.hpp"
+#include "output_guard.hpp"
 #include "verify_perception.hpp"
 #include "verify_plot.hpp"
 
@@ -39,6 +40,7 @@ struct VerifyArgs {
   std::uint64_t seed = 1;
   bool figure4 = false;
   bool check = false;
+  bool force = false;
   std::string map, scen;
   bool no_cma = false;
   double map_cell = -1;
@@ -493,6 +495,29 @@ int run_movingai_files(const VerifyArgs& a, const v::ProtocolOptions& o) {
   return s.astar_matches == s.scenarios ? kExitOk : kExitFailure;
 }
 
+// The files the chosen mode writes: any of them already in --out needs --force, checked before
+// any work (the other modes' files are not this one's to overwrite).
+std::vector<std::string> outputs_of(const VerifyArgs& a) {
+  std::vector<std::string> files;
+  if (a.perception.figure11)
+    files.insert(files.end(), {"figure11.md", "figure11.csv", "figure11.png"});
+  if (a.perception.figure12)
+    files.insert(files.end(), {"figure12.md", "figure12.csv", "figure12.png"});
+  if (!files.empty()) return files;
+  if (!a.map.empty()) return {"movingai.csv", "movingai.md"};
+  if (a.figure4) return {"figure4.md", "figure4.png"};
+  return {"verify.csv", "verify.md", "verify.png", "example.png"};
+}
+
+bool holds_verify_results(const VerifyArgs& a) {
+  std::error_code ec;
+  for (const std::string& f : outputs_of(a))
+    if (std::filesystem::exists(
+            std::filesystem::symlink_status(std::filesystem::path(a.out) / f, ec)))
+      return true;
+  return false;
+}
+
 }  // namespace
 
 void register_verify_command(CLI::App& app, int& exit_code) {
@@ -522,6 +547,7 @@ void register_verify_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--figure4", args->figure4, "Fig. 4: one obstacle, optimizations on vs off");
   add_perception_figure_flags(cmd, args->perception);
   cmd->add_flag("--check", args->check, "exit 1 if an acceptance check fails");
+  cmd->add_flag("--force", args->force, "Overwrite results already in the output directory");
   cmd->add_option("--map", args->map, "Moving AI .map file (with --scen)");
   cmd->add_option("--scen", args->scen, "Moving AI .scen file (with --map)");
   cmd->add_flag("--no-cma", args->no_cma, "Moving AI: skip CMA");
@@ -548,6 +574,11 @@ void register_verify_command(CLI::App& app, int& exit_code) {
     }
     if (args->cma_variant != "cma" && args->cma_variant != "cma-paper") {
       std::cerr << "cmasim verify: --cma must be cma or cma-paper\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    if (!args->force && holds_verify_results(*args)) {
+      std::cerr << "cmasim: error: " << already_holds_results(args->out) << '\n';
       exit_code = kExitBadInput;
       return;
     }

@@ -16,6 +16,7 @@
 #include "cmasim/render/frame_recorder.hpp"
 #include "cmasim/render/paths_plot.hpp"
 #include "cmasim/render/png_io.hpp"
+#include "output_guard.hpp"
 
 namespace cmasim {
 namespace {
@@ -79,6 +80,9 @@ std::string run_side_by_side(const A& a, const B& b) {
   return a_error.empty() ? b_error : a_error;
 }
 
+// Everything after the folder is open: set-up (RunSetupError), the run, the plots.
+RunJobResult run_in(const WorldSpec& spec, const RunJobOptions& job, const OutputDir& out);
+
 }  // namespace
 
 bool holds_run_results(const std::string& dir) {
@@ -90,21 +94,39 @@ bool holds_run_results(const std::string& dir) {
 }
 
 RunJobResult run_job(const WorldSpec& spec, const RunJobOptions& job) {
+  // What needs no folder is checked before one is made.
+  if (job.depth && spec.sensors.empty())
+    throw RunSetupError("--depth needs a world with 'sensors' (docs/perception.md)");
+  NewFolderGuard new_folder(job.out);
   OutputDir out;
   try {
     out = OutputDir::open(job.out);
-    if (!job.force && holds_results(out))
-      throw RunSetupError("'" + job.out +
-                          "' already holds results; pass --force to overwrite them");
+    if (!job.force && holds_results(out)) throw RunSetupError(already_holds_results(job.out));
     if (job.force) remove_earlier_results(out);
   } catch (const RunSetupError&) {
     throw;
   } catch (const std::exception& e) {
     throw RunSetupError(e.what());
   }
-  if (job.depth && spec.sensors.empty())
-    throw RunSetupError("--depth needs a world with 'sensors' (docs/perception.md)");
+  try {
+    RunJobResult result = run_in(spec, job, out);
+    new_folder.keep();
+    return result;
+  } catch (const RunSetupError&) {
+    // Set-up failed before the run (an unknown camera, no ffmpeg): a folder made for this run
+    // holds only what the set-up opened, and goes again with it.
+    if (new_folder.created())
+      for (const std::string& name : out.list()) out.remove_tree(name);
+    throw;
+  } catch (...) {
+    new_folder.keep();  // the run itself failed: what it recorded is kept
+    throw;
+  }
+}
 
+namespace {
+
+RunJobResult run_in(const WorldSpec& spec, const RunJobOptions& job, const OutputDir& out) {
   RunOptions options;
   options.out = out;
   options.progress = job.progress;
@@ -248,4 +270,5 @@ RunJobResult run_job(const WorldSpec& spec, const RunJobOptions& job) {
   return result;
 }
 
+}  // namespace
 }  // namespace cmasim

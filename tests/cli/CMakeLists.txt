@@ -31,3 +31,12 @@ if(TARGET cmasim)
   add_dependencies(cli_run_tests cmasim)
   target_compile_definitions(cli_run_tests PRIVATE CMASIM_EXE="$<TARGET_FILE:cmasim>")
 endif()
+
+if(TARGET cmasim)
+  # Where results go: defaults under out/, the same refusal without --force for every command,
+  # no folder left by a command that failed before writing (issue 25).
+  add_test(NAME cli.output_rules
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/output_rules_test.sh $<TARGET_FILE:cmasim>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.output_rules PROPERTIES TIMEOUT 300 ENVIRONMENT "GALLIUM_DRIVER=llvmpipe")
+endif()

@@ -269,5 +269,31 @@ TEST(VerifyCli, BadArgumentsExitTwoWithAMessage) {
   EXPECT_FALSE(fs::exists(out));  // nothing written for bad input
 }
 
+// Like run, render and stress: results already in --out are not overwritten without --force, with
+// the same message; another mode's files in the same folder are not in the way.
+TEST(VerifyCli, RefusesToOverwriteResultsWithoutForce) {
+  const Scratch scratch("force");
+  const fs::path& d = scratch.dir();
+  const std::string out = (d / "out").string();
+  const std::vector<std::string> tiny = {"--out",        out, "--obstacles", "1",
+                                         "--placements", "1", "--trials",    "1"};
+  ASSERT_EQ(run_verify(d, tiny).exit_code, 0);
+  const std::string before = slurp(d / "out/verify.md");
+  std::vector<std::string> other_seed = tiny;
+  other_seed.insert(other_seed.end(), {"--seed", "9"});
+  const Result again = run_verify(d, other_seed);
+  EXPECT_EQ(again.exit_code, 2) << again.err;
+  EXPECT_NE(again.err.find("cmasim: error: '" + out +
+                           "' already holds results; pass --force to overwrite them"),
+            std::string::npos)
+      << again.err;
+  EXPECT_EQ(slurp(d / "out/verify.md"), before);  // untouched
+  other_seed.push_back("--force");
+  EXPECT_EQ(run_verify(d, other_seed).exit_code, 0);
+  EXPECT_NE(slurp(d / "out/verify.md"), before);
+  // Fig. 4 writes other files: the study's results beside them are no reason to refuse.
+  EXPECT_EQ(run_verify(d, {"--out", out, "--figure4"}).exit_code, 0);
+}
+
 }  // namespace
 }  // namespace cmasim
