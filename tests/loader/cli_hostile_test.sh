@@ -190,7 +190,7 @@ frames=$(/usr/bin/python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); p
 timeout 60 "$cmasim" run "$tiny" --force --out "$work/rf" >/dev/null 2>&1 || fail "run --force"
 [[ -z "$(ls "$work/rf/frames/overview")" ]] || fail "run --force without --frames left old frames"
 grep -q '"frames"' "$work/rf/summary.json" && fail "summary has 'frames' without --frames"
-expect 2 "already exists; pass --force" -- render "$tiny" --at 0.1 --out "$work/rf/paths.png"
+expect 2 "already holds results; pass --force" -- render "$tiny" --at 0.1 --out "$work/rf/paths.png"
 # --force removes an earlier run's exports too: a re-run without --mcap/--tum leaves neither.
 timeout 60 "$cmasim" run "$tiny" --force --mcap --tum --out "$work/rf" >/dev/null 2>&1 || fail "run --mcap --tum"
 [[ -f "$work/rf/run.mcap" && -n "$(ls "$work/rf/tum")" ]] || fail "run --mcap --tum wrote no exports"
