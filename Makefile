@@ -1,5 +1,7 @@
-# cmasim: `make run` builds and runs the default world; `make test` builds and runs the tests.
-# Both first install any missing Debian packages (as root), or print the apt-get line to run.
+# cmasim: `make run` builds the cmasim executable (only it) and runs the default world; `make test`
+# builds everything (tests, benchmarks, the Python module) and runs the tests; `make python` builds
+# the Python module and prints the line that imports it from the build tree.
+# All first install any missing Debian packages (as root), or print the apt-get line to run.
 BUILD ?= build
 BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
@@ -13,7 +15,8 @@ export GALLIUM_DRIVER := llvmpipe
 
 CMAKE_CONFIGURE = cmake -S . -G Ninja -DCMASIM_WERROR=ON
 
-.PHONY: all deps web-deps build run test campaign bench bench-build asan-test fuzz format clean python-install
+.PHONY: all deps web-deps configure build build-cmasim run test python campaign bench bench-build \
+  asan-test fuzz format clean python-install
 
 all: build
 
@@ -30,11 +33,27 @@ web-deps: deps
 $(BUILD)/build.ninja:
 	$(CMAKE_CONFIGURE) -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
 
-build: deps web-deps $(BUILD)/build.ninja
+configure: deps web-deps $(BUILD)/build.ninja
+
+build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-run: build
+# The executable and the libraries it links, nothing else (no tests, benchmarks or Python
+# module): about half of the full build. web-deps is still needed: the replay page of
+# `cmasim view` inlines three.js into the binary.
+build-cmasim: configure
+	cmake --build $(BUILD) -j $(JOBS) --target cmasim
+
+# --force: `make run` is the one command meant to be repeated into the same out/<world>/.
+run: build-cmasim
 	$(BUILD)/cli/cmasim run --force $(ARGS)
+
+# The module (cmasim._core and the package around it) in the build tree, and how to use it.
+# Debian's interpreter: the module is built against it and needs its python3-numpy.
+python: configure
+	cmake --build $(BUILD) -j $(JOBS) --target cmasim_python
+	@echo "The module is built. Use it from the build tree with:"
+	@echo "  PYTHONPATH=$(abspath $(BUILD))/python /usr/bin/python3 examples/quickstart.py"
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE campaign

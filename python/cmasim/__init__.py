@@ -16,6 +16,28 @@ Environments in the Gymnasium and PettingZoo shapes are in ``cmasim.envs``.
 
 import json as _json
 import os as _os
+import sys as _sys
+
+
+def _needs(what, error):
+    # The compiled module is built for one interpreter (Debian's /usr/bin/python3, the one CMake
+    # found) and returns numpy arrays: under another interpreter the bare "No module named
+    # 'numpy'" or "No module named 'cmasim._core'" does not say what to do.
+    return ImportError(
+        f"cmasim needs {what}; this is {_sys.executable} (Python {_sys.version.split()[0]}). "
+        "Use Debian's /usr/bin/python3 with python3-numpy (apt-get install python3-numpy, or "
+        "tools/install-deps.sh), e.g. PYTHONPATH=build/python /usr/bin/python3 ... from the "
+        "source tree after `make python` (docs/python.md). Cause: " + str(error))
+
+
+try:
+    import numpy as _numpy  # noqa: F401
+except ImportError as _e:
+    raise _needs("numpy", _e) from _e
+try:
+    from . import _core as _core_check  # noqa: F401
+except ImportError as _e:
+    raise _needs("its compiled module built for this interpreter", _e) from _e
 
 from ._core import (  # noqa: F401
     STATUS_NAMES,
