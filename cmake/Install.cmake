@@ -53,4 +53,26 @@ function(cmasim_install_package)
   endif()
   configure_file(${PROJECT_SOURCE_DIR}/cmake/cmasim.pc.in ${PROJECT_BINARY_DIR}/cmasim.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/cmasim.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+  # `cmake --install build --strip`: CMake strips the executable and the Python module, but not
+  # static archives, and a RelWithDebInfo build's archives are mostly debug information (about
+  # 320 MB of the 490 MB an unstripped install was). Their debug sections go too (the symbols a
+  # program links against stay). This rule is the last one: every archive is installed by then.
+  get_property(installed GLOBAL PROPERTY CMASIM_INSTALLED_LIBRARIES)
+  set(archives "")
+  foreach(t IN LISTS installed)
+    list(APPEND archives "${CMAKE_INSTALL_LIBDIR}/$<TARGET_FILE_NAME:${t}>")
+  endforeach()
+  install(CODE "set(cmasim_strip \"${CMAKE_STRIP}\")\nset(cmasim_archives \"${archives}\")")
+  install(CODE [[
+    if(CMAKE_INSTALL_DO_STRIP AND cmasim_strip)
+      foreach(a IN LISTS cmasim_archives)
+        set(path "$ENV{DESTDIR}${CMAKE_INSTALL_PREFIX}/${a}")
+        execute_process(COMMAND "${cmasim_strip}" --strip-debug "${path}" RESULT_VARIABLE rc)
+        if(NOT rc EQUAL 0)
+          message(FATAL_ERROR "strip --strip-debug ${path} failed (${rc})")
+        endif()
+      endforeach()
+    endif()
+  ]])
 endfunction()

@@ -3,7 +3,7 @@
 # builds a small program against it twice (find_package(cmasim) and pkg-config), then hides the
 # source and build trees (a private mount namespace with an empty tmpfs over each) and runs the
 # installed binary on the default world and both programs. Each must succeed and agree on the
-# trajectory hash. Usage: install_test.sh BUILD_DIR SOURCE_DIR
+# trajectory hash. The stripped tree must stay within 120 MB. Usage: install_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$(realpath "$1")
 src=$(realpath "$2")
@@ -14,8 +14,14 @@ fail() {
   exit 1
 }
 
-cmake --install "$build" --prefix "$tmp/prefix" >"$tmp/install.log"
+# As the README documents it: --strip (the executable, the module and the archives' debug
+# information), and the whole tree within 120 MB (490 MB unstripped).
+cmake --install "$build" --prefix "$tmp/prefix" --strip >"$tmp/install.log"
 prefix="$tmp/prefix"
+max_mb=120
+size=$(du -sb "$prefix" | cut -f1)
+[ "$size" -le $((max_mb * 1024 * 1024)) ] ||
+  { du -sh "$prefix"/* "$prefix"/lib/* | sort -h | tail >&2; fail "installed tree $((size >> 20)) MiB > $max_mb MiB"; }
 [ -x "$prefix/bin/cmasim" ] || fail "no bin/cmasim"
 [ -f "$prefix/include/cmasim/recording/run.hpp" ] || fail "no headers"
 # Every library folder's archive and headers (a folder added without cmasim_install_library fails).
@@ -112,4 +118,4 @@ pb=$(hidden "$tmp/consumer_pc" "$tmp/perceived.yaml") || fail "pkg-config progra
 [ -n "$frames" ] && [ "$frames" -gt 0 ] || fail "no depth frames in the perceived run"
 [ "$pa" = "$phash $frames" ] && [ "$pb" = "$phash $frames" ] ||
   fail "perceived room differs: cmasim $phash ($frames frames), find_package $pa, pkg-config $pb"
-echo "install_test: installed binary and both programs ran with the trees hidden ($hash; perceived $phash, $frames frames)"
+echo "install_test: $((size >> 20)) MiB installed (--strip); binary and both programs ran with the trees hidden ($hash; perceived $phash, $frames frames)"
