@@ -40,3 +40,12 @@ if(TARGET cmasim)
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.output_rules PROPERTIES TIMEOUT 300 ENVIRONMENT "GALLIUM_DRIVER=llvmpipe")
 endif()
+
+if(TARGET cmasim AND TARGET cmasim_python AND NOT CMASIM_SANITIZE)
+  # Every sh, yaml and python block of README.md and docs/*.md runs as written, and every
+  # shipped path they name exists (docs/contributing.md: markers, shortening).
+  add_test(NAME cli.docs_blocks_run
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_blocks_test.py
+                   $<TARGET_FILE:cmasim> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties(cli.docs_blocks_run PROPERTIES TIMEOUT 1800 ENVIRONMENT "GALLIUM_DRIVER=llvmpipe")
+endif()
