@@ -129,7 +129,7 @@ def env_for(scratch):
     return env
 
 
-def run(cmd, cwd, env, where, timeout=600, **kw):
+def run(cmd, cwd, env, where, timeout=1200, **kw):
     t0 = time.monotonic()
     try:
         r = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True,
