@@ -14,8 +14,9 @@ exists. The rules, for contributors, are in docs/contributing.md ("Commands in t
   exists and its recipe expands); they are not run (the test is part of `make test`).
 - A line whose comment says `(needs: slurm)`, `(needs: cluster)`, `(needs: evo)` or
   `(needs: clang)` is not run, and the test prints it as skipped.
-- Shortened, as documented: `--trials N` of `cmasim stress` runs at most 4 trials, and the
-  scratch copies of sweeps/*.yaml run seed 1 only. Nothing else is changed.
+- Shortened, as documented: `--trials N` of `cmasim stress` runs at most 4 trials,
+  `cmasim verify --figure11` one placement of one trial per obstacle count, and the scratch
+  copies of sweeps/*.yaml run seed 1 only. Nothing else is changed.
 - A yaml block that is a sweep spec is checked with `cmasim sweep SPEC --check`; one that names
   a shipped file in its first comment (`# sweeps/example.yaml`) must be that file verbatim. A
   whole world is validated with `cmasim validate`; a fragment (some top-level keys) is validated
@@ -29,6 +30,7 @@ import glob
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -51,9 +53,12 @@ BASE_WORLD = {  # what a fragment of a world leaves out
 
 # The `cmasim` of the scratch folder: the built binary, with the documented shortening.
 WRAPPER = f"""#!/bin/bash
-# docs_blocks_test.py: the built cmasim; `stress --trials N` runs at most {MAX_TRIALS} trials.
+# docs_blocks_test.py: the built cmasim; `stress --trials N` runs at most {MAX_TRIALS} trials,
+# `verify --figure11` one placement of one trial per obstacle count.
 args=()
-if [ "$1" = stress ]; then
+if [ "$1" = verify ] && [[ " $* " == *" --figure11 "* ]] && [[ " $* " != *" --placements "* ]]; then
+  args=("$@" --placements 1 --trials 1)
+elif [ "$1" = stress ]; then
   prev=
   for a in "$@"; do
     if [ "$prev" = --trials ] && [ "$a" -gt {MAX_TRIALS} ] 2>/dev/null; then a={MAX_TRIALS}; fi
@@ -131,14 +136,20 @@ def env_for(scratch):
 
 def run(cmd, cwd, env, where, timeout=1200, **kw):
     t0 = time.monotonic()
+    # A session of its own: a block that times out is ended with everything it started.
+    p = subprocess.Popen(cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         stdin=subprocess.PIPE if "input" in kw else subprocess.DEVNULL,
+                         text=True, start_new_session=True)
     try:
-        r = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True,
-                           timeout=timeout, **kw)
+        out, err = p.communicate(kw.get("input"), timeout=timeout)
     except subprocess.TimeoutExpired:
+        os.killpg(p.pid, signal.SIGKILL)
+        p.communicate()
         failures.append(f"{where}: timed out after {timeout} s")
         return None
     finally:
         print(f"{where}: {time.monotonic() - t0:.1f} s", flush=True)
+    r = subprocess.CompletedProcess(cmd, p.returncode, out, err)
     if r.returncode != 0:
         tail = "\n".join((r.stdout + r.stderr).strip().splitlines()[-15:])
         failures.append(f"{where}: exit {r.returncode}\n{tail}")
