@@ -37,5 +37,32 @@ TEST(Aliases, AnAliasedCommunityIsAnError) {
   EXPECT_TRUE(test::has_error(diag, 4, 5, "this community is given twice")) << test::dump(diag);
 }
 
+// Aliases of aliases: ten lines stand for 10^7 numbers. The node bound counts each alias as the
+// nodes it repeats, so the file is refused from the parser's events, at the alias that crosses
+// the bound, before any tree is built or walked (issue 26: a sweep spec like this reached 17.8 GB).
+TEST(Aliases, AnAliasBombIsRefusedAtTheAlias) {
+  std::string text =
+      "duration: 1\narena: {size: [4, 4, 4]}\nplanner:\n  vmax: [&a [1,1,1,1,1,1,1,1,1,1]";
+  for (char c = 'b'; c <= 'g'; ++c) {
+    text += std::string(", &") + c + " [";
+    for (int i = 0; i < 10; ++i) text += std::string(i ? "," : "") + "*" + static_cast<char>(c - 1);
+    text += "]";
+  }
+  text += "]\n";
+  Diagnostics diag;
+  EXPECT_EQ(test::load_text(text, diag), nullptr);
+  EXPECT_TRUE(test::has_error(diag, 4, 220, "this YAML alias takes the world file past 2000000"))
+      << test::dump(diag);
+}
+
+TEST(Aliases, AnAliasInsideItsOwnAnchorIsAnError) {
+  Diagnostics diag;
+  EXPECT_EQ(
+      test::load_text("duration: 1\narena: {size: [4, 4, 4]}\nplanner: {vmax: &a [1, *a]}\n", diag),
+      nullptr);
+  EXPECT_TRUE(test::has_error(diag, 3, 24, "this YAML alias refers to a node that contains it"))
+      << test::dump(diag);
+}
+
 }  // namespace
 }  // namespace cmasim

@@ -9,6 +9,9 @@
 #include <cstdint>
 #include <cstring>
 #include <sstream>
+#include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
@@ -100,6 +103,11 @@ bool check_text(std::string_view text, const std::string& display_name, std::str
 // Walks the YAML events without building a tree: counts the nodes (so that a bomb of a million
 // tiny nodes is refused before yaml-cpp spends ~500 bytes on each), refuses explicit tags and
 // finds a second document. Throws YAML exceptions for syntax errors, like YAML::Load.
+// An alias counts as every node it stands for: yaml-cpp builds it once, but whatever walks the
+// tree (a reader, a canonical form, an emitter without anchors) sees it expanded, and ten lines
+// of aliases of aliases stand for 10^10 nodes (issue 26: a 450-byte sweep spec reached 17.8 GB).
+// So the node bound holds for the tree as it is walked, and every walk of a parsed file is
+// bounded by it.
 class PreScan : public YAML::EventHandler {
  public:
   PreScan(Reader& r, std::string_view what, std::string_view text)
@@ -122,33 +130,61 @@ class PreScan : public YAML::EventHandler {
     }
   }
   void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override { node(); }
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override { node(); }
-  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t,
+  void OnNull(const YAML::Mark&, YAML::anchor_t anchor) override { leaf(anchor); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    const auto it = expanded_.find(anchor);
+    // An anchor still open: the alias is inside the node it names, a tree that contains itself
+    // (yaml-cpp builds the cycle, and every walk of it recurses without end).
+    if (it == expanded_.end()) throw CyclicAlias{mark};
+    add(it->second, &mark);
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
                 const std::string&) override {
-    node();
+    leaf(anchor);
     check_tag(mark, tag);
   }
-  void OnSequenceStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t,
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
                        YAML::EmitterStyle::value) override {
-    node();
+    open(anchor);
     check_tag(mark, tag);
   }
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t,
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
                   YAML::EmitterStyle::value) override {
-    node();
+    open(anchor);
     check_tag(mark, tag);
   }
-  void OnMapEnd() override {}
+  void OnMapEnd() override { close(); }
 
-  struct TooManyNodes {};
+  struct TooManyNodes {
+    std::optional<YAML::Mark> alias;  // the alias that went past the bound, if one did
+  };
+  struct CyclicAlias {
+    YAML::Mark mark;
+  };
   struct SecondDocument {};
   bool tags_ok() const { return tags_ok_; }
 
  private:
-  void node() {
-    if (++nodes_ > kMaxYamlNodes) throw TooManyNodes{};
+  // `n` more nodes as walked (an alias: the size of its anchor's node).
+  void add(std::size_t n, const YAML::Mark* alias = nullptr) {
+    nodes_ += n;
+    if (nodes_ > kMaxYamlNodes)
+      throw TooManyNodes{alias ? std::optional<YAML::Mark>(*alias) : std::nullopt};
+  }
+  void leaf(YAML::anchor_t anchor) {
+    add(1);
+    if (anchor) expanded_[anchor] = 1;
+  }
+  void open(YAML::anchor_t anchor) {
+    add(1);
+    open_.push_back({anchor, nodes_ - 1});
+  }
+  void close() {
+    if (open_.empty()) return;
+    const auto [anchor, first] = open_.back();
+    open_.pop_back();
+    if (anchor) expanded_[anchor] = nodes_ - first;
   }
   // "?" is an untagged plain node and "!" a quoted scalar; anything else was written out.
   void check_tag(const YAML::Mark& mark, const std::string& tag) {
@@ -163,7 +199,10 @@ class PreScan : public YAML::EventHandler {
   Reader& r_;
   std::string_view what_;
   std::string_view text_;
-  std::size_t nodes_ = 0;
+  std::size_t nodes_ = 0;                                     // as walked: aliases expanded
+  std::unordered_map<YAML::anchor_t, std::size_t> expanded_;  // closed anchors: nodes as walked
+  std::vector<std::pair<YAML::anchor_t, std::size_t>>
+      open_;  // open lists and maps: nodes_ at start
   int documents_ = 0;
   int tag_errors_ = 0;
   bool tags_ok_ = true;
@@ -276,10 +315,22 @@ std::optional<YAML::Node> parse_yaml_map(std::string_view text, const std::strin
         }
       } catch (const PreScan::SecondDocument&) {
         return std::nullopt;  // reported by the scan
-      } catch (const PreScan::TooManyNodes&) {
-        diag.error(start, "the " + std::string(what) + " has more than " +
-                              std::to_string(kMaxYamlNodes) +
-                              " YAML nodes (values, lists and maps); no world needs that many");
+      } catch (const PreScan::TooManyNodes& e) {
+        if (e.alias)
+          diag.error(r.loc(*e.alias), "this YAML alias takes the " + std::string(what) + " past " +
+                                          std::to_string(kMaxYamlNodes) +
+                                          " YAML nodes (values, lists and maps), counting each "
+                                          "alias as the nodes it repeats; no world needs that "
+                                          "many (an alias bomb?)");
+        else
+          diag.error(start, "the " + std::string(what) + " has more than " +
+                                std::to_string(kMaxYamlNodes) +
+                                " YAML nodes (values, lists and maps); no world needs that many");
+        return std::nullopt;
+      } catch (const PreScan::CyclicAlias& e) {
+        diag.error(r.loc(e.mark),
+                   "this YAML alias refers to a node that contains it (a tree that "
+                   "contains itself)");
         return std::nullopt;
       }
       if (!scan.tags_ok()) return std::nullopt;

@@ -15,11 +15,11 @@ namespace cmasim::loader {
 // World and model files larger than this are refused before they are parsed; 1e5 obstacles
 // written out one per line take ~8 MB.
 inline constexpr std::size_t kMaxFileBytes = 16u << 20;
-// Nodes (scalars, lists, maps, aliases) a file may hold, counted from the parser's events before
-// any tree is built. The file size alone does not bound memory: yaml-cpp spends ~500 bytes per
-// node, and 16 MiB of `[1,1,...` is 8 million nodes (4 GB). 1e5 obstacles of 8 to 12 nodes
-// each fit. docs/security.md gives the measured peak memory; tests/loader check it under
-// `ulimit -v`.
+// Nodes (scalars, lists, maps) a file may hold, counted from the parser's events before any tree
+// is built, each alias as the nodes it repeats (what a walk of the tree visits). The file size
+// alone does not bound memory: yaml-cpp spends ~500 bytes per node, and 16 MiB of `[1,1,...` is 8
+// million nodes (4 GB). 1e5 obstacles of 8 to 12 nodes each fit. docs/security.md gives the
+// measured peak memory; tests/loader check it under `ulimit -v`.
 inline constexpr std::size_t kMaxYamlNodes = 2'000'000;
 
 // Whether `path` is a regular file of at most `max_bytes`; else `error` says precisely what it
