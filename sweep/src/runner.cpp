@@ -52,8 +52,7 @@ std::optional<Json> read_json(const fs::path& p) {
 
 std::string input_of(const Sweep::Impl& s, int index) {
   const PlannedRun& r = s.runs[index];
-  return sha256_hex(s.cell_world_sha[static_cast<std::size_t>(r.world) * s.cells.size() + r.cell] +
-                    " seed " + std::to_string(r.info.seed))
+  return sha256_hex(s.cell_world_sha(r.world, r.cell) + " seed " + std::to_string(r.seed))
       .substr(0, 16);
 }
 

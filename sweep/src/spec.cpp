@@ -3,12 +3,15 @@
 #include <openssl/evp.h>
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
 #include <span>
 #include <sstream>
+#include <tuple>
 #include <utility>
 
 #include "cmasim/spec/closest_match.hpp"
@@ -164,35 +167,63 @@ std::vector<std::string> split_path(const std::string& path) {
   return out;
 }
 
-void register_tree(CellTree& t, const YAML::Node& n, const std::string& spec_file) {
+// Records where each node of `copy` (a clone of the spec's `original`) was written. A node the
+// spec repeats by an alias is recorded once: the walk is bounded by the spec's size, not by
+// what its aliases expand to.
+void register_copy(CellTree& t, const YAML::Node& copy, const YAML::Node& original,
+                   const std::string& spec_file) {
   SourceLoc l{spec_file, 0, 0};
-  if (!n.Mark().is_null()) l.line = n.Mark().line + 1, l.column = n.Mark().column + 1;
-  t.located.emplace_back(n, l);
-  if (n.IsSequence()) {
-    for (const YAML::Node& c : n) register_tree(t, c, spec_file);
-  } else if (n.IsMap()) {
-    for (const auto& kv : n) {
-      register_tree(t, kv.first, spec_file);
-      register_tree(t, kv.second, spec_file);
+  if (!original.Mark().is_null())
+    l.line = original.Mark().line + 1, l.column = original.Mark().column + 1;
+  t.located.emplace_back(copy, l);
+  if (copy.IsSequence() && original.IsSequence()) {
+    auto c = copy.begin();
+    for (auto o = original.begin(); o != original.end() && c != copy.end(); ++o, ++c)
+      register_copy(t, *c, *o, spec_file);
+  } else if (copy.IsMap() && original.IsMap()) {
+    auto c = copy.begin();
+    for (auto o = original.begin(); o != original.end() && c != copy.end(); ++o, ++c) {
+      register_copy(t, c->first, o->first, spec_file);
+      register_copy(t, c->second, o->second, spec_file);
     }
   }
 }
 
-// A tree's content with map keys sorted: equal for equal worlds whatever order keys were
-// written or put in (the fingerprint hashes this).
+// A number as the world loader reads one: a plain scalar, an optional '+', then all of it a
+// finite double.
+std::optional<double> plain_number(const YAML::Node& n) {
+  if (!n.IsScalar() || n.Tag() == "!") return std::nullopt;
+  std::string_view s = n.Scalar();
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v))
+    return std::nullopt;
+  return v == 0.0 ? 0.0 : v;  // -0 is 0
+}
+
+// A tree's meaning: map keys sorted, numbers by their value (1, 1.0 and 1e0 are one number),
+// so equal for equal worlds whatever order keys were written or put in (the fingerprint
+// hashes this), and for values the spec gives twice (`planner.vmax: [1, 1.0]`). Bounded: the
+// parser refused any file whose aliases expand past its node limit.
 void canonical(const YAML::Node& n, std::string& out) {
   if (n.IsMap()) {
-    std::vector<std::pair<std::string, YAML::Node>> kv;
+    // The entries are sorted by position, never moved: assigning a YAML::Node rebinds the node
+    // it refers to (yaml-cpp's set_ref), so std::sort on Nodes rewrote the tree itself, and
+    // with it the spec's values put in it (`grid: {name: [a, b]}` ran `name: <duration>`).
+    std::vector<YAML::Node> values;
+    std::vector<std::pair<std::string, std::size_t>> keys;
     for (const auto& p : n) {
       std::string k;
       canonical(p.first, k);
-      kv.emplace_back(std::move(k), p.second);
+      keys.emplace_back(std::move(k), values.size());
+      values.push_back(p.second);
     }
-    std::sort(kv.begin(), kv.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::sort(keys.begin(), keys.end());
     out += '{';
-    for (const auto& [k, v] : kv) {
+    for (const auto& [k, i] : keys) {
       out += k + ':';
-      canonical(v, out);
+      canonical(values[i], out);
       out += ',';
     }
     out += '}';
@@ -203,6 +234,11 @@ void canonical(const YAML::Node& n, std::string& out) {
       out += ',';
     }
     out += ']';
+  } else if (const auto v = plain_number(n)) {
+    char buf[32];
+    const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, *v);
+    out += '#';
+    out.append(buf, ec == std::errc() ? end : buf);
   } else if (n.IsScalar()) {
     out += std::to_string(n.Scalar().size()) + '"' + n.Scalar();
   } else {
@@ -218,14 +254,26 @@ std::string emit(const YAML::Node& root) {
 
 }  // namespace
 
-std::string sha256_hex(const std::string& bytes) {
+std::string sha256_hex(std::initializer_list<std::string_view> parts) {
+  // Fetched once: EVP_sha256() looks the algorithm up (under a lock) at every digest, a third
+  // of the time of a sweep of 10^6 cells; one context per thread, reset for each digest.
+  static EVP_MD* const kSha256 = EVP_MD_fetch(nullptr, "SHA256", nullptr);
+  thread_local const std::unique_ptr<EVP_MD_CTX, void (*)(EVP_MD_CTX*)> ctx(EVP_MD_CTX_new(),
+                                                                            EVP_MD_CTX_free);
   unsigned char md[EVP_MAX_MD_SIZE];
   unsigned int len = 0;
-  EVP_Digest(bytes.data(), bytes.size(), md, &len, EVP_sha256(), nullptr);
+  EVP_DigestInit_ex(ctx.get(), kSha256, nullptr);
+  for (std::string_view p : parts) EVP_DigestUpdate(ctx.get(), p.data(), p.size());
+  EVP_DigestFinal_ex(ctx.get(), md, &len);
   static const char* hex = "0123456789abcdef";
   std::string s;
+  s.reserve(2 * len);
   for (unsigned i = 0; i < len; ++i) s += hex[md[i] >> 4], s += hex[md[i] & 15];
   return s;
+}
+
+std::string sha256_hex(std::string_view bytes) {
+  return sha256_hex({bytes});
 }
 
 YamlNodeLocator CellTree::locator() const {
@@ -239,7 +287,8 @@ YamlNodeLocator CellTree::locator() const {
   };
 }
 
-bool Sweep::Impl::build_tree(int world, int cell, CellTree& out, Diagnostics* diag) const {
+bool Sweep::Impl::build_tree(int world, const std::vector<const Value*>& values, CellTree& out,
+                             Diagnostics* diag) const {
   const WorldFile& w = worlds[world];
   out.root = YAML::Load(w.text);
   out.located.clear();
@@ -249,9 +298,12 @@ bool Sweep::Impl::build_tree(int world, int cell, CellTree& out, Diagnostics* di
     ok = false;
   };
   for (std::size_t pi = 0; pi < parameters.size(); ++pi) {
-    const std::optional<Value>& v = cells[cell].values[pi];
-    if (!v) continue;
+    if (!values[pi]) continue;
     const Parameter& p = parameters[pi];
+    // A copy of the spec's node for this tree alone: inserting the spec's own node would merge
+    // every cell's tree into the spec's yaml-cpp memory (kept, and copied again at each insert:
+    // quadratic in the cells), and a later change to one tree would reach the others.
+    const YAML::Node value = YAML::Clone(values[pi]->node);
     YAML::Node cur = out.root;
     std::string where = "the world";
     for (std::size_t i = 0; i < p.segments.size(); ++i) {
@@ -263,8 +315,8 @@ bool Sweep::Impl::build_tree(int world, int cell, CellTree& out, Diagnostics* di
           if (child.IsDefined()) cur.remove(seg);
           YAML::Node key(seg);
           out.located.emplace_back(key, p.loc);
-          cur.force_insert(key, v->node);
-          register_tree(out, v->node, spec_path);
+          cur.force_insert(key, value);
+          register_copy(out, value, values[pi]->node, spec_path);
         } else if (child.IsDefined() && (child.IsMap() || child.IsSequence())) {
           cur.reset(child);
         } else if (!child.IsDefined()) {
@@ -292,8 +344,8 @@ bool Sweep::Impl::build_tree(int world, int cell, CellTree& out, Diagnostics* di
           break;
         }
         if (last) {
-          cur[idx] = v->node;
-          register_tree(out, v->node, spec_path);
+          cur[idx] = value;  // rebinds the world's element to the copy (yaml-cpp's set_ref)
+          register_copy(out, value, values[pi]->node, spec_path);
         } else {
           YAML::Node child = cur[idx];
           cur.reset(child);
@@ -308,14 +360,47 @@ bool Sweep::Impl::build_tree(int world, int cell, CellTree& out, Diagnostics* di
   return ok;
 }
 
+bool Sweep::Impl::build_tree(int world, int cell, CellTree& out, Diagnostics* diag) const {
+  std::vector<const Value*> values(parameters.size());
+  for (std::size_t p = 0; p < parameters.size(); ++p) values[p] = value(cell, p);
+  return build_tree(world, values, out, diag);
+}
+
 std::unique_ptr<const WorldSpec> Sweep::Impl::load_run(int index, Diagnostics& diag) const {
   const PlannedRun& r = runs[index];
   CellTree t;
   if (!build_tree(r.world, r.cell, t, &diag)) return nullptr;
   LoadOptions o;
-  o.seed = r.info.seed;
+  o.seed = r.seed;
   return load_world_tree(t.root, worlds[r.world].path, worlds[r.world].base_dir, o, diag,
                          t.locator());
+}
+
+RunInfo Sweep::Impl::info(int index) const {
+  const PlannedRun& r = runs[index];
+  RunInfo i;
+  i.index = index;
+  static const char* hex = "0123456789abcdef";
+  for (int k = 15; k >= 0; --k) i.hash += hex[(r.hash >> (4 * k)) & 15];
+  i.world = worlds[r.world].written;
+  i.seed = r.seed;
+  for (std::size_t p = 0; p < parameters.size(); ++p) {
+    const Value* v = value(r.cell, p);
+    i.values.push_back(v ? v->canonical : "");
+  }
+  return i;
+}
+
+std::string Sweep::Impl::cell_world_sha(int world, int cell) const {
+  // The values by key path: the order the spec writes its keys in does not count.
+  std::string parts;
+  for (std::size_t p : by_path)
+    if (const Value* v = value(cell, p)) parts += v->world_part;
+  return sha256_hex({executable_identity(), "\n", world_sha[world], "\n", parts});
+}
+
+SourceLoc Sweep::Impl::cell_loc(int cell) const {
+  return cells[cell].point < 0 ? grid_loc : point_locs[cells[cell].point];
 }
 
 Sweep::Sweep() : impl_(std::make_unique<Impl>()) {}
@@ -327,8 +412,8 @@ const std::string& Sweep::spec_path() const {
 int Sweep::run_count() const {
   return static_cast<int>(impl_->runs.size());
 }
-const RunInfo& Sweep::run(int index) const {
-  return impl_->runs[index].info;
+RunInfo Sweep::run(int index) const {
+  return impl_->info(index);
 }
 const std::vector<std::string>& Sweep::parameters() const {
   return impl_->parameter_names;
@@ -344,7 +429,7 @@ std::string Sweep::run_world_yaml(int index) const {
   const PlannedRun& r = impl_->runs[index];
   CellTree t;
   impl_->build_tree(r.world, r.cell, t, nullptr);
-  t.root["seed"] = r.info.seed;
+  t.root["seed"] = r.seed;
   const WorldFile& w = impl_->worlds[r.world];
   return "# cmasim sweep " + impl_->spec_path + ", run " + std::to_string(index) + ": " +
          w.written + " with the cell's values and seed.\n# Relative paths in it resolve against " +
@@ -413,6 +498,9 @@ std::unique_ptr<Sweep> Sweep::load(const std::string& spec_path, Diagnostics& di
         continue;
       }
       w.text = read_file(w.path).value_or("");
+      std::string content;
+      canonical(tree, content);
+      s.world_sha.push_back(sha256_hex(content));
       s.worlds.push_back(std::move(w));
     }
   }
@@ -454,14 +542,26 @@ std::unique_ptr<Sweep> Sweep::load(const std::string& spec_path, Diagnostics& di
     param_of[path] = static_cast<int>(s.parameters.size()) - 1;
     return param_of[path];
   };
-  const auto value_of = [&](const YAML::Node& n) { return Value{n, flow(n), r.at(n)}; };
+  const auto value_of = [&](const YAML::Node& n) {
+    Value v{n, flow(n), "", r.at(n), "", ""};
+    canonical(n, v.meaning);
+    return v;
+  };
+  // "(3:17)" for messages that point back at an earlier place in the spec.
+  const auto at_text = [](const SourceLoc& l) {
+    return "(" + std::to_string(l.line) + ":" + std::to_string(l.column) + ")";
+  };
 
+  // The grid's axes: each a parameter and its values, distinct by meaning (the value's index in
+  // the parameter's list by its meaning, to find points that repeat a grid cell).
   struct Axis {
     int param;
-    std::vector<Value> values;
+    std::size_t count = 0;
+    std::map<std::string, int> by_meaning;
   };
   std::vector<Axis> axes;
   const YAML::Node grid = root["grid"];
+  s.grid_loc = r.at(grid);
   if (grid.IsDefined()) {
     if (!grid.IsMap()) {
       r.error(grid, "expected a map of key path: [values] for 'grid', got " + describe(grid));
@@ -485,21 +585,45 @@ std::unique_ptr<Sweep> Sweep::load(const std::string& spec_path, Diagnostics& di
           r.error(kv.second, "'" + flow(kv.first) + "' has no values: the grid would be empty");
           continue;
         }
-        Axis a{p, {}};
-        std::set<std::string> canon;
+        Axis a{p, 0, {}};
+        std::vector<Value> values;
+        std::map<std::string, SourceLoc> written;
         for (const YAML::Node& v : kv.second) {
           Value val = value_of(v);
-          if (!canon.insert(val.canonical).second)
-            r.error(v,
-                    "the value " + val.canonical + " is given twice for '" + flow(kv.first) + "'");
-          a.values.push_back(val);
+          const auto [it, fresh] =
+              a.by_meaning.emplace(val.meaning, static_cast<int>(values.size()));
+          if (!fresh) {
+            const Value& first = values[static_cast<std::size_t>(it->second)];
+            r.error(
+                v,
+                "the value " + val.canonical + " is given twice for '" + flow(kv.first) + "'" +
+                    (first.canonical == val.canonical
+                         ? " " + at_text(first.loc)
+                         : ": it means the same as " + first.canonical + " " + at_text(first.loc)));
+            continue;
+          }
+          // Different meanings written alike ("1" and 1): sweep.csv and the runs' directory
+          // names, which use the written form, could not tell them apart.
+          if (const auto [w, fresh_w] = written.emplace(val.canonical, val.loc); !fresh_w) {
+            r.error(v, "the value " + val.canonical + " for '" + flow(kv.first) +
+                           "' is written like the one at " + std::to_string(w->second.line) + ":" +
+                           std::to_string(w->second.column) +
+                           " though it means something else (a quoted and a plain number?); "
+                           "sweep.csv could not tell them apart");
+            continue;
+          }
+          values.push_back(std::move(val));
         }
-        if (p >= 0) axes.push_back(std::move(a));
+        a.count = values.size();
+        if (p >= 0) {
+          s.parameters[static_cast<std::size_t>(p)].values = std::move(values);
+          axes.push_back(std::move(a));
+        }
       }
     }
   }
-  std::vector<std::vector<std::pair<int, Value>>> points;
-  std::vector<SourceLoc> point_locs;
+  // Points: per point, (parameter, index of its value in the parameter's list).
+  std::vector<std::vector<std::pair<int, int>>> points;
   const YAML::Node pts = root["points"];
   if (pts.IsDefined()) {
     if (!pts.IsSequence() || pts.size() == 0) {
@@ -513,13 +637,22 @@ std::unique_ptr<Sweep> Sweep::load(const std::string& spec_path, Diagnostics& di
           r.error(pt, "expected a point: a map of key path: value, got " + describe(pt));
           continue;
         }
-        std::vector<std::pair<int, Value>> assign;
+        std::vector<std::pair<int, int>> assign;
+        std::set<int> given;
         for (const auto& kv : pt) {
           const int p = add_param(kv.first);
-          if (p >= 0) assign.emplace_back(p, value_of(kv.second));
+          if (p < 0) continue;
+          if (!given.insert(p).second) {
+            r.error(kv.first, "'" + flow(kv.first) + "' is given twice in this point");
+            continue;
+          }
+          auto& values = s.parameters[static_cast<std::size_t>(p)].values;
+          values.push_back(value_of(kv.second));
+          assign.emplace_back(p, static_cast<int>(values.size()) - 1);
         }
+        std::sort(assign.begin(), assign.end());
         points.push_back(std::move(assign));
-        point_locs.push_back(r.at(pt));
+        s.point_locs.push_back(r.at(pt));
       }
     }
   }
@@ -593,7 +726,7 @@ std::unique_ptr<Sweep> Sweep::load(const std::string& spec_path, Diagnostics& di
   // Cells: the grid's product (the last key varies fastest), then the points.
   long long grid_cells = axes.empty() ? (points.empty() ? 1 : 0) : 1;
   for (const Axis& a : axes)
-    grid_cells = std::min(grid_cells * static_cast<long long>(a.values.size()), kMaxRuns + 1);
+    grid_cells = std::min(grid_cells * static_cast<long long>(a.count), kMaxRuns + 1);
   const long long total = (grid_cells + static_cast<long long>(points.size())) *
                           static_cast<long long>(s.worlds.size()) *
                           static_cast<long long>(s.seeds.size());
@@ -603,86 +736,159 @@ std::unique_ptr<Sweep> Sweep::load(const std::string& spec_path, Diagnostics& di
     return nullptr;
   }
   const std::size_t np = s.parameters.size();
+  s.cells.reserve(static_cast<std::size_t>(grid_cells) + points.size());
   for (long long c = 0; c < grid_cells; ++c) {
     Cell cell;
-    cell.values.resize(np);
-    cell.loc = r.at(grid);
+    cell.value.assign(np, -1);
     long long rest = c;
     for (std::size_t a = axes.size(); a-- > 0;) {
-      const long long n = static_cast<long long>(axes[a].values.size());
-      cell.values[axes[a].param] = axes[a].values[static_cast<std::size_t>(rest % n)];
+      const long long n = static_cast<long long>(axes[a].count);
+      cell.value[static_cast<std::size_t>(axes[a].param)] = static_cast<int>(rest % n);
       rest /= n;
     }
     s.cells.push_back(std::move(cell));
   }
-  for (std::size_t p = 0; p < points.size(); ++p) {
+  // A point that repeats a cell: of the grid (it gives exactly the grid's keys, each a value of
+  // its axis), or an earlier point (the same keys and meanings). Found by lookup, not by
+  // comparing every pair.
+  std::map<std::vector<std::pair<int, std::string>>, std::size_t> point_of;
+  for (std::size_t pt = 0; pt < points.size(); ++pt) {
     Cell cell;
-    cell.values.resize(np);
-    cell.loc = point_locs[p];
-    for (auto& [param, v] : points[p]) cell.values[param] = v;
+    cell.value.assign(np, -1);
+    cell.point = static_cast<int>(pt);
+    std::vector<std::pair<int, std::string>> meaning;
+    for (const auto& [param, v] : points[pt]) {
+      cell.value[static_cast<std::size_t>(param)] = v;
+      meaning.emplace_back(param, s.parameters[static_cast<std::size_t>(param)].values[v].meaning);
+    }
+    std::string repeats;
+    if (!axes.empty() && points[pt].size() == axes.size()) {
+      bool in_grid = true;
+      for (const Axis& a : axes) {
+        const auto it = std::find_if(meaning.begin(), meaning.end(),
+                                     [&](const auto& m) { return m.first == a.param; });
+        in_grid = in_grid && it != meaning.end() && a.by_meaning.count(it->second) > 0;
+      }
+      if (in_grid) repeats = "a cell of the grid " + at_text(s.grid_loc);
+    }
+    if (const auto [it, fresh] = point_of.emplace(meaning, pt); !fresh)
+      repeats = "the point " + at_text(s.point_locs[it->second]);
+    if (!repeats.empty())
+      r.error(s.point_locs[pt], "this point repeats " + repeats +
+                                    ": the same values (compared by what they mean: 1 and 1.0 "
+                                    "are one number)");
     s.cells.push_back(std::move(cell));
   }
+  if (diag.error_count() > errors_before) return nullptr;
 
-  // The plan, with each cell's world tree built once (paths that do not fit are errors).
-  std::set<std::string> hashes;
-  s.cell_world_sha.resize(s.worlds.size() * s.cells.size());
-  std::set<std::string> reported;
-  for (std::size_t w = 0; w < s.worlds.size(); ++w) {
-    for (std::size_t c = 0; c < s.cells.size(); ++c) {
+  // Whether every key path fits every world, once per world: with overlapping paths refused,
+  // where a path leads depends on the world alone, not on the values (each parameter's first
+  // value stands in).
+  {
+    std::vector<const Value*> first(np);
+    for (std::size_t p = 0; p < np; ++p) first[p] = &s.parameters[p].values.front();
+    for (std::size_t w = 0; w < s.worlds.size(); ++w) {
       CellTree t;
-      Diagnostics local;
-      if (!s.build_tree(static_cast<int>(w), static_cast<int>(c), t, &local)) {
-        for (const Diagnostic& d : local.all())
-          if (reported.insert(format_diagnostic(d)).second) diag.error(d.loc, d.message);
-        continue;
-      }
-      std::string content;
-      canonical(t.root, content);
-      s.cell_world_sha[w * s.cells.size() + c] = sha256_hex(executable_identity() + "\n" + content);
+      s.build_tree(static_cast<int>(w), first, t, &diag);
     }
   }
   if (diag.error_count() > errors_before) return nullptr;
-  std::string fp;
+
+  // The plan: world, cell, seed. Each value's part of the hashes is made once.
+  s.by_path.resize(np);
+  for (std::size_t p = 0; p < np; ++p) s.by_path[p] = p;
+  std::sort(s.by_path.begin(), s.by_path.end(), [&](std::size_t a, std::size_t b) {
+    return s.parameters[a].path < s.parameters[b].path;
+  });
+  for (Parameter& p : s.parameters)
+    for (Value& v : p.values) {
+      const std::string key = std::to_string(p.path.size()) + ":" + p.path + "=";
+      v.id_part = key + std::to_string(v.canonical.size()) + ":" + v.canonical + "\n";
+      v.world_part = key + std::to_string(v.meaning.size()) + ":" + v.meaning + "\n";
+    }
+  EVP_MD_CTX* fp = EVP_MD_CTX_new();
+  EVP_DigestInit_ex(fp, EVP_sha256(), nullptr);
+  s.runs.reserve(static_cast<std::size_t>(total));
   for (std::size_t w = 0; w < s.worlds.size(); ++w) {
+    const std::string& written = s.worlds[w].written;
     for (std::size_t c = 0; c < s.cells.size(); ++c) {
-      std::vector<std::pair<std::string, std::string>> params;
-      for (std::size_t p = 0; p < np; ++p)
-        if (s.cells[c].values[p])
-          params.emplace_back(s.parameters[p].path, s.cells[c].values[p]->canonical);
-      std::sort(params.begin(), params.end());
+      // The cell's identity: world as written, sorted key=value pairs, seed. Length-prefixed
+      // so no two different cells can spell the same bytes.
+      std::string id =
+          "cmasim-sweep-cell-1\n" + std::to_string(written.size()) + ":" + written + "\n";
+      for (std::size_t p : s.by_path)
+        if (const Value* v = s.value(static_cast<int>(c), p)) id += v->id_part;
+      const std::string world_sha = s.cell_world_sha(static_cast<int>(w), static_cast<int>(c));
       for (std::uint64_t seed : s.seeds) {
         PlannedRun run;
         run.world = static_cast<int>(w);
         run.cell = static_cast<int>(c);
-        run.info.index = static_cast<int>(s.runs.size());
-        run.info.world = s.worlds[w].written;
-        run.info.seed = seed;
-        for (std::size_t p = 0; p < np; ++p)
-          run.info.values.push_back(s.cells[c].values[p] ? s.cells[c].values[p]->canonical : "");
-        // The cell's identity: world as written, sorted key=value pairs, seed. Length-prefixed
-        // so no two different cells can spell the same bytes.
-        std::string id = "cmasim-sweep-cell-1\n" + std::to_string(run.info.world.size()) + ":" +
-                         run.info.world + "\n";
-        for (const auto& [k, v] : params)
-          id +=
-              std::to_string(k.size()) + ":" + k + "=" + std::to_string(v.size()) + ":" + v + "\n";
-        id += "seed=" + std::to_string(seed) + "\n";
-        run.info.hash = sha256_hex(id).substr(0, 16);
-        if (!hashes.insert(run.info.hash).second) {
-          diag.error(s.cells[c].loc,
-                     "this cell repeats another cell of the sweep (same world, "
-                     "values and seed " +
-                         std::to_string(seed) + ")");
-          return nullptr;
-        }
-        fp += run.info.hash + " " + s.cell_world_sha[w * s.cells.size() + c] + " " +
-              std::to_string(seed) + "\n";
-        s.runs.push_back(std::move(run));
+        run.seed = seed;
+        const std::string seed_text = std::to_string(seed);
+        const std::string hash = sha256_hex({id, "seed=", seed_text, "\n"}).substr(0, 16);
+        run.hash = std::stoull(hash, nullptr, 16);
+        for (std::string_view part :
+             {std::string_view(hash), std::string_view(" "), std::string_view(world_sha),
+              std::string_view(" "), std::string_view(seed_text), std::string_view("\n")})
+          EVP_DigestUpdate(fp, part.data(), part.size());
+        s.runs.push_back(run);
       }
     }
   }
-  s.fingerprint = sha256_hex(fp).substr(0, 16);
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int md_len = 0;
+  EVP_DigestFinal_ex(fp, md, &md_len);
+  EVP_MD_CTX_free(fp);
+  static const char* hex = "0123456789abcdef";
+  for (unsigned i = 0; i < 8 && i < md_len; ++i)
+    s.fingerprint += hex[md[i] >> 4], s.fingerprint += hex[md[i] & 15];
+  // Distinct cells have distinct hashes unless SHA-256's first 64 bits collide: checked all the
+  // same (two runs would share a directory), by sorting rather than a set of 10^6 strings.
+  std::vector<std::pair<std::uint64_t, int>> hashes(s.runs.size());
+  for (std::size_t i = 0; i < s.runs.size(); ++i) hashes[i] = {s.runs[i].hash, static_cast<int>(i)};
+  std::sort(hashes.begin(), hashes.end());
+  for (std::size_t i = 1; i < hashes.size(); ++i)
+    if (hashes[i].first == hashes[i - 1].first) {
+      const PlannedRun& run = s.runs[static_cast<std::size_t>(hashes[i].second)];
+      diag.error(s.cell_loc(run.cell),
+                 "this cell has the directory name of another cell of the sweep (seed " +
+                     std::to_string(run.seed) + "): a hash collision");
+      return nullptr;
+    }
   return sweep;
+}
+
+std::vector<int> Sweep::Impl::runs_to_check(int shard_index, int shard_count) const {
+  std::vector<int> all;
+  for (std::size_t i = static_cast<std::size_t>(shard_index - 1); i < runs.size();
+       i += static_cast<std::size_t>(shard_count))
+    all.push_back(static_cast<int>(i));
+  if (all.size() <= static_cast<std::size_t>(kCheckEveryRunUpTo)) return all;
+  // Past the bound: the first run (in plan order) that puts in each value of each parameter,
+  // each point, and each seed, for each world; each of them once with the world as written.
+  // Flags, not sets: this looks at every run of the shard.
+  std::vector<int> chosen;
+  const std::size_t nw = worlds.size(), np = parameters.size(), ns = seeds.size();
+  std::vector<std::vector<std::vector<char>>> value_seen(nw, std::vector<std::vector<char>>(np));
+  for (auto& per_world : value_seen)
+    for (std::size_t p = 0; p < np; ++p) per_world[p].assign(parameters[p].values.size(), 0);
+  std::vector<char> seed_seen(nw * ns, 0), point_seen(nw * point_locs.size(), 0);
+  const auto first = [](char& seen) { return seen ? false : (seen = 1, true); };
+  for (int i : all) {
+    const PlannedRun& r = runs[static_cast<std::size_t>(i)];
+    const std::size_t w = static_cast<std::size_t>(r.world);
+    const Cell& cell = cells[static_cast<std::size_t>(r.cell)];
+    // Runs go world, cell, seed: the seed's index is the run's index modulo the seeds.
+    bool fresh = first(seed_seen[w * ns + static_cast<std::size_t>(i) % ns]);
+    if (cell.point >= 0)
+      fresh =
+          first(point_seen[w * point_locs.size() + static_cast<std::size_t>(cell.point)]) || fresh;
+    for (std::size_t p = 0; p < np; ++p)
+      if (const int v = cell.value[p]; v >= 0)
+        fresh = first(value_seen[w][p][static_cast<std::size_t>(v)]) || fresh;
+    if (fresh) chosen.push_back(i);
+  }
+  return chosen;
 }
 
 bool Sweep::validate(int shard_index, int shard_count, Diagnostics& diag) const {
@@ -690,10 +896,10 @@ bool Sweep::validate(int shard_index, int shard_count, Diagnostics& diag) const 
   std::set<std::string> seen;
   int hidden = 0;
   bool ok = true;
-  for (const PlannedRun& r : impl_->runs) {
-    if (r.info.index % shard_count != shard_index - 1) continue;
+  for (const int index : impl_->runs_to_check(shard_index, shard_count)) {
+    const PlannedRun& r = impl_->runs[static_cast<std::size_t>(index)];
     Diagnostics d;
-    const auto spec = impl_->load_run(r.info.index, d);
+    const auto spec = impl_->load_run(index, d);
     bool new_error = false;
     for (const Diagnostic& x : d.all()) {
       if (x.severity == Severity::Note) continue;
@@ -712,14 +918,15 @@ bool Sweep::validate(int shard_index, int shard_count, Diagnostics& diag) const 
     if (!spec) {
       ok = false;
       if (new_error) {
-        std::string what = "in run " + std::to_string(r.info.index) + " (" + r.info.world;
+        const RunInfo info = impl_->info(index);
+        std::string what = "in run " + std::to_string(index) + " (" + info.world;
         for (std::size_t p = 0; p < impl_->parameters.size(); ++p)
-          if (!r.info.values[p].empty())
-            what += ", " + impl_->parameters[p].path + " = " + r.info.values[p];
-        what += ", seed " + std::to_string(r.info.seed) + ")";
-        SourceLoc at = impl_->cells[r.cell].loc;
-        for (const auto& v : impl_->cells[r.cell].values)
-          if (v) {
+          if (!info.values[p].empty())
+            what += ", " + impl_->parameters[p].path + " = " + info.values[p];
+        what += ", seed " + std::to_string(info.seed) + ")";
+        SourceLoc at = impl_->cell_loc(r.cell);
+        for (std::size_t p = 0; p < impl_->parameters.size(); ++p)
+          if (const Value* v = impl_->value(r.cell, p)) {
             at = v->loc;
             break;
           }

@@ -39,7 +39,7 @@ class Sweep {
 
   const std::string& spec_path() const;
   int run_count() const;
-  const RunInfo& run(int index) const;
+  RunInfo run(int index) const;  // made when asked for: a sweep may hold 10^6 runs
   const std::vector<std::string>& parameters() const;  // swept key paths, in spec order
   const std::vector<std::string>& metrics() const;
   // Changes whenever any run would simulate something else (spec values, world contents,
