@@ -806,8 +806,14 @@ std::unique_ptr<Sweep> Sweep::load(const std::string& spec_path, Diagnostics& di
       v.id_part = key + std::to_string(v.canonical.size()) + ":" + v.canonical + "\n";
       v.world_part = key + std::to_string(v.meaning.size()) + ":" + v.meaning + "\n";
     }
+  // The fingerprint: the executable, each world file's tree, and every run's hash (of its
+  // values as written, which within one sweep tell what they mean) and seed; a change of any
+  // run's world tree changes one of them.
   EVP_MD_CTX* fp = EVP_MD_CTX_new();
   EVP_DigestInit_ex(fp, EVP_sha256(), nullptr);
+  for (const std::string& part : {executable_identity(), std::string("\n")})
+    EVP_DigestUpdate(fp, part.data(), part.size());
+  for (const std::string& sha : s.world_sha) EVP_DigestUpdate(fp, sha.data(), sha.size());
   s.runs.reserve(static_cast<std::size_t>(total));
   for (std::size_t w = 0; w < s.worlds.size(); ++w) {
     const std::string& written = s.worlds[w].written;
@@ -818,7 +824,6 @@ std::unique_ptr<Sweep> Sweep::load(const std::string& spec_path, Diagnostics& di
           "cmasim-sweep-cell-1\n" + std::to_string(written.size()) + ":" + written + "\n";
       for (std::size_t p : s.by_path)
         if (const Value* v = s.value(static_cast<int>(c), p)) id += v->id_part;
-      const std::string world_sha = s.cell_world_sha(static_cast<int>(w), static_cast<int>(c));
       for (std::uint64_t seed : s.seeds) {
         PlannedRun run;
         run.world = static_cast<int>(w);
@@ -827,9 +832,8 @@ std::unique_ptr<Sweep> Sweep::load(const std::string& spec_path, Diagnostics& di
         const std::string seed_text = std::to_string(seed);
         const std::string hash = sha256_hex({id, "seed=", seed_text, "\n"}).substr(0, 16);
         run.hash = std::stoull(hash, nullptr, 16);
-        for (std::string_view part :
-             {std::string_view(hash), std::string_view(" "), std::string_view(world_sha),
-              std::string_view(" "), std::string_view(seed_text), std::string_view("\n")})
+        for (std::string_view part : {std::string_view(hash), std::string_view(" "),
+                                      std::string_view(seed_text), std::string_view("\n")})
           EVP_DigestUpdate(fp, part.data(), part.size());
         s.runs.push_back(run);
       }

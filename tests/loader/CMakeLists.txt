@@ -32,6 +32,14 @@ if(TARGET cmasim)
     set_tests_properties(loader.cli_hostile.${section} PROPERTIES TIMEOUT 600
                          ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
   endforeach()
+  # Sweep specs (issue 26): alias bombs, swept names, duplicates by meaning, 10^6 cells.
+  # `ulimit -v` does not work under the sanitizers (ASan reserves terabytes of address space).
+  if(NOT CMASIM_SANITIZE)
+    add_test(NAME loader.cli_hostile.sweepspec
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_sweepspec_test.sh $<TARGET_FILE:cmasim>)
+    set_tests_properties(loader.cli_hostile.sweepspec PROPERTIES TIMEOUT 600
+                         ENVIRONMENT GALLIUM_DRIVER=llvmpipe)
+  endif()
 endif()
 # strace and `ulimit -v` do not work under the sanitizers (LeakSanitizer needs ptrace, ASan
 # reserves terabytes of address space): these two run in the normal build only.
