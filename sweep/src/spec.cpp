@@ -11,7 +11,6 @@
 #include <set>
 #include <span>
 #include <sstream>
-#include <tuple>
 #include <utility>
 
 #include "cmasim/spec/closest_match.hpp"
@@ -79,7 +78,8 @@ std::string flow(const YAML::Node& n) {
 
 // A whole number in [0, 2^64) written in decimal.
 std::optional<std::uint64_t> unsigned_scalar(const YAML::Node& n) {
-  if (!n.IsScalar()) return std::nullopt;
+  // A missing key of a const map is an invalid node: anything but IsDefined() throws on it.
+  if (!n.IsDefined() || !n.IsScalar()) return std::nullopt;
   const std::string& s = n.Scalar();
   if (s.empty() || s.size() > 20 || s.find_first_not_of("0123456789") != std::string::npos)
     return std::nullopt;
@@ -167,9 +167,9 @@ std::vector<std::string> split_path(const std::string& path) {
   return out;
 }
 
-// Records where each node of `copy` (a clone of the spec's `original`) was written. A node the
-// spec repeats by an alias is recorded once: the walk is bounded by the spec's size, not by
-// what its aliases expand to.
+// Records where each node of `copy` (a clone of the spec's `original`) was written (a clone has
+// no marks). The walk sees aliases expanded: it is bounded by the parser's node limit, which
+// counts each alias as the nodes it repeats.
 void register_copy(CellTree& t, const YAML::Node& copy, const YAML::Node& original,
                    const std::string& spec_file) {
   SourceLoc l{spec_file, 0, 0};

@@ -201,5 +201,21 @@ TEST(SweepValues, ManyCellsLoadAndEveryValueIsChecked) {
       << all_messages(d);
 }
 
+// Found by tests/fuzz/sweep_spec_fuzz: a range without `from` read the missing key, which
+// threw from yaml-cpp (exit 1, "invalid node") instead of an error at the spec's line.
+TEST(SweepValues, ASeedRangeWithoutFromIsAnErrorAtItsPlace) {
+  const auto dir = scratch("values-seed-range");
+  const std::string spec =
+      write_spec(dir, "s.yaml", "worlds: [tiny.yaml]\nseeds: {fro+: 1, to: 3}\n");
+  Diagnostics d;
+  EXPECT_FALSE(Sweep::load(spec, d));
+  const std::string all = all_messages(d);
+  EXPECT_NE(all.find(spec + ":2:9: error: unknown key 'fro+' in 'seeds'"), std::string::npos)
+      << all;
+  EXPECT_NE(all.find(spec + ":2:8: error: 'seeds' as a range needs whole numbers from and to"),
+            std::string::npos)
+      << all;
+}
+
 }  // namespace
 }  // namespace cmasim::sweep
