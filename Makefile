@@ -72,9 +72,10 @@ asan-test: deps web-deps
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
 
-# libFuzzer run of the world loader for FUZZ_SECONDS (clang, ASan, UBSan; build-fuzz). New corpus
+# libFuzzer runs of the world loader, the mesh loader and the sweep spec for FUZZ_SECONDS in all
+# (a third each; clang, ASan, UBSan; build-fuzz). New corpus
 # entries and crash inputs go to a scratch directory, never into the repository. docs/fuzzing.md.
-FUZZ_SECONDS ?= 60
+FUZZ_SECONDS ?= 90
 fuzz:
 	tools/fuzz.sh $(FUZZ_SECONDS)
 

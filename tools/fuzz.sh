@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # Builds the fuzz targets (clang, libFuzzer + ASan + UBSan) in build-fuzz and runs each for a
 # bounded time: the world loader, seeded with every shipped world and the bad corpus, then the
-# mesh loader, seeded with OBJ, STL (ASCII and binary), PLY (ASCII and binary) and DAE files.
-# Usage: tools/fuzz.sh [SECONDS]   (default 60: half for each target)
+# mesh loader, seeded with OBJ, STL (ASCII and binary), PLY (ASCII and binary) and DAE files,
+# then the sweep spec, seeded with the shipped specs and tests/fuzz/sweep_seeds.
+# Usage: tools/fuzz.sh [SECONDS]   (default 90: a third, 30 s, for each target)
 # Exit code: 0 if nothing was found; non-zero on a crash, leak, hang (> 5 s on one input) or
 # memory blow-up (> 2 GB). The offending input is written to $FUZZ_OUT/artifacts/ (kept);
 # a clean run without FUZZ_OUT removes its scratch directory.
 # Environment: FUZZ_OUT (scratch directory for the new corpus entries and artifacts; default a
 # fresh directory under /tmp), JOBS (build parallelism, default 2).
 set -euo pipefail
-seconds="${1:-60}"
+seconds="${1:-90}"
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="$root/build-fuzz"
 jobs="${JOBS:-2}"
@@ -23,8 +24,8 @@ if [[ ! -f "$build/build.ninja" ]]; then
     -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMASIM_FUZZ=ON \
     -DCMASIM_BUILD_TESTS=OFF -DCMASIM_BUILD_BENCH=OFF -DCMASIM_BUILD_RENDER=OFF >/dev/null
 fi
-cmake --build "$build" --target world_loader_fuzz mesh_loader_fuzz -j "$jobs"
-half=$(((seconds + 1) / 2))
+cmake --build "$build" --target world_loader_fuzz mesh_loader_fuzz sweep_spec_fuzz -j "$jobs"
+share=$(((seconds + 2) / 3))
 
 # Seeds: read-only inputs. New entries go to $out/corpus, never into the repository.
 seeds="$out/seeds"
@@ -44,7 +45,7 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 status=0
 "$build/tests/fuzz/world_loader_fuzz" \
-  -max_total_time="$half" -timeout=5 -rss_limit_mb=2048 -max_len=65536 \
+  -max_total_time="$share" -timeout=5 -rss_limit_mb=2048 -max_len=65536 \
   -dict="$root/tests/fuzz/world.dict" -artifact_prefix="$out/artifacts/" \
   -print_final_stats=1 \
   "$out/corpus" "$seeds" || status=$?
@@ -54,9 +55,18 @@ mkdir -p "$out/mesh_corpus"
 if [[ $status -eq 0 ]]; then
   LSAN_OPTIONS="suppressions=$root/tests/fuzz/mesh_lsan.supp" \
     "$build/tests/fuzz/mesh_loader_fuzz" \
-    -max_total_time="$half" -timeout=5 -rss_limit_mb=1024 -max_len=65536 \
+    -max_total_time="$share" -timeout=5 -rss_limit_mb=1024 -max_len=65536 \
     -artifact_prefix="$out/artifacts/mesh-" -print_final_stats=1 \
     "$out/mesh_corpus" "$root/tests/fuzz/mesh_seeds" || status=$?
+fi
+# The sweep spec: -rss_limit_mb catches an expansion (aliases, cells) that is not bounded first.
+mkdir -p "$out/sweep_corpus" "$out/sweep_seeds"
+cp "$root"/sweeps/*.yaml "$root"/tests/fuzz/sweep_seeds/*.yaml "$out/sweep_seeds/"
+if [[ $status -eq 0 ]]; then
+  "$build/tests/fuzz/sweep_spec_fuzz" \
+    -max_total_time="$share" -timeout=5 -rss_limit_mb=2048 -max_len=65536 \
+    -artifact_prefix="$out/artifacts/sweep-" -print_final_stats=1 \
+    "$out/sweep_corpus" "$out/sweep_seeds" || status=$?
 fi
 if [[ $status -ne 0 ]]; then
   echo "fuzz: FAILED (exit $status); the input is in $out/artifacts/" >&2

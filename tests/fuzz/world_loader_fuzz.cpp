@@ -3,21 +3,18 @@
 // Run it through tools/fuzz.sh; docs/fuzzing.md explains the setup.
 #include <cstddef>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <string_view>
-#include <vector>
 
 #include "cmasim/spec/world_loader.hpp"
+#include "fuzz_checks.hpp"
 
 namespace {
 
+constexpr const char* kTarget = "world_loader_fuzz";
+
 [[noreturn]] void fail(const char* what, const cmasim::Diagnostics& diag) {
-  std::fprintf(stderr, "world_loader_fuzz: %s\n", what);
-  for (const cmasim::Diagnostic& d : diag.all())
-    std::fprintf(stderr, "  %s\n", cmasim::format_diagnostic(d).c_str());
-  std::abort();
+  cmasim::fuzz::fail(kTarget, what, diag);
 }
 
 }  // namespace
@@ -25,15 +22,6 @@ namespace {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string kName = "fuzz.yaml";
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  // Length in bytes of each line, for checking that errors point inside the text.
-  std::vector<std::size_t> line_bytes(1, 0);
-  for (char c : text) {
-    if (c == '\n')
-      line_bytes.push_back(0);
-    else
-      ++line_bytes.back();
-  }
-
   cmasim::Diagnostics diag;
   // The guidance is searched on small grids only: a field of millions of cells is legitimate
   // work of seconds, which the fuzzer's 5 s limit (under ASan) would report as a hang.
@@ -46,21 +34,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   // Errors in the fuzzed text itself must point into it; errors in files it names (models,
   // meshes) carry those files' names.
-  bool located = false;
-  for (const cmasim::Diagnostic& d : diag.all()) {
-    if (d.severity != cmasim::Severity::Error) continue;
-    if (d.message.empty()) fail("an error without a message", diag);
-    if (d.loc.file != kName) {
-      located = located || !d.loc.file.empty();
-      continue;
-    }
-    if (d.loc.line < 1 || d.loc.column < 1) continue;
-    if (static_cast<std::size_t>(d.loc.line) > line_bytes.size())
-      fail("an error located past the last line", diag);
-    if (static_cast<std::size_t>(d.loc.column) > line_bytes[d.loc.line - 1] + 1)
-      fail("an error located past the end of its line", diag);
-    located = true;
-  }
+  bool located = cmasim::fuzz::check_error_positions(kTarget, diag, kName, text);
+  for (const cmasim::Diagnostic& d : diag.all())
+    located = located ||
+              (d.severity == cmasim::Severity::Error && d.loc.file != kName && !d.loc.file.empty());
   if (!located) fail("no error names a line and column", diag);
   return 0;
 }
