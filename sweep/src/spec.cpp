@@ -254,21 +254,38 @@ std::string emit(const YAML::Node& root) {
 
 }  // namespace
 
-std::string sha256_hex(std::initializer_list<std::string_view> parts) {
+namespace {
+
+// The SHA-256 of `parts` one after the other, into md[0..31].
+void sha256(std::initializer_list<std::string_view> parts, unsigned char* md) {
   // Fetched once: EVP_sha256() looks the algorithm up (under a lock) at every digest, a third
   // of the time of a sweep of 10^6 cells; one context per thread, reset for each digest.
   static EVP_MD* const kSha256 = EVP_MD_fetch(nullptr, "SHA256", nullptr);
   thread_local const std::unique_ptr<EVP_MD_CTX, void (*)(EVP_MD_CTX*)> ctx(EVP_MD_CTX_new(),
                                                                             EVP_MD_CTX_free);
-  unsigned char md[EVP_MAX_MD_SIZE];
   unsigned int len = 0;
   EVP_DigestInit_ex(ctx.get(), kSha256, nullptr);
   for (std::string_view p : parts) EVP_DigestUpdate(ctx.get(), p.data(), p.size());
   EVP_DigestFinal_ex(ctx.get(), md, &len);
-  static const char* hex = "0123456789abcdef";
+}
+
+constexpr char kHex[] = "0123456789abcdef";
+
+// A run's hash (the first 8 bytes of its cell's SHA-256) as its 16 hex digits.
+std::string hex16(std::uint64_t v) {
+  std::string s(16, '0');
+  for (int k = 0; k < 16; ++k) s[static_cast<std::size_t>(k)] = kHex[(v >> (60 - 4 * k)) & 15];
+  return s;
+}
+
+}  // namespace
+
+std::string sha256_hex(std::initializer_list<std::string_view> parts) {
+  unsigned char md[32];
+  sha256(parts, md);
   std::string s;
-  s.reserve(2 * len);
-  for (unsigned i = 0; i < len; ++i) s += hex[md[i] >> 4], s += hex[md[i] & 15];
+  s.reserve(64);
+  for (unsigned char c : md) s += kHex[c >> 4], s += kHex[c & 15];
   return s;
 }
 
@@ -380,8 +397,7 @@ RunInfo Sweep::Impl::info(int index) const {
   const PlannedRun& r = runs[index];
   RunInfo i;
   i.index = index;
-  static const char* hex = "0123456789abcdef";
-  for (int k = 15; k >= 0; --k) i.hash += hex[(r.hash >> (4 * k)) & 15];
+  i.hash = hex16(r.hash);
   i.world = worlds[r.world].written;
   i.seed = r.seed;
   for (std::size_t p = 0; p < parameters.size(); ++p) {
@@ -830,8 +846,10 @@ std::unique_ptr<Sweep> Sweep::load(const std::string& spec_path, Diagnostics& di
         run.cell = static_cast<int>(c);
         run.seed = seed;
         const std::string seed_text = std::to_string(seed);
-        const std::string hash = sha256_hex({id, "seed=", seed_text, "\n"}).substr(0, 16);
-        run.hash = std::stoull(hash, nullptr, 16);
+        unsigned char md[32];
+        sha256({id, "seed=", seed_text, "\n"}, md);
+        for (int k = 0; k < 8; ++k) run.hash = run.hash << 8 | md[k];
+        const std::string hash = hex16(run.hash);
         for (std::string_view part : {std::string_view(hash), std::string_view(" "),
                                       std::string_view(seed_text), std::string_view("\n")})
           EVP_DigestUpdate(fp, part.data(), part.size());
@@ -843,9 +861,9 @@ std::unique_ptr<Sweep> Sweep::load(const std::string& spec_path, Diagnostics& di
   unsigned int md_len = 0;
   EVP_DigestFinal_ex(fp, md, &md_len);
   EVP_MD_CTX_free(fp);
-  static const char* hex = "0123456789abcdef";
-  for (unsigned i = 0; i < 8 && i < md_len; ++i)
-    s.fingerprint += hex[md[i] >> 4], s.fingerprint += hex[md[i] & 15];
+  std::uint64_t first = 0;
+  for (unsigned k = 0; k < 8 && k < md_len; ++k) first = first << 8 | md[k];
+  s.fingerprint = hex16(first);
   // Distinct cells have distinct hashes unless SHA-256's first 64 bits collide: checked all the
   // same (two runs would share a directory), by sorting rather than a set of 10^6 strings.
   std::vector<std::pair<std::uint64_t, int>> hashes(s.runs.size());
