@@ -2,16 +2,17 @@
 # Builds the fuzz targets (clang, libFuzzer + ASan + UBSan) in build-fuzz and runs each for a
 # bounded time: the world loader, seeded with every shipped world and the bad corpus, then the
 # mesh loader, seeded with OBJ, STL (ASCII and binary), PLY (ASCII and binary) and DAE files,
-# then the sweep merge's shard files, seeded with real shard files of small sweeps, then what
-# `cmasim view` reads (scene.json, the CSV files), seeded with a real run's files.
-# Usage: tools/fuzz.sh [SECONDS]   (default 120 in all: an equal share for each target)
+# then the sweep spec, seeded with the shipped specs and tests/fuzz/sweep_seeds, then the sweep
+# merge's shard files, seeded with real shard files of small sweeps, then what `cmasim view`
+# reads (scene.json, the CSV files), seeded with a real run's files.
+# Usage: tools/fuzz.sh [SECONDS]   (default 150 in all: an equal share, 30 s, for each target)
 # Exit code: 0 if nothing was found; non-zero on a crash, leak, hang (> 5 s on one input) or
 # memory blow-up (> 2 GB). The offending input is written to $FUZZ_OUT/artifacts/ (kept);
 # a clean run without FUZZ_OUT removes its scratch directory.
 # Environment: FUZZ_OUT (scratch directory for the new corpus entries and artifacts; default a
 # fresh directory under /tmp), JOBS (build parallelism, default 2).
 set -euo pipefail
-seconds="${1:-120}"
+seconds="${1:-150}"
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="$root/build-fuzz"
 jobs="${JOBS:-2}"
@@ -25,7 +26,7 @@ if [[ ! -f "$build/build.ninja" ]]; then
     -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMASIM_FUZZ=ON \
     -DCMASIM_BUILD_TESTS=OFF -DCMASIM_BUILD_BENCH=OFF -DCMASIM_BUILD_RENDER=OFF >/dev/null
 fi
-targets=(world_loader_fuzz mesh_loader_fuzz shard_merge_fuzz scene_json_fuzz)
+targets=(world_loader_fuzz mesh_loader_fuzz sweep_spec_fuzz shard_merge_fuzz scene_json_fuzz)
 cmake --build "$build" --target "${targets[@]}" -j "$jobs"
 # SECONDS is the total: each target has an equal share.
 share=$(((seconds + ${#targets[@]} - 1) / ${#targets[@]}))
@@ -61,6 +62,15 @@ if [[ $status -eq 0 ]]; then
     -max_total_time="$share" -timeout=5 -rss_limit_mb=1024 -max_len=65536 \
     -artifact_prefix="$out/artifacts/mesh-" -print_final_stats=1 \
     "$out/mesh_corpus" "$root/tests/fuzz/mesh_seeds" || status=$?
+fi
+# The sweep spec: -rss_limit_mb catches an expansion (aliases, cells) that is not bounded first.
+mkdir -p "$out/sweep_corpus" "$out/sweep_seeds"
+cp "$root"/sweeps/*.yaml "$root"/tests/fuzz/sweep_seeds/*.yaml "$out/sweep_seeds/"
+if [[ $status -eq 0 ]]; then
+  "$build/tests/fuzz/sweep_spec_fuzz" \
+    -max_total_time="$share" -timeout=5 -rss_limit_mb=2048 -max_len=65536 \
+    -artifact_prefix="$out/artifacts/sweep-" -print_final_stats=1 \
+    "$out/sweep_corpus" "$out/sweep_seeds" || status=$?
 fi
 # The merge's shard files: bytes as a shard's JSON, parsed, checked and tabulated.
 mkdir -p "$out/shard_corpus"
