@@ -89,8 +89,8 @@ equal stress "$work/stress-local/report.json" "$work/stress-parallel/report.json
 echo "== scale-out: hostile names through the live backends (docs/security.md)"
 # GNU parallel's replacement strings and sbatch's filename patterns in --out, and shell code in
 # --sbatch-arg, are plain bytes: the results land in the folder named, equal, and nothing runs.
-# (#SBATCH lines take one word: no spaces or quotes in a Slurm --out.)
-out="$work/sweep-slurm-{}{#}%j%u"
+# (#SBATCH lines take one word: no spaces, quotes or '#' in a Slurm --out.)
+out="$work/sweep-slurm-{}{.}%j%u"
 "$cmasim" sweep "$work/spec.yaml" --backend slurm --shards 3 --poll 1 --time 00:10:00 --out "$out" \
   --sbatch-arg="--comment=x \$(touch $work/PWNED) \`touch $work/PWNED\` ; touch $work/PWNED"
 equal sweep "$work/sweep-local/sweep.csv" "$out/sweep.csv"

@@ -23,11 +23,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// sbatch reads #SBATCH lines itself, splitting at white space: values there must be one word,
-// and a control byte (a newline above all) would end the line.
+// sbatch reads #SBATCH lines itself, splitting at white space and ending the line at a '#'
+// (measured with Slurm 22.05: an --output of 'o{#}' put the logs in 'o{'): values there must be
+// one word without '#', and a control byte (a newline above all) would end the line.
 void check_word(const std::string& what, const std::string& v) {
-  if (v.find_first_of(" '\"\\") != std::string::npos || has_control_byte(v))
-    throw std::invalid_argument(what + " must be a single word, not '" + printable(v) + "'");
+  if (v.find_first_of(" '\"\\#") != std::string::npos || has_control_byte(v))
+    throw std::invalid_argument(what +
+                                " must be a single word without quotes, backslashes or '#' "
+                                "(sbatch reads it from an #SBATCH line), not '" +
+                                printable(v) + "'");
 }
 
 // Refused up front by the command line; checked again here, where they meet the script.

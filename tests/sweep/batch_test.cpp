@@ -121,6 +121,19 @@ TEST(Slurm, APercentInTheOutputFolderIsNotAFilenamePattern) {
             std::string::npos);
 }
 
+// sbatch ends an #SBATCH line at a '#': a folder with one would put the logs elsewhere.
+TEST(Slurm, AHashInTheOutputFolderIsRefused) {
+  ShardedJob job;
+  job.kind = "sweep";
+  job.dir = "/scratch/o{#}";
+  job.shards = 2;
+  job.slurm_task_argv = {"/opt/cmasim", "sweep"};
+  job.merge_argv = {"/opt/cmasim", "sweep", "--merge"};
+  const SlurmOptions o;
+  EXPECT_THROW(slurm_array_script(job, o), std::invalid_argument);
+  EXPECT_THROW(slurm_merge_script(job, o), std::invalid_argument);
+}
+
 TEST(Slurm, ControlCharactersNeverReachTheScript) {
   ShardedJob job;
   job.kind = "sweep";
