@@ -189,6 +189,29 @@ void register_copy(CellTree& t, const YAML::Node& copy, const YAML::Node& origin
   }
 }
 
+// A swept value is a number, a word, or a small list or map. Each run's world gets its own copy,
+// walked node by node, so its size is bounded with aliases expanded: within the parser's node
+// bound, 450 bytes of aliases still make 10^6 nodes, which took seconds a run (found by
+// sweep_spec_fuzz).
+constexpr std::size_t kMaxValueNodes = 10000;
+
+// Counts the nodes of `n`, aliases expanded, into `count`, stopping once past `limit`.
+void count_nodes(const YAML::Node& n, std::size_t limit, std::size_t& count) {
+  if (++count > limit) return;
+  if (n.IsSequence()) {
+    for (const YAML::Node& c : n) {
+      count_nodes(c, limit, count);
+      if (count > limit) return;
+    }
+  } else if (n.IsMap()) {
+    for (const auto& kv : n) {
+      count_nodes(kv.first, limit, count);
+      count_nodes(kv.second, limit, count);
+      if (count > limit) return;
+    }
+  }
+}
+
 // A number as the world loader reads one: a plain scalar, an optional '+', then all of it a
 // finite double.
 std::optional<double> plain_number(const YAML::Node& n) {
@@ -558,6 +581,16 @@ std::unique_ptr<Sweep> Sweep::load(const std::string& spec_path, Diagnostics& di
     param_of[path] = static_cast<int>(s.parameters.size()) - 1;
     return param_of[path];
   };
+  // True (with the error) if a value is past kMaxValueNodes.
+  const auto too_big = [&](const YAML::Node& n) {
+    std::size_t count = 0;
+    count_nodes(n, kMaxValueNodes, count);
+    if (count <= kMaxValueNodes) return false;
+    r.error(n, "this value holds more than " + std::to_string(kMaxValueNodes) +
+                   " YAML nodes (aliases expanded): a swept value is a number, a word or a small "
+                   "list or map");
+    return true;
+  };
   const auto value_of = [&](const YAML::Node& n) {
     Value v{n, flow(n), "", r.at(n), "", ""};
     canonical(n, v.meaning);
@@ -605,6 +638,7 @@ std::unique_ptr<Sweep> Sweep::load(const std::string& spec_path, Diagnostics& di
         std::vector<Value> values;
         std::map<std::string, SourceLoc> written;
         for (const YAML::Node& v : kv.second) {
+          if (too_big(v)) continue;
           Value val = value_of(v);
           const auto [it, fresh] =
               a.by_meaning.emplace(val.meaning, static_cast<int>(values.size()));
@@ -662,6 +696,7 @@ std::unique_ptr<Sweep> Sweep::load(const std::string& spec_path, Diagnostics& di
             r.error(kv.first, "'" + flow(kv.first) + "' is given twice in this point");
             continue;
           }
+          if (too_big(kv.second)) continue;
           auto& values = s.parameters[static_cast<std::size_t>(p)].values;
           values.push_back(value_of(kv.second));
           assign.emplace_back(p, static_cast<int>(values.size()) - 1);

@@ -181,6 +181,29 @@ seeds: [1]
       << all;
 }
 
+// Within the parser's bound, aliases still make a value of 10^6 nodes, which every run would
+// copy and walk: a value is refused past 10 000 nodes, at the value (the input sweep_spec_fuzz
+// found taking > 5 s).
+TEST(SweepValues, AValueOfMoreThanTenThousandNodesIsRefusedAtTheValue) {
+  const auto dir = scratch("values-big");
+  const std::string spec = write_spec(dir, "s.yaml", R"(worlds: [tiny.yaml]
+grid:
+  planner.vmax: [&a [1,1,1,1,1,1,1,1,1,1], &b [*a], &c [*b,*b,*b,*b,*b,*b,*b,*b,*b,*b], &d [*c,*c,*c,*c,*c,*c,*c,*c,*c,*c], &e [*d,*d,*d,*d,*d,*d,*d,*d,*d,*d], &f [*e,*e,*e,*e,*e,*e,*e,*e,*e,*e], [*f,*f,*f,*f,*f,*f,*f,*f,*f,*f]]
+seeds: [1]
+points:
+  - {planner.vmax: [*f, *f]}
+)");
+  Diagnostics d;
+  EXPECT_FALSE(Sweep::load(spec, d));
+  const std::string all = all_messages(d);
+  EXPECT_NE(all.find(spec + ":3:197: error: this value holds more than 10000 YAML nodes"),
+            std::string::npos)
+      << all;
+  EXPECT_NE(all.find(spec + ":6:20: error: this value holds more than 10000 YAML nodes"),
+            std::string::npos)
+      << all;
+}
+
 // 10^5 cells load (no timing here: bench/sweep measures 10^6), and past the bound on runs
 // loaded one by one, a bad value is still found where it was written.
 TEST(SweepValues, ManyCellsLoadAndEveryValueIsChecked) {
