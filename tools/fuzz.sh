@@ -48,47 +48,33 @@ echo "fuzz: $i seeds, running for ${seconds} s; corpus and artifacts in $out" >&
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 status=0
-"$build/tests/fuzz/world_loader_fuzz" \
-  -max_total_time="$share" -timeout=5 -rss_limit_mb=2048 -max_len=65536 \
-  -dict="$root/tests/fuzz/world.dict" -artifact_prefix="$out/artifacts/" \
-  -print_final_stats=1 \
-  "$out/corpus" "$seeds" || status=$?
+# fuzz TARGET PREFIX RSS_MB CORPUS SEEDS [OPTION...]: one target for its share, unless an earlier
+# one failed; new corpus entries go to CORPUS (scratch), artifacts to artifacts/PREFIX*.
+fuzz() {
+  local target="$1" prefix="$2" rss="$3" corpus="$4" seed_dir="$5"
+  shift 5
+  [[ $status -eq 0 ]] || return 0
+  mkdir -p "$corpus"
+  "$build/tests/fuzz/$target" \
+    -max_total_time="$share" -timeout=5 -rss_limit_mb="$rss" -max_len=65536 \
+    -artifact_prefix="$out/artifacts/$prefix" -print_final_stats=1 "$@" \
+    "$corpus" "$seed_dir" || status=$?
+}
+fuzz world_loader_fuzz "" 2048 "$out/corpus" "$seeds" -dict="$root/tests/fuzz/world.dict"
 # The mesh loader: -rss_limit_mb catches a header count that gets allocated before it is checked.
-mkdir -p "$out/mesh_corpus"
 # assimp's own leaks on malformed files are suppressed (tests/fuzz/mesh_lsan.supp says which).
-if [[ $status -eq 0 ]]; then
-  LSAN_OPTIONS="suppressions=$root/tests/fuzz/mesh_lsan.supp" \
-    "$build/tests/fuzz/mesh_loader_fuzz" \
-    -max_total_time="$share" -timeout=5 -rss_limit_mb=1024 -max_len=65536 \
-    -artifact_prefix="$out/artifacts/mesh-" -print_final_stats=1 \
-    "$out/mesh_corpus" "$root/tests/fuzz/mesh_seeds" || status=$?
-fi
+LSAN_OPTIONS="suppressions=$root/tests/fuzz/mesh_lsan.supp" \
+  fuzz mesh_loader_fuzz mesh- 1024 "$out/mesh_corpus" "$root/tests/fuzz/mesh_seeds"
 # The sweep spec: -rss_limit_mb catches an expansion (aliases, cells) that is not bounded first.
-mkdir -p "$out/sweep_corpus" "$out/sweep_seeds"
+mkdir -p "$out/sweep_seeds"
 cp "$root"/sweeps/*.yaml "$root"/tests/fuzz/sweep_seeds/*.yaml "$out/sweep_seeds/"
-if [[ $status -eq 0 ]]; then
-  "$build/tests/fuzz/sweep_spec_fuzz" \
-    -max_total_time="$share" -timeout=5 -rss_limit_mb=2048 -max_len=65536 \
-    -artifact_prefix="$out/artifacts/sweep-" -print_final_stats=1 \
-    "$out/sweep_corpus" "$out/sweep_seeds" || status=$?
-fi
+fuzz sweep_spec_fuzz sweep- 2048 "$out/sweep_corpus" "$out/sweep_seeds"
 # The merge's shard files: bytes as a shard's JSON, parsed, checked and tabulated.
-mkdir -p "$out/shard_corpus"
-if [[ $status -eq 0 ]]; then
-  "$build/tests/fuzz/shard_merge_fuzz" \
-    -max_total_time="$share" -timeout=5 -rss_limit_mb=2048 -max_len=65536 \
-    -artifact_prefix="$out/artifacts/shard-" -print_final_stats=1 \
-    "$out/shard_corpus" "$root/tests/fuzz/shard_seeds" || status=$?
-fi
+fuzz shard_merge_fuzz shard- 2048 "$out/shard_corpus" "$root/tests/fuzz/shard_seeds"
 # What `cmasim view` reads: scene.json against its schema, and (inputs starting "t,") the CSV
 # readers. -rss_limit_mb catches a count that is allocated before it is bounded.
-mkdir -p "$out/view_corpus"
-if [[ $status -eq 0 ]]; then
-  "$build/tests/fuzz/scene_json_fuzz" \
-    -max_total_time="$share" -timeout=5 -rss_limit_mb=1024 -max_len=65536 \
-    -dict="$root/tests/fuzz/scene.dict" -artifact_prefix="$out/artifacts/view-" \
-    -print_final_stats=1 "$out/view_corpus" "$root/tests/fuzz/view_seeds" || status=$?
-fi
+fuzz scene_json_fuzz view- 1024 "$out/view_corpus" "$root/tests/fuzz/view_seeds" \
+  -dict="$root/tests/fuzz/scene.dict"
 if [[ $status -ne 0 ]]; then
   echo "fuzz: FAILED (exit $status); the input is in $out/artifacts/" >&2
 elif [[ -z "${FUZZ_OUT:-}" ]]; then
