@@ -5,8 +5,8 @@
 #include <iostream>
 #include <iterator>
 
-#include "cmasim/batch/process.hpp"
 #include "arg_checks.hpp"
+#include "cmasim/batch/process.hpp"
 #include "cmasim/batch/shards.hpp"
 #include "interrupt.hpp"
 
