@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cmasim/spec/diagnostics.hpp"
+#include "line_bytes.hpp"
 
 namespace cmasim::fuzz {
 
@@ -24,13 +25,7 @@ namespace cmasim::fuzz {
 // and a column.
 inline bool check_error_positions(const char* target, const Diagnostics& diag,
                                   const std::string& file, std::string_view text) {
-  std::vector<std::size_t> line_bytes(1, 0);  // the length of each line, in bytes
-  for (char c : text) {
-    if (c == '\n')
-      line_bytes.push_back(0);
-    else
-      ++line_bytes.back();
-  }
+  const std::vector<std::size_t> line_bytes = fuzz::line_bytes(text);
   bool located = false;
   for (const Diagnostic& d : diag.all()) {
     if (d.severity != Severity::Error) continue;
